@@ -27,10 +27,10 @@ typedef struct wrk_body {
 
 /* Defaults of the numerics and skips (chosen from the accuracy benchmark, issue 7 and
  * docs/performance.md), and the paper-faithful values that accuracy = "reference" fixes. */
-#define WRK_DEF_STEPS_PER_CONTACT 50
-#define WRK_DEF_THETA 0.3
-#define WRK_DEF_GRAVITY_EVERY 1
-#define WRK_DEF_APPROACH_F 0.0
+#define WRK_DEF_STEPS_PER_CONTACT 30
+#define WRK_DEF_THETA 0.7
+#define WRK_DEF_GRAVITY_EVERY 20
+#define WRK_DEF_APPROACH_F 0.01
 #define WRK_DEF_END "settled"
 #define WRK_REF_STEPS_PER_CONTACT 50
 #define WRK_REF_THETA 0.3

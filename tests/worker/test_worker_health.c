@@ -201,6 +201,9 @@ int main(void)
   for (int k = 0; k < 2; k++) {
     job_config(&job, &p, spcs[k], ENG_GRAVITY_DIRECT, &cfg);
     cfg.mat.eps_n = cfg.mat.eps_s = 1;
+    /* the h law shows at every step's synchronised state; a K-block of 20 steps (the
+     * default) spans 0.4 t_c here and samples the contact swing too coarsely */
+    cfg.grav_every = 1;
     rc = wrk_pile_health(&cfg, &p, WRK_HEALTH_STEPS, &info, err, sizeof err);
     err_h[k] = rc == 0 ? info.energy_err : NAN;
     printf("# excited, elastic, h = t_c/%g: energy_err = %.3g, angmom_err = %.3g, dissipated %.3g\n",

@@ -10,14 +10,15 @@
 #   of such a run is bit-identical (the tracker travels in the checkpoint).
 # - numerics.accuracy = reference is the paper-faithful computation: h = t_c/50, theta 0.3,
 #   gravity every step, no skips; a skip or another value given with it is refused.
+# Each job pins the knobs it does not test (the defaults skip too: K = 20, f = 0.01).
 . "$(dirname "$0")/common.sh"
 ap_job() { # ID NUMERICS
   echo "{\"id\":\"$1\",\"encounter\":{\"q\":1.6,\"v_inf\":6,\"start_distance\":10},\"body\":{\"packing\":\"hcp\",\"particle_radius\":200},\"numerics\":{$2},\"run\":{\"end_after_periapse\":0.02},\"output\":{\"dir\":\"$T/runs\"}}"
 }
-ap_job full '"approach_f":0' > "$T/full.json"
-ap_job skip '"approach_f":0.1' > "$T/skip.json"
+ap_job full '"approach_f":0,"gravity_every":1' > "$T/full.json"
+ap_job skip '"approach_f":0.1,"gravity_every":1' > "$T/skip.json"
 ap_job ref '"accuracy":"reference"' > "$T/ref.json"
-ap_job full50 '"steps_per_contact":50,"theta":0.3' > "$T/full50.json"
+ap_job full50 '"steps_per_contact":50,"theta":0.3,"gravity_every":1,"approach_f":0' > "$T/full50.json"
 ap_job refskip '"approach_f":0.1,"accuracy":"reference"' > "$T/refskip.json"
 for j in full skip ref full50 refskip; do "$W" run "$T/$j.json" > "$T/out_$j" 2> "$T/err_$j"; done
 check "approach: skips = [\"approach_rigid\"]" [ "$("$J" get "$T/out_skip" result settings.skips)" = '["approach_rigid"]' ]
@@ -35,7 +36,7 @@ check "reference: the final state of h = t_c/50, theta 0.3, K 1, no skips" [ "$(
 check "reference with approach_f: refused, naming the field" grep -qF 'numerics.approach_f: must be 0 with accuracy' "$T/out_refskip"
 
 se_job() {
-  echo "{\"id\":\"$1\",\"encounter\":{\"q\":1.6,\"v_inf\":6,\"start_distance\":2.0},\"body\":{\"packing\":\"hcp\",\"particle_radius\":200},\"run\":{\"end_after_periapse\":5,\"end\":\"settled\",\"settle_window\":600,\"settle_min_after_periapse\":0.1,\"series_every\":60,\"checkpoint_every\":0.1},\"output\":{\"dir\":\"$T/runs\"}}"
+  echo "{\"id\":\"$1\",\"encounter\":{\"q\":1.6,\"v_inf\":6,\"start_distance\":2.0},\"body\":{\"packing\":\"hcp\",\"particle_radius\":200},\"numerics\":{\"approach_f\":0,\"gravity_every\":1},\"run\":{\"end_after_periapse\":5,\"end\":\"settled\",\"settle_window\":600,\"settle_min_after_periapse\":0.1,\"series_every\":60,\"checkpoint_every\":0.1},\"output\":{\"dir\":\"$T/runs\"}}"
 }
 se_job se1 > "$T/se1.json"
 "$W" run "$T/se1.json" > "$T/out_se1" 2> /dev/null

@@ -13,6 +13,14 @@
  * reference and whether the outcome class is one no reference variant reached. Tolerance
  * per quantity and encounter:
  * 0.02 or the reference spread there, whichever is larger (the table says which).
+ * One run against one run cannot tell a candidate's error from chaos: two reference runs
+ * 1e-12 m apart differ by the spread, and a run from an exact candidate is a further draw
+ * that lands outside the largest of five earlier ones with probability 1/6 per quantity.
+ * So --full also runs ensembles: the control (the reference's own settings, five fresh
+ * round-off draws) and the fast combinations, five runs each; an ensemble's error is the
+ * difference of its mean from the mean of the reference's five runs (its bias), against
+ * the same tolerance. The control shows the test passes exact settings; one-run results
+ * are still tabled beside it.
  * Cost: CPU time of the worker process (user + sys from wait4: the machine is shared,
  * so wall time would count other people's work), summed over the encounters.
  *
@@ -63,9 +71,18 @@ typedef struct setting {
   double theta;
   double f;         /* approach_fraction, 0 = off */
   int settled;      /* run.end = "settled" */
-  int role;         /* 0 candidate, 1 reference, 2 ref seed+1, 3 ref perturbed */
-  double pert;      /* role 3: body.perturb_m, m */
+  int role;         /* ROLE_* */
+  double pert;      /* body.perturb_m, m (0: none) */
+  int parent;       /* ROLE_DRAW: the setting it is a draw of */
+  int ndraw;        /* runs of an ensemble: itself and its draws (1: no ensemble) */
 } setting;
+
+/* A chaotic outcome is a random variable: one run of a candidate against one run of the
+ * reference differs by the chaotic spread even when the settings are exact. An ensemble
+ * candidate is therefore also run as round-off draws (perturb_m), and its ensemble mean
+ * is compared with the mean of the reference's draws; the control is the reference's own
+ * settings with draws the reference does not use, which must come out inside. */
+enum { ROLE_CAND, ROLE_REF, ROLE_SEED, ROLE_PERT, ROLE_DRAW, ROLE_CONTROL };
 
 typedef struct res {
   int ok;
@@ -95,7 +112,54 @@ static void add(const char *label, int spc, int K, double theta, double f, int s
   s->f = f;
   s->settled = settled;
   s->role = role;
-  s->pert = 0;}
+  s->pert = 0;
+  s->parent = -1;
+  s->ndraw = 1;
+}
+
+/* the round-off draws, m: the reference uses the first four (--full), the control the rest */
+static const double PERTS[] = {1e-12, -1e-12, 2e-12, -2e-12, 3e-12, -3e-12, 4e-12, -4e-12, 5e-12};
+
+/* Adds draws of setting base: perturb_m = PERTS[first .. first + n - 1]. */
+static void add_draws(int base, int first, int n)
+{
+  SETS[base].ndraw = n + 1;
+  for (int k = 0; k < n; k++) {
+    setting d = SETS[base];
+    snprintf(d.label, sizeof d.label, "%.50s_d%d", SETS[base].label, k + 2);
+    d.role = ROLE_DRAW;
+    d.pert = PERTS[first + k];
+    d.parent = base;
+    d.ndraw = 1;
+    SETS = realloc(SETS, (size_t)(NSETS + 1) * sizeof *SETS);
+    SETS[NSETS++] = d;
+  }
+}
+
+/* The ensembles (--full): the control (the reference's settings with five draws it does not
+ * use: its first run is perturbed too, so that it is not the reference itself) and the
+ * fast combinations, each as five runs, itself and four round-off draws. */
+static void ensembles(void)
+{
+  add("control", 50, 1, 0.3, 0, 0, ROLE_CONTROL);
+  SETS[NSETS - 1].pert = PERTS[4];
+  add_draws(NSETS - 1, 5, 4);
+  static const struct { const char *l; int n, K; double th, f; } E[] = {
+    {"n30_K10_th0.5_f0.01_set", 30, 10, 0.5, 0.01}, {"n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01},
+    {"n20_K10_th0.5_f0.01_set", 20, 10, 0.5, 0.01}, {"n20_K20_th0.7_f0.01_set", 20, 20, 0.7, 0.01},
+    {"n20_K20_th0.7_f0.03_set", 20, 20, 0.7, 0.03}, {"n20_K50_th0.7_f0.03_set", 20, 50, 0.7, 0.03},
+  };
+  for (size_t i = 0; i < sizeof E / sizeof E[0]; i++) {
+    int found = -1;
+    for (int s = 0; s < NSETS; s++)
+      if (!strcmp(SETS[s].label, E[i].l)) found = s;
+    if (found < 0) {
+      add(E[i].l, E[i].n, E[i].K, E[i].th, E[i].f, 1, ROLE_CAND);
+      found = NSETS - 1;
+    }
+    add_draws(found, 0, 4);
+  }
+}
 
 /* The setting matrix: the reference and its spread; each knob swept alone from the
  * reference (what it costs on its own); then combinations towards the defaults. */
@@ -105,12 +169,11 @@ static void matrix(int mode)
   add("ref_seed2", 50, 1, 0.3, 0, 0, 2);
   /* the round-off draws on particle id 0; a chaotic outcome's spread needs more than one
    * (--full: +-1e-12 m, +-2e-12 m) */
-  static const double perts[] = {1e-12, -1e-12, 2e-12, -2e-12};
   for (int k = 0; k < (mode == 2 ? 4 : 1); k++) {
     char lb[32];
     snprintf(lb, sizeof lb, k ? "ref_perturb%d" : "ref_perturb", k + 1);
-    add(lb, 50, 1, 0.3, 0, 0, 3);
-    SETS[NSETS - 1].pert = perts[k];
+    add(lb, 50, 1, 0.3, 0, 0, ROLE_PERT);
+    SETS[NSETS - 1].pert = PERTS[k];
   }
   if (mode == 0) { /* smoke: proves the plumbing only */
     add("n20_K10_th0.7", 20, 10, 0.7, 0, 0, 0);
@@ -136,6 +199,7 @@ static void matrix(int mode)
     add("n20_K10_th0.5_f0.01_set", 20, 10, 0.5, 0.01, 1, 0);
     add("n20_K50_th0.7_f0.03_set", 20, 50, 0.7, 0.03, 1, 0);
     add("settled", 50, 1, 0.3, 0, 1, 0);
+    ensembles();
     for (int i = 0; i < 5; i++) { snprintf(b, sizeof b, "K%d", Ks[i]); add(b, 50, Ks[i], 0.3, 0, 0, 0); }
     for (int i = 0; i < 2; i++) { snprintf(b, sizeof b, "theta%.1f", ths[i]); add(b, 50, 1, ths[i], 0, 0, 0); }
     for (int i = 0; i < 4; i++) { snprintf(b, sizeof b, "f%g", fs[i]); add(b, 50, 1, 0.3, fs[i], 0, 0); }
@@ -152,16 +216,20 @@ static void matrix(int mode)
 static char *job_text(const enc *e, const setting *s, double radius, double end_h, const char *dir)
 {
   char *t = NULL;
-  int seed = s->role == 2 ? 2 : 1;
+  int seed = s->role == ROLE_SEED ? 2 : 1;
+  /* the references and the control (and its draws) name the reference computation */
+  int refnum = s->role != ROLE_CAND &&
+               (s->role != ROLE_DRAW || SETS[s->parent].role == ROLE_CONTROL);
   char body[256], num[256], run[256], pert[64] = "";
-  if (s->role == 3) snprintf(pert, sizeof pert, ",\"perturb_m\":%g", s->pert);
+  if (s->pert != 0) snprintf(pert, sizeof pert, ",\"perturb_m\":%g", s->pert);
   snprintf(body, sizeof body,
            "{\"packing\":\"%s\",\"particle_radius\":%g,\"seed\":%d%s}", e->packing, radius, seed, pert);
+  /* a candidate names every knob (defaults change); the reference fixes them itself */
   char fa[64] = "";
-  if (s->f > 0) snprintf(fa, sizeof fa, ",\"approach_f\":%g", s->f);
+  if (!refnum) snprintf(fa, sizeof fa, ",\"approach_f\":%g", s->f);
   snprintf(num, sizeof num,
            "{\"steps_per_contact\":%d,\"theta\":%g,\"gravity\":\"tree\",\"gravity_every\":%d%s%s}",
-           s->spc, s->theta, s->K, s->role ? ",\"accuracy\":\"reference\"" : "", fa);
+           s->spc, s->theta, s->K, refnum ? ",\"accuracy\":\"reference\"" : "", fa);
   snprintf(run, sizeof run, "{\"end_after_periapse\":%g,\"snapshot_every\":0%s}", end_h,
            s->settled ? ",\"end\":\"settled\"" : ",\"end\":\"fixed\""); /* explicit: defaults change */
   char *core = NULL;
@@ -381,11 +449,129 @@ static void run_all(task *tasks, int nt, res *R, int jobs)
 }
 
 typedef struct score {
+  /* one run (the setting's first) against the reference run */
   double cost, err[3], rel; /* rel: worst error / tolerance over encounters and quantities */
   int complete, cls_bad;
+  /* ensembles: the mean of the setting's runs against the mean of the reference's
+   * (the reference and its round-off draws; the other pile seed is a different body) */
+  int ens, ecomplete, ecls_bad, single_in, worst_e, worst_q; /* worst_*: where erel is */
+  double ecost, bias[3], erel, espread[3];
 } score;
 
+static int inside1(const score *c) { return c->complete && c->rel <= 1 && !c->cls_bad; }
+static int inside_ens(const score *c) { return c->ens && c->ecomplete && c->erel <= 1 && !c->ecls_bad; }
+static int is_variant(int s) { return SETS[s].role == ROLE_SEED || SETS[s].role == ROLE_PERT; }
+static int is_ref_draw(int s) { return SETS[s].role == ROLE_REF || SETS[s].role == ROLE_PERT; }
+static double qty(const res *r, int q) { return q == 0 ? r->m : q == 1 ? r->eps : r->p; }
+
+/* the class must be one the reference or its variants (seed, round-off) reached: where
+ * they disagree, the class is inside the chaotic spread */
+static int class_seen(int e, const res *R, const char *cls)
+{
+  for (int v = 0; v < NSETS; v++)
+    if ((v == 0 || is_variant(v)) && R[e * NSETS + v].ok && !strcmp(cls, R[e * NSETS + v].cls)) return 1;
+  return 0;
+}
+
+/* tolerances: 0.02 or the reference spread (the largest difference of a variant from the
+ * reference run), per encounter and quantity; returns whether every reference ran */
+static int tolerances(int nenc, const res *R, double tol[][3], double spread[][3], double *ref_cost)
+{
+  int ok = 1;
+  *ref_cost = 0;
+  for (int e = 0; e < nenc; e++) {
+    const res *r0 = &R[e * NSETS + 0];
+    ok &= r0->ok;
+    *ref_cost += r0->cpu;
+    for (int q = 0; q < 3; q++) {
+      spread[e][q] = 0;
+      for (int s = 1; s < NSETS; s++) {
+        const res *r = &R[e * NSETS + s];
+        if (is_variant(s) && r->ok && r0->ok) spread[e][q] = fmax(spread[e][q], fabs(qty(r, q) - qty(r0, q)));
+      }
+      tol[e][q] = fmax(0.02, spread[e][q]);
+    }
+  }
+  return ok;
+}
+
+static void score_one(int s, int nenc, const res *R, double tol[][3], int ref_ok, score *o)
+{
+  o->complete = ref_ok;
+  for (int e = 0; e < nenc; e++) {
+    const res *r = &R[e * NSETS + s], *r0 = &R[e * NSETS + 0];
+    if (!r->ok || !r0->ok) { o->complete = 0; continue; }
+    o->cost += r->cpu;
+    for (int q = 0; q < 3; q++) {
+      double d = fabs(qty(r, q) - qty(r0, q));
+      o->err[q] = fmax(o->err[q], d);
+      o->rel = fmax(o->rel, d / tol[e][q]);
+    }
+    o->cls_bad += !class_seen(e, R, r->cls);
+  }
+}
+
+/* mean over the runs of setting base (itself and its draws), or over the reference's draws
+ * (base < 0); returns the count of runs, 0 when one failed */
+static int ens_mean(int base, int e, const res *R, double mean[3], double lo[3], double hi[3], double *cpu)
+{
+  int n = 0;
+  for (int q = 0; q < 3; q++) mean[q] = 0, lo[q] = INFINITY, hi[q] = -INFINITY;
+  *cpu = 0;
+  for (int s = 0; s < NSETS; s++) {
+    int mine = base < 0 ? is_ref_draw(s) : (s == base || (SETS[s].role == ROLE_DRAW && SETS[s].parent == base));
+    if (!mine) continue;
+    const res *r = &R[e * NSETS + s];
+    if (!r->ok) return 0;
+    for (int q = 0; q < 3; q++) {
+      mean[q] += qty(r, q);
+      lo[q] = fmin(lo[q], qty(r, q));
+      hi[q] = fmax(hi[q], qty(r, q));
+    }
+    *cpu += r->cpu;
+    n++;
+  }
+  for (int q = 0; q < 3 && n; q++) mean[q] /= n;
+  *cpu /= n ? n : 1;
+  return n;
+}
+
+static void score_ensemble(int s, int nenc, const res *R, double tol[][3], score *o)
+{
+  o->ens = 1;
+  o->ecomplete = 1;
+  for (int e = 0; e < nenc; e++) {
+    double mc[3], mr[3], lo[3], hi[3], lr[3], hr[3], cpu, rcpu;
+    if (!ens_mean(s, e, R, mc, lo, hi, &cpu) || !ens_mean(-1, e, R, mr, lr, hr, &rcpu)) {
+      o->ecomplete = 0;
+      continue;
+    }
+    o->ecost += cpu;
+    for (int q = 0; q < 3; q++) {
+      double d = fabs(mc[q] - mr[q]);
+      o->bias[q] = fmax(o->bias[q], d);
+      if (d / tol[e][q] > o->erel) o->erel = d / tol[e][q], o->worst_e = e, o->worst_q = q;
+      o->espread[q] = fmax(o->espread[q], hi[q] - lo[q]);
+    }
+    for (int v = 0; v < NSETS; v++)
+      if (v == s || (SETS[v].role == ROLE_DRAW && SETS[v].parent == s)) {
+        const res *r = &R[e * NSETS + v];
+        o->ecls_bad += !class_seen(e, R, r->cls);
+      }
+  }
+}
+
+/* the mean cost of the reference's draws, what an ensemble's cost is set against */
+static double ref_draw_cost(int nenc, const res *R)
+{
+  double c = 0, m[3], lo[3], hi[3], cpu;
+  for (int e = 0; e < nenc; e++)
+    if (ens_mean(-1, e, R, m, lo, hi, &cpu)) c += cpu;
+  return c;
+}
+
 #ifdef HAVE_CAIRO
+/* one point per setting: circles for one run, squares for an ensemble's mean */
 static void plot(const char *path, const score *sc, double ref_cost)
 {
   const int W = 900, H = 600, L = 80, B = 60, T = 30, Rm = 200;
@@ -397,10 +583,12 @@ static void plot(const char *path, const score *sc, double ref_cost)
    * tolerance (0.02 or the reference spread there): inside the tolerance is below 1 */
   double cmin = INFINITY, cmax = 0, emin = 0.1, emax = 2;
   for (int s = 0; s < NSETS; s++)
-    if (sc[s].complete && SETS[s].role == 0) {
-      cmin = fmin(cmin, sc[s].cost);
-      cmax = fmax(cmax, sc[s].cost);
-      double e = sc[s].rel;
+    for (int en = 0; en < 2; en++) {
+      int show = en ? sc[s].ens && sc[s].ecomplete : sc[s].complete && SETS[s].role == ROLE_CAND;
+      if (!show) continue;
+      double c = en ? sc[s].ecost : sc[s].cost, e = en ? sc[s].erel : sc[s].rel;
+      cmin = fmin(cmin, c);
+      cmax = fmax(cmax, c);
       if (e > 0) emin = fmin(emin, e);
       emax = fmax(emax, e);
     }
@@ -432,7 +620,7 @@ static void plot(const char *path, const score *sc, double ref_cost)
   cairo_move_to(cr, L + 150, H - 15);
   cairo_show_text(cr, "worker CPU time over the encounter set, s (log)");
   cairo_move_to(cr, 10, T - 10);
-  cairo_show_text(cr, "worst |error| / tolerance of M_lr/M0, eps_lr, P_lr/P0 (log)");
+  cairo_show_text(cr, "worst |error| / tolerance of M_lr/M0, eps_lr, P_lr/P0 (log); o one run, [] ensemble mean");
   /* the tolerance */
   cairo_set_source_rgb(cr, 0.8, 0, 0);
   double dash[] = {6, 4};
@@ -453,17 +641,22 @@ static void plot(const char *path, const score *sc, double ref_cost)
   cairo_move_to(cr, PX(ref_cost) + 3, T + 12);
   cairo_show_text(cr, "reference");
   cairo_set_font_size(cr, 10);
-  for (int s = 0; s < NSETS; s++) {
-    if (!sc[s].complete || SETS[s].role != 0) continue;
-    double e = fmax(sc[s].rel, pow(10, ly0 + 0.05));
-    double x = PX(sc[s].cost), y = PY(e);
-    int in = sc[s].rel <= 1 && !sc[s].cls_bad;
-    cairo_set_source_rgb(cr, in ? 0 : 0.85, in ? 0.6 : 0, 0);
-    cairo_arc(cr, x, y, 4, 0, 2 * M_PI);
-    cairo_fill(cr);
-    cairo_move_to(cr, x + 6, y - 3);
-    cairo_show_text(cr, SETS[s].label);
-  }
+  for (int s = 0; s < NSETS; s++)
+    for (int en = 0; en < 2; en++) {
+      int show = en ? sc[s].ens && sc[s].ecomplete : sc[s].complete && SETS[s].role == ROLE_CAND;
+      if (!show) continue;
+      double e = fmax(en ? sc[s].erel : sc[s].rel, pow(10, ly0 + 0.05));
+      double x = PX(en ? sc[s].ecost : sc[s].cost), y = PY(e);
+      int in = en ? inside_ens(&sc[s]) : inside1(&sc[s]);
+      cairo_set_source_rgb(cr, in ? 0 : 0.85, in ? 0.6 : 0, 0);
+      if (en) cairo_rectangle(cr, x - 4, y - 4, 8, 8);
+      else cairo_arc(cr, x, y, 4, 0, 2 * M_PI);
+      cairo_fill(cr);
+      char lb[80];
+      snprintf(lb, sizeof lb, en ? "%s [%d]" : "%s", SETS[s].label, SETS[s].ndraw);
+      cairo_move_to(cr, x + 6, y - 3);
+      cairo_show_text(cr, lb);
+    }
 #undef PX
 #undef PY
   cairo_surface_write_to_png(surf, path);
@@ -471,6 +664,211 @@ static void plot(const char *path, const score *sc, double ref_cost)
   cairo_surface_destroy(surf);
 }
 #endif
+
+typedef struct report {
+  int mode, nenc;
+  double radius, end_h, ref_cost, ref_ecost;
+  const res *R;
+  double (*tol)[3], (*spread)[3];
+  const score *sc;
+} report;
+
+static void table_runs(FILE *f, const report *p)
+{
+  fprintf(f, "accuracy benchmark: %s mode, particle radius %g m, end %g h after periapse, %d encounter(s)\n\n",
+          p->mode == 2 ? "full" : p->mode == 1 ? "quick" : "smoke", p->radius, p->end_h, p->nenc);
+  fprintf(f, "| encounter | run | M_lr/M0 | eps_lr | P_lr/P0 | class | cpu s | wall s |\n|---|---|---|---|---|---|---|---|\n");
+  for (int e = 0; e < p->nenc; e++)
+    for (int s = 0; s < NSETS; s++) {
+      const res *r = &p->R[e * NSETS + s];
+      if (r->ok)
+        fprintf(f, "| %s | %s | %.4f | %.4f | %.4f | %s | %.1f | %.1f |\n", ENCS[e].name, SETS[s].label, r->m,
+                r->eps, r->p, r->cls, r->cpu, r->wall);
+      else
+        fprintf(f, "| %s | %s | - | - | - | failed: %s | %.1f | - |\n", ENCS[e].name, SETS[s].label, r->err, r->cpu);
+    }
+  fprintf(f, "\nTolerance per encounter (0.02 or the reference spread, the larger: the largest difference from the reference of its variants, seed 2 and the round-off draws perturb_m = +-1e-12 m (and +-2e-12 m in --full)):\n\n");
+  fprintf(f, "| encounter | spread M | spread eps | spread P | tol M | tol eps | tol P |\n|---|---|---|---|---|---|---|\n");
+  for (int e = 0; e < p->nenc; e++) {
+    fprintf(f, "| %s", ENCS[e].name);
+    for (int q = 0; q < 3; q++) fprintf(f, " | %.4f", p->spread[e][q]);
+    for (int q = 0; q < 3; q++) fprintf(f, " | %.4f%s", p->tol[e][q], p->spread[e][q] > 0.02 ? " (spread)" : "");
+    fprintf(f, " |\n");
+  }
+}
+
+static void table_settings(FILE *f, const report *p)
+{
+  fprintf(f, "\nOne run of each setting against the reference run:\n\n"
+             "| setting | h | K | theta | approach f | end | cpu s | speedup | max err M | max err eps | max err P | class diffs | worst err/tol | inside |\n"
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (int s = 0; s < NSETS; s++) {
+    const setting *g = &SETS[s];
+    const score *c = &p->sc[s];
+    if (is_variant(s) || g->role == ROLE_DRAW) continue;
+    fprintf(f, "| %s | t_c/%d | %d | %.1f | %g | %s", g->label, g->spc, g->K, g->theta, g->f,
+            g->settled ? "settled" : "fixed");
+    if (!c->complete)
+      fprintf(f, " | - | - | - | - | - | - | - | incomplete |\n");
+    else
+      fprintf(f, " | %.1f | %.2f | %.4f | %.4f | %.4f | %d | %.2f | %s |\n", c->cost, p->ref_cost / c->cost,
+              c->err[0], c->err[1], c->err[2], c->cls_bad, c->rel, inside1(c) ? "yes" : "no");
+  }
+}
+
+static void table_ensembles(FILE *f, const report *p)
+{
+  int any = 0;
+  for (int s = 0; s < NSETS; s++) any |= p->sc[s].ens;
+  if (!any) return;
+  fprintf(f, "\nEnsembles: the mean of each setting's runs (itself and its round-off draws) against the mean of the reference's %s; speedup against the reference draws' mean cost (%.1f s); bias = |mean difference|, the largest over the encounters; spread = the largest range of the setting's own runs; one-run inside = how many of its runs pass the one-run test above:\n\n"
+             "| setting | runs | cpu s (mean) | speedup | bias M | bias eps | bias P | spread M | spread eps | spread P | class diffs | worst bias/tol | worst at | inside | one-run inside |\n"
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+          "five runs (the reference and its four draws)", p->ref_ecost);
+  for (int s = 0; s < NSETS; s++) {
+    const score *c = &p->sc[s];
+    if (!c->ens) continue;
+    if (!c->ecomplete) {
+      fprintf(f, "| %s | %d | - | - | - | - | - | - | - | - | - | - | - | incomplete | - |\n", SETS[s].label, SETS[s].ndraw);
+      continue;
+    }
+    static const char *QN[] = {"M", "eps", "P"};
+    fprintf(f, "| %s | %d | %.1f | %.2f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %d | %.2f | %s %s | %s | %d of %d |\n",
+            SETS[s].label, SETS[s].ndraw, c->ecost, p->ref_ecost / c->ecost, c->bias[0], c->bias[1], c->bias[2],
+            c->espread[0], c->espread[1], c->espread[2], c->ecls_bad, c->erel, ENCS[c->worst_e].name,
+            QN[c->worst_q], inside_ens(c) ? "yes" : "no", c->single_in, SETS[s].ndraw);
+  }
+}
+
+/* The verdict: the cheapest candidate inside the tolerance, judged by its ensemble where it
+ * has one, else by its one run; when none is inside, the closest. */
+static int verdict(const report *p, int *by_ens, int *inside)
+{
+  int best = -1, closest = -1;
+  double bc = INFINITY, cr = INFINITY;
+  for (int s = 0; s < NSETS; s++) {
+    const score *c = &p->sc[s];
+    if (SETS[s].role != ROLE_CAND) continue;
+    int en = c->ens && c->ecomplete;
+    if (!en && !c->complete) continue;
+    double cost = en ? c->ecost * p->ref_cost / p->ref_ecost : c->cost;
+    int in = en ? inside_ens(c) : inside1(c);
+    double rel = en ? c->erel + c->ecls_bad : c->rel + c->cls_bad;
+    if (in && cost < bc) bc = cost, best = s;
+    if (rel < cr) cr = rel, closest = s;
+  }
+  int pick = best >= 0 ? best : closest;
+  *inside = best >= 0;
+  *by_ens = pick >= 0 && p->sc[pick].ens && p->sc[pick].ecomplete;
+  return pick;
+}
+
+static void write_verdict(FILE **outs, const report *p)
+{
+  int by_ens, in;
+  int pick = verdict(p, &by_ens, &in);
+  if (pick < 0) {
+    printf("\nno complete candidate\n");
+    for (int o = 0; o < 2; o++)
+      if (outs[o]) fprintf(outs[o], "bench accuracy speedup=0 max_err_mlr=nan max_err_eps=nan max_err_p=nan within_tolerance=no\n");
+    return;
+  }
+  const score *c = &p->sc[pick];
+  const double *err = by_ens ? c->bias : c->err;
+  double speedup = by_ens ? p->ref_ecost / c->ecost : p->ref_cost / c->cost;
+  for (int o = 0; o < 2; o++) {
+    if (!outs[o]) continue;
+    fprintf(outs[o], "\nchosen: %s (%s; %s)\n%s", SETS[pick].label, in ? "cheapest inside the tolerance" : "closest; none inside",
+            by_ens ? "judged by its ensemble mean, errors are biases" : "judged by one run", o ? "\n" : "");
+    fprintf(outs[o], "bench accuracy speedup=%.3g max_err_mlr=%.4g max_err_eps=%.4g max_err_p=%.4g within_tolerance=%s\n",
+            speedup, err[0], err[1], err[2], in ? "yes" : "no");
+  }
+}
+
+static void write_csv(const char *path, const report *p)
+{
+  FILE *csv = fopen(path, "w");
+  if (!csv) return;
+  fprintf(csv, "encounter,run,ok,m_lr_over_m0,eps_lr,p_lr_over_p0,outcome_class,cpu_s,wall_s,error\n");
+  for (int e = 0; e < p->nenc; e++)
+    for (int s = 0; s < NSETS; s++) {
+      const res *r = &p->R[e * NSETS + s];
+      fprintf(csv, "%s,%s,%d,%.6g,%.6g,%.6g,%s,%.3f,%.3f,\"%s\"\n", ENCS[e].name, SETS[s].label, r->ok, r->m,
+              r->eps, r->p, r->cls, r->cpu, r->wall, r->err);
+    }
+  fclose(csv);
+}
+
+/* Builds every pile first (one short job per packing and seed, cut by max_wall), so that
+ * no timed run pays for building its progenitor. */
+static int warm_piles(int nenc, double radius, const char *runs)
+{
+  for (int e = 0; e < nenc; e++) {
+    int dup = 0;
+    for (int e2 = 0; e2 < e; e2++) dup |= strcmp(ENCS[e2].packing, ENCS[e].packing) == 0;
+    if (dup) continue;
+    for (int sd = 1; sd <= 2; sd++) {
+      char job[4200], out[4200], *text = NULL, cmd[9000];
+      snprintf(job, sizeof job, "%.1800s/warm_%s_%d.job.json", runs, ENCS[e].packing, sd);
+      snprintf(out, sizeof out, "%.1800s/warm_%s_%d.out", runs, ENCS[e].packing, sd);
+      if (asprintf(&text,
+                   "{\"id\":\"warm_%s_%d_%g\",\"planet\":{\"name\":\"earth\"},\"encounter\":{\"q\":1.6,\"v_inf\":6},"
+                   "\"body\":{\"packing\":\"%s\",\"particle_radius\":%g,\"seed\":%d},"
+                   "\"material\":{\"preset\":\"phi18\"},\"run\":{\"end_after_periapse\":0.1,"
+                   "\"snapshot_every\":0,\"max_wall\":1},\"output\":{\"dir\":\"%s\"}}\n",
+                   ENCS[e].packing, sd, radius, ENCS[e].packing, radius, sd, runs) < 0)
+        return -1;
+      int bad = spit(job, text);
+      free(text);
+      if (bad) continue;
+      snprintf(cmd, sizeof cmd, "'%s' run '%s' --packings '%s' > '%s' 2>&1", WORKER, job, PACKINGS, out);
+      fprintf(stderr, "accuracy: pile %s seed %d\n", ENCS[e].packing, sd);
+      if (system(cmd) == -1) fprintf(stderr, "accuracy: cannot run %s\n", WORKER);
+    }
+  }
+  return 0;
+}
+
+/* the order the runs start in: references (the longest: with -j > 1 they overlap the
+ * candidates), then the candidates and their draws, then the control */
+static int run_pass(int s)
+{
+  int r = SETS[s].role == ROLE_DRAW ? SETS[SETS[s].parent].role : SETS[s].role;
+  return r == ROLE_CAND ? 1 : r == ROLE_CONTROL ? 2 : 0;
+}
+
+static task *make_tasks(int nenc, double radius, double end_h, const char *runs, int *nt)
+{
+  *nt = nenc * NSETS;
+  task *tasks = calloc((size_t)*nt, sizeof *tasks);
+  int k = 0;
+  for (int pass = 0; pass < 3; pass++)
+    for (int s = 0; s < NSETS; s++)
+      for (int e = 0; e < nenc; e++) {
+        if (run_pass(s) != pass) continue;
+        task *t = &tasks[k++];
+        t->e = e;
+        t->s = s;
+        snprintf(t->job, sizeof t->job, "%.1800s/%s_%s.job.json", runs, ENCS[e].name, SETS[s].label);
+        snprintf(t->out, sizeof t->out, "%.1800s/%s_%s.out", runs, ENCS[e].name, SETS[s].label);
+        snprintf(t->cache, sizeof t->cache, "%.1800s/%s_%s.result.json", runs, ENCS[e].name, SETS[s].label);
+        t->text = job_text(&ENCS[e], &SETS[s], radius, end_h, runs);
+      }
+  return tasks;
+}
+
+static score *score_all(int nenc, const res *R, double tol[][3], int ref_ok)
+{
+  score *sc = calloc((size_t)NSETS, sizeof *sc);
+  for (int s = 0; s < NSETS; s++) score_one(s, nenc, R, tol, ref_ok, &sc[s]);
+  for (int s = 0; s < NSETS; s++) {
+    if (SETS[s].ndraw < 2 || !ref_ok) continue;
+    score_ensemble(s, nenc, R, tol, &sc[s]);
+    for (int v = 0; v < NSETS; v++)
+      sc[s].single_in += (v == s || (SETS[v].role == ROLE_DRAW && SETS[v].parent == s)) && inside1(&sc[v]);
+  }
+  return sc;
+}
 
 int main(int argc, char **argv)
 {
@@ -517,187 +915,37 @@ int main(int argc, char **argv)
     mkdir(packs, 0777);
     PACKINGS = packs;
   }
-  int nt = nenc * NSETS;
-  task *tasks = calloc((size_t)nt, sizeof *tasks);
+  int nt;
+  task *tasks = make_tasks(nenc, radius, end_h, runs, &nt);
   res *R = calloc((size_t)nt, sizeof *R);
-  /* references first: they are the longest, and -j > 1 then overlaps the candidates */
-  int k = 0;
-  for (int pass = 0; pass < 2; pass++)
-    for (int s = 0; s < NSETS; s++)
-      for (int e = 0; e < nenc; e++) {
-        if ((SETS[s].role != 0) != (pass == 0)) continue;
-        task *t = &tasks[k++];
-        t->e = e;
-        t->s = s;
-        snprintf(t->job, sizeof t->job, "%.1800s/%s_%s.job.json", runs, ENCS[e].name, SETS[s].label);
-        snprintf(t->out, sizeof t->out, "%.1800s/%s_%s.out", runs, ENCS[e].name, SETS[s].label);
-        snprintf(t->cache, sizeof t->cache, "%.1800s/%s_%s.result.json", runs, ENCS[e].name, SETS[s].label);
-        t->text = job_text(&ENCS[e], &SETS[s], radius, end_h, runs);
-      }
-  /* build every pile first (one short job per packing and seed, cut by max_wall), so
-   * that no timed run pays for building its progenitor */
-  {
-    task warm[8];
-    res wr[8];
-    int nw = 0;
-    for (int e = 0; e < nenc && nw < 8; e++)
-      for (int sd = 1; sd <= 2 && nw < 8; sd++) {
-        int dup = 0;
-        for (int e2 = 0; e2 < e; e2++) dup |= strcmp(ENCS[e2].packing, ENCS[e].packing) == 0;
-        if (dup) continue;
-        task *t = &warm[nw];
-        memset(t, 0, sizeof *t);
-        t->e = e;
-        t->s = 0;
-        snprintf(t->job, sizeof t->job, "%.1800s/warm_%s_%d.job.json", runs, ENCS[e].packing, sd);
-        snprintf(t->out, sizeof t->out, "%.1800s/warm_%s_%d.out", runs, ENCS[e].packing, sd);
-        snprintf(t->cache, sizeof t->cache, "%.1800s/warm_%s_%d.result.json", runs, ENCS[e].packing, sd);
-        if (asprintf(&t->text,
-                     "{\"id\":\"warm_%s_%d_%g\",\"planet\":{\"name\":\"earth\"},\"encounter\":{\"q\":1.6,\"v_inf\":6},"
-                     "\"body\":{\"packing\":\"%s\",\"particle_radius\":%g,\"seed\":%d},"
-                     "\"material\":{\"preset\":\"phi18\"},\"run\":{\"end_after_periapse\":0.1,"
-                     "\"snapshot_every\":0,\"max_wall\":1},\"output\":{\"dir\":\"%s\"}}\n",
-                     ENCS[e].packing, sd, radius, ENCS[e].packing, radius, sd, runs) < 0)
-          return 1;
-        nw++;
-      }
-    for (int w = 0; w < nw; w++) {
-      if (spit(warm[w].job, warm[w].text) != 0) continue;
-      char cmd[9000];
-      snprintf(cmd, sizeof cmd, "'%s' run '%s' --packings '%s' > '%s' 2>&1", WORKER, warm[w].job,
-               PACKINGS, warm[w].out);
-      fprintf(stderr, "accuracy: pile %s seed %d\n", ENCS[warm[w].e].packing, w % 2 + 1);
-      if (system(cmd) == -1) fprintf(stderr, "accuracy: cannot run %s\n", WORKER);
-      (void)wr;
-      free(warm[w].text);
-    }
-  }
+  if (warm_piles(nenc, radius, runs) != 0) return 1;
   run_all(tasks, nt, R, jobs);
 
-  /* tolerances: 0.02 or the reference spread, per encounter and quantity */
-  double tol[4][3], spread[4][3];
-  int ref_ok = 1;
-  double ref_cost = 0;
-  for (int e = 0; e < nenc; e++) {
-    const res *r0 = &R[e * NSETS + 0];
-    if (!r0->ok) ref_ok = 0;
-    ref_cost += r0->cpu;
-    for (int q = 0; q < 3; q++) {
-      spread[e][q] = 0;
-      for (int s = 1; s < NSETS; s++) {
-        const res *r = &R[e * NSETS + s];
-        if (SETS[s].role < 2 || !r->ok || !r0->ok) continue;
-        double a[3] = {r->m, r->eps, r->p}, b[3] = {r0->m, r0->eps, r0->p};
-        spread[e][q] = fmax(spread[e][q], fabs(a[q] - b[q]));
-      }
-      tol[e][q] = fmax(0.02, spread[e][q]);
-    }
-  }
-  score *sc = calloc((size_t)NSETS, sizeof *sc);
-  for (int s = 0; s < NSETS; s++) {
-    sc[s].complete = ref_ok;
-    for (int e = 0; e < nenc; e++) {
-      const res *r = &R[e * NSETS + s], *r0 = &R[e * NSETS + 0];
-      if (!r->ok) { sc[s].complete = 0; continue; }
-      sc[s].cost += r->cpu;
-      if (!r0->ok) continue;
-      double a[3] = {r->m, r->eps, r->p}, b[3] = {r0->m, r0->eps, r0->p};
-      for (int q = 0; q < 3; q++) {
-        double d = fabs(a[q] - b[q]);
-        sc[s].err[q] = fmax(sc[s].err[q], d);
-        sc[s].rel = fmax(sc[s].rel, d / tol[e][q]);
-      }
-      /* the class must be one the reference variants (seed, perturbation) reached: where
-       * they disagree, the class is inside the chaotic spread */
-      int seen = strcmp(r->cls, r0->cls) == 0;
-      for (int v = 1; v < NSETS; v++)
-        seen |= SETS[v].role >= 2 && R[e * NSETS + v].ok && strcmp(r->cls, R[e * NSETS + v].cls) == 0;
-      if (!seen) sc[s].cls_bad++;
-    }
-  }
-
-  /* the table */
+  double tol[4][3], spread[4][3], ref_cost;
+  int ref_ok = tolerances(nenc, R, tol, spread, &ref_cost);
+  score *sc = score_all(nenc, R, tol, ref_ok);
+  report rp = {mode, nenc, radius, end_h, ref_cost, ref_draw_cost(nenc, R), R, tol, spread, sc};
   char path[4200];
   snprintf(path, sizeof path, "%s/accuracy.md", outdir);
   FILE *md = fopen(path, "w");
-  snprintf(path, sizeof path, "%s/accuracy.csv", outdir);
-  FILE *csv = fopen(path, "w");
   FILE *outs[2] = {stdout, md};
-  for (int o = 0; o < 2; o++) {
-    FILE *f = outs[o];
-    if (!f) continue;
-    fprintf(f, "accuracy benchmark: %s mode, particle radius %g m, end %g h after periapse, %d encounter(s)\n\n",
-            mode == 2 ? "full" : mode == 1 ? "quick" : "smoke", radius, end_h, nenc);
-    fprintf(f, "| encounter | run | M_lr/M0 | eps_lr | P_lr/P0 | class | cpu s | wall s |\n|---|---|---|---|---|---|---|---|\n");
-    for (int e = 0; e < nenc; e++)
-      for (int s = 0; s < NSETS; s++) {
-        const res *r = &R[e * NSETS + s];
-        if (r->ok)
-          fprintf(f, "| %s | %s | %.4f | %.4f | %.4f | %s | %.1f | %.1f |\n", ENCS[e].name,
-                  SETS[s].label, r->m, r->eps, r->p, r->cls, r->cpu, r->wall);
-        else
-          fprintf(f, "| %s | %s | - | - | - | failed: %s | %.1f | - |\n", ENCS[e].name, SETS[s].label,
-                  r->err, r->cpu);
-      }
-    fprintf(f, "\nTolerance per encounter (0.02 or the reference spread, the larger: the largest difference from the reference of its variants, seed 2 and the round-off draws perturb_m = +-1e-12 m (and +-2e-12 m in --full)):\n\n");
-    fprintf(f, "| encounter | spread M | spread eps | spread P | tol M | tol eps | tol P |\n|---|---|---|---|---|---|---|\n");
-    for (int e = 0; e < nenc; e++)
-      fprintf(f, "| %s | %.4f | %.4f | %.4f | %.4f%s | %.4f%s | %.4f%s |\n", ENCS[e].name, spread[e][0],
-              spread[e][1], spread[e][2], tol[e][0], spread[e][0] > 0.02 ? " (spread)" : "", tol[e][1],
-              spread[e][1] > 0.02 ? " (spread)" : "", tol[e][2], spread[e][2] > 0.02 ? " (spread)" : "");
-    fprintf(f, "\n| setting | h | K | theta | approach f | end | cpu s | speedup | max err M | max err eps | max err P | class diffs | worst err/tol | inside |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for (int s = 0; s < NSETS; s++) {
-      if (SETS[s].role == 2 || SETS[s].role == 3) continue;
-      const setting *g = &SETS[s];
-      if (!sc[s].complete) {
-        fprintf(f, "| %s | t_c/%d | %d | %.1f | %g | %s | - | - | - | - | - | - | - | incomplete |\n", g->label,
-                g->spc, g->K, g->theta, g->f, g->settled ? "settled" : "fixed");
-        continue;
-      }
-      fprintf(f, "| %s | t_c/%d | %d | %.1f | %g | %s | %.1f | %.2f | %.4f | %.4f | %.4f | %d | %.2f | %s |\n",
-              g->label, g->spc, g->K, g->theta, g->f, g->settled ? "settled" : "fixed", sc[s].cost,
-              ref_cost / sc[s].cost, sc[s].err[0], sc[s].err[1], sc[s].err[2], sc[s].cls_bad, sc[s].rel,
-              sc[s].rel <= 1 && !sc[s].cls_bad ? "yes" : "no");
+  for (int o = 0; o < 2; o++)
+    if (outs[o]) {
+      table_runs(outs[o], &rp);
+      table_settings(outs[o], &rp);
+      table_ensembles(outs[o], &rp);
     }
-  }
-  if (csv) {
-    fprintf(csv, "encounter,run,ok,m_lr_over_m0,eps_lr,p_lr_over_p0,outcome_class,cpu_s,wall_s,error\n");
-    for (int e = 0; e < nenc; e++)
-      for (int s = 0; s < NSETS; s++) {
-        const res *r = &R[e * NSETS + s];
-        fprintf(csv, "%s,%s,%d,%.6g,%.6g,%.6g,%s,%.3f,%.3f,\"%s\"\n", ENCS[e].name, SETS[s].label, r->ok,
-                r->m, r->eps, r->p, r->cls, r->cpu, r->wall, r->err);
-      }
-    fclose(csv);
-  }
+  snprintf(path, sizeof path, "%s/accuracy.csv", outdir);
+  write_csv(path, &rp);
 #ifdef HAVE_CAIRO
   snprintf(path, sizeof path, "%s/accuracy.png", outdir);
   if (ref_ok) plot(path, sc, ref_cost);
   printf("\nplot: %s\n", ref_ok ? path : "(none: a reference run failed)");
 #endif
-  /* the verdict */
-  int best = -1, closest = -1;
-  for (int s = 0; s < NSETS; s++) {
-    if (SETS[s].role != 0 || !sc[s].complete) continue;
-    if (sc[s].rel <= 1 && !sc[s].cls_bad && (best < 0 || sc[s].cost < sc[best].cost)) best = s;
-    if (closest < 0 || sc[s].rel + sc[s].cls_bad < sc[closest].rel + sc[closest].cls_bad) closest = s;
-  }
-  int pick = best >= 0 ? best : closest;
-  const char *line_fmt = "bench accuracy speedup=%.3g max_err_mlr=%.4g max_err_eps=%.4g max_err_p=%.4g within_tolerance=%s\n";
-  if (pick >= 0) {
-    printf("\nchosen: %s (%s)\n", SETS[pick].label, best >= 0 ? "cheapest inside the tolerance" : "closest; none inside");
-    if (md) fprintf(md, "\nchosen: %s (%s)\n\n", SETS[pick].label, best >= 0 ? "cheapest inside the tolerance" : "closest; none inside");
-    for (int o = 0; o < 2; o++)
-      if (outs[o])
-        fprintf(outs[o], line_fmt, ref_cost / sc[pick].cost, sc[pick].err[0], sc[pick].err[1], sc[pick].err[2],
-                best >= 0 ? "yes" : "no");
-  } else {
-    printf("\nno complete candidate (reference %s)\n", ref_ok ? "ok" : "failed");
-    for (int o = 0; o < 2; o++)
-      if (outs[o]) fprintf(outs[o], "bench accuracy speedup=0 max_err_mlr=nan max_err_eps=nan max_err_p=nan within_tolerance=no\n");
-  }
+  write_verdict(outs, &rp);
   if (md) fclose(md);
+  int by_ens, in;
+  int pick = verdict(&rp, &by_ens, &in);
   for (int t = 0; t < nt; t++) free(tasks[t].text);
   free(tasks);
   free(R);
