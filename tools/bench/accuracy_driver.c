@@ -33,7 +33,10 @@
  * Results are cached per job in OUT/runs/NAME.result.json next to the job file, so an
  * interrupted benchmark resumes; a run whose job text changed is run again.
  *
- * usage: accuracy_driver WORKER [--quick|--full|--smoke] [--out DIR] [-j N]
+ * --large: the four encounters at particle radius 110 m (N ~ 470, twice the full mode's, where
+ * the tree's share of the reference step is larger), the reference and its four draws (no
+ * second seed: time), and the ensembles of the defaults and of the same at t_c/20.
+ * usage: accuracy_driver WORKER [--quick|--full|--large|--smoke] [--out DIR] [-j N]
  *                        [--radius M] [--end H] [--packings DIR] [--only ENCOUNTER]
  * --only runs the encounters whose name contains the text (the rest from the cache, or
  * marked not run): a long benchmark in pieces on a shared machine.
@@ -166,6 +169,19 @@ static void ensembles(void)
 static void matrix(int mode)
 {
   add("reference", 50, 1, 0.3, 0, 0, 1);
+  if (mode == 3) { /* large: the round-off draws, the defaults and the next-cheaper t_c/20 */
+    for (int k = 0; k < 4; k++) {
+      char lb[32];
+      snprintf(lb, sizeof lb, k ? "ref_perturb%d" : "ref_perturb", k + 1);
+      add(lb, 50, 1, 0.3, 0, 0, ROLE_PERT);
+      SETS[NSETS - 1].pert = PERTS[k];
+    }
+    add("n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01, 1, ROLE_CAND);
+    add_draws(NSETS - 1, 0, 4);
+    add("n20_K20_th0.7_f0.01_set", 20, 20, 0.7, 0.01, 1, ROLE_CAND);
+    add_draws(NSETS - 1, 0, 4);
+    return;
+  }
   add("ref_seed2", 50, 1, 0.3, 0, 0, 2);
   /* the round-off draws on particle id 0; a chaotic outcome's spread needs more than one
    * (--full: +-1e-12 m, +-2e-12 m) */
@@ -676,7 +692,7 @@ typedef struct report {
 static void table_runs(FILE *f, const report *p)
 {
   fprintf(f, "accuracy benchmark: %s mode, particle radius %g m, end %g h after periapse, %d encounter(s)\n\n",
-          p->mode == 2 ? "full" : p->mode == 1 ? "quick" : "smoke", p->radius, p->end_h, p->nenc);
+          p->mode == 3 ? "large" : p->mode == 2 ? "full" : p->mode == 1 ? "quick" : "smoke", p->radius, p->end_h, p->nenc);
   fprintf(f, "| encounter | run | M_lr/M0 | eps_lr | P_lr/P0 | class | cpu s | wall s |\n|---|---|---|---|---|---|---|---|\n");
   for (int e = 0; e < p->nenc; e++)
     for (int s = 0; s < NSETS; s++) {
@@ -687,7 +703,7 @@ static void table_runs(FILE *f, const report *p)
       else
         fprintf(f, "| %s | %s | - | - | - | failed: %s | %.1f | - |\n", ENCS[e].name, SETS[s].label, r->err, r->cpu);
     }
-  fprintf(f, "\nTolerance per encounter (0.02 or the reference spread, the larger: the largest difference from the reference of its variants, seed 2 and the round-off draws perturb_m = +-1e-12 m (and +-2e-12 m in --full)):\n\n");
+  fprintf(f, "\nTolerance per encounter (0.02 or the reference spread, the larger: the largest difference from the reference of its variants: seed 2 (not in --large) and the round-off draws perturb_m = +-1e-12 m (and +-2e-12 m in --full and --large)):\n\n");
   fprintf(f, "| encounter | spread M | spread eps | spread P | tol M | tol eps | tol P |\n|---|---|---|---|---|---|---|\n");
   for (int e = 0; e < p->nenc; e++) {
     fprintf(f, "| %s", ENCS[e].name);
@@ -873,7 +889,7 @@ static score *score_all(int nenc, const res *R, double tol[][3], int ref_ok)
 int main(int argc, char **argv)
 {
   if (argc < 2) {
-    fprintf(stderr, "usage: accuracy_driver WORKER [--quick|--full|--smoke] [--out DIR] [-j N] [--radius M] [--end H] [--packings DIR] [--only ENCOUNTER]\n");
+    fprintf(stderr, "usage: accuracy_driver WORKER [--quick|--full|--large|--smoke] [--out DIR] [-j N] [--radius M] [--end H] [--packings DIR] [--only ENCOUNTER]\n");
     return 2;
   }
   WORKER = argv[1];
@@ -885,6 +901,7 @@ int main(int argc, char **argv)
     if (!strcmp(argv[i], "--quick")) mode = 1;
     else if (!strcmp(argv[i], "--full")) mode = 2;
     else if (!strcmp(argv[i], "--smoke")) mode = 0;
+    else if (!strcmp(argv[i], "--large")) mode = 3;
     else if (!strcmp(argv[i], "--out") && i + 1 < argc) outdir = argv[++i];
     else if (!strcmp(argv[i], "-j") && i + 1 < argc) jobs = atoi(argv[++i]);
     else if (!strcmp(argv[i], "--radius") && i + 1 < argc) radius = atof(argv[++i]);
@@ -900,9 +917,9 @@ int main(int argc, char **argv)
   /* reduced N: particle radius 170 m (N ~ 130) quick, 140 m (N ~ 230) full, 250 m smoke;
    * end 6 h / 24 h / 0.5 h after periapse (the paper: 48 h; an hour of this machine's
    * two shared cores does not reach it with the references included) */
-  if (radius <= 0) radius = mode == 2 ? 140 : mode == 1 ? 170 : 250;
-  if (end_h <= 0) end_h = mode == 2 ? 24 : mode == 1 ? 6 : 0.5;
-  int nenc = mode == 2 ? 4 : mode == 1 ? 3 : 1;
+  if (radius <= 0) radius = mode == 3 ? 110 : mode == 2 ? 140 : mode == 1 ? 170 : 250;
+  if (end_h <= 0) end_h = mode >= 2 ? 24 : mode == 1 ? 6 : 0.5;
+  int nenc = mode >= 2 ? 4 : mode == 1 ? 3 : 1;
   if (mode == 0) ENCS[0] = ENCS[1];
   matrix(mode);
   char runs[4096], packs[4096];

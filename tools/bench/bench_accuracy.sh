@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/bench.sh accuracy [--quick|--full|--smoke] [-j N] [--out DIR] [--radius M] [--end H]:
+# tools/bench.sh accuracy [--quick|--full|--large|--smoke] [-j N] [--out DIR] [--radius M] [--end H]:
 # run time versus error of the numerical settings over a fixed set of encounters, through
 # rubble-worker (issue 7; the driver's header comment says what is measured). Default --quick.
 set -euo pipefail
@@ -9,4 +9,6 @@ worker="$build/worker/rubble-worker"
 driver="$build/tools/bench/accuracy_driver"
 [ -x "$worker" ] || { echo "bench accuracy: $worker not built" >&2; exit 2; }
 [ -x "$driver" ] || { echo "bench accuracy: $driver not built" >&2; exit 2; }
-exec "$driver" "$worker" --out "$build/accuracy" "$@"
+out="$build/accuracy"
+for a in "$@"; do [ "$a" = --large ] && out="$build/accuracy-large"; done # its own cache
+exec "$driver" "$worker" --out "$out" "$@"
