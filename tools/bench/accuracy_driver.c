@@ -169,27 +169,21 @@ static void ensembles(void)
 static void matrix(int mode)
 {
   add("reference", 50, 1, 0.3, 0, 0, 1);
-  if (mode == 3) { /* large: the round-off draws, the defaults and the next-cheaper t_c/20 */
-    for (int k = 0; k < 4; k++) {
-      char lb[32];
-      snprintf(lb, sizeof lb, k ? "ref_perturb%d" : "ref_perturb", k + 1);
-      add(lb, 50, 1, 0.3, 0, 0, ROLE_PERT);
-      SETS[NSETS - 1].pert = PERTS[k];
-    }
+  if (mode != 3) add("ref_seed2", 50, 1, 0.3, 0, 0, 2); /* --large: no second seed (time) */
+  /* the round-off draws on particle id 0; a chaotic outcome's spread needs more than one
+   * (--full, --large: +-1e-12 m, +-2e-12 m) */
+  for (int k = 0; k < (mode >= 2 ? 4 : 1); k++) {
+    char lb[32];
+    snprintf(lb, sizeof lb, k ? "ref_perturb%d" : "ref_perturb", k + 1);
+    add(lb, 50, 1, 0.3, 0, 0, ROLE_PERT);
+    SETS[NSETS - 1].pert = PERTS[k];
+  }
+  if (mode == 3) { /* large: the defaults and the same at t_c/20, as ensembles */
     add("n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01, 1, ROLE_CAND);
     add_draws(NSETS - 1, 0, 4);
     add("n20_K20_th0.7_f0.01_set", 20, 20, 0.7, 0.01, 1, ROLE_CAND);
     add_draws(NSETS - 1, 0, 4);
     return;
-  }
-  add("ref_seed2", 50, 1, 0.3, 0, 0, 2);
-  /* the round-off draws on particle id 0; a chaotic outcome's spread needs more than one
-   * (--full: +-1e-12 m, +-2e-12 m) */
-  for (int k = 0; k < (mode == 2 ? 4 : 1); k++) {
-    char lb[32];
-    snprintf(lb, sizeof lb, k ? "ref_perturb%d" : "ref_perturb", k + 1);
-    add(lb, 50, 1, 0.3, 0, 0, ROLE_PERT);
-    SETS[NSETS - 1].pert = PERTS[k];
   }
   if (mode == 0) { /* smoke: proves the plumbing only */
     add("n20_K10_th0.7", 20, 10, 0.7, 0, 0, 0);
@@ -478,6 +472,8 @@ static int inside1(const score *c) { return c->complete && c->rel <= 1 && !c->cl
 static int inside_ens(const score *c) { return c->ens && c->ecomplete && c->erel <= 1 && !c->ecls_bad; }
 static int is_variant(int s) { return SETS[s].role == ROLE_SEED || SETS[s].role == ROLE_PERT; }
 static int is_ref_draw(int s) { return SETS[s].role == ROLE_REF || SETS[s].role == ROLE_PERT; }
+/* whether setting v is one of the runs of ensemble base: base itself or one of its draws */
+static int run_of(int v, int base) { return v == base || (SETS[v].role == ROLE_DRAW && SETS[v].parent == base); }
 static double qty(const res *r, int q) { return q == 0 ? r->m : q == 1 ? r->eps : r->p; }
 
 /* the class must be one the reference or its variants (seed, round-off) reached: where
@@ -535,7 +531,7 @@ static int ens_mean(int base, int e, const res *R, double mean[3], double lo[3],
   for (int q = 0; q < 3; q++) mean[q] = 0, lo[q] = INFINITY, hi[q] = -INFINITY;
   *cpu = 0;
   for (int s = 0; s < NSETS; s++) {
-    int mine = base < 0 ? is_ref_draw(s) : (s == base || (SETS[s].role == ROLE_DRAW && SETS[s].parent == base));
+    int mine = base < 0 ? is_ref_draw(s) : run_of(s, base);
     if (!mine) continue;
     const res *r = &R[e * NSETS + s];
     if (!r->ok) return 0;
@@ -570,7 +566,7 @@ static void score_ensemble(int s, int nenc, const res *R, double tol[][3], score
       o->espread[q] = fmax(o->espread[q], hi[q] - lo[q]);
     }
     for (int v = 0; v < NSETS; v++)
-      if (v == s || (SETS[v].role == ROLE_DRAW && SETS[v].parent == s)) {
+      if (run_of(v, s)) {
         const res *r = &R[e * NSETS + v];
         o->ecls_bad += !class_seen(e, R, r->cls);
       }
@@ -881,7 +877,7 @@ static score *score_all(int nenc, const res *R, double tol[][3], int ref_ok)
     if (SETS[s].ndraw < 2 || !ref_ok) continue;
     score_ensemble(s, nenc, R, tol, &sc[s]);
     for (int v = 0; v < NSETS; v++)
-      sc[s].single_in += (v == s || (SETS[v].role == ROLE_DRAW && SETS[v].parent == s)) && inside1(&sc[v]);
+      sc[s].single_in += run_of(v, s) && inside1(&sc[v]);
   }
   return sc;
 }
