@@ -149,6 +149,7 @@ static void ensembles(void)
   add_draws(NSETS - 1, 5, 4);
   static const struct { const char *l; int n, K; double th, f; } E[] = {
     {"n30_K10_th0.5_f0.01_set", 30, 10, 0.5, 0.01}, {"n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01},
+    {"n30_K10_th0.7_f0.01_set", 30, 10, 0.7, 0.01},
     {"n20_K10_th0.5_f0.01_set", 20, 10, 0.5, 0.01}, {"n20_K20_th0.7_f0.01_set", 20, 20, 0.7, 0.01},
     {"n20_K20_th0.7_f0.03_set", 20, 20, 0.7, 0.03}, {"n20_K50_th0.7_f0.03_set", 20, 50, 0.7, 0.03},
   };
@@ -178,10 +179,12 @@ static void matrix(int mode)
     add(lb, 50, 1, 0.3, 0, 0, ROLE_PERT);
     SETS[NSETS - 1].pert = PERTS[k];
   }
-  if (mode == 3) { /* large: the defaults and the same at t_c/20, as ensembles */
+  if (mode == 3) { /* large: the defaults, the same at t_c/20 and at K 10, as ensembles */
     add("n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01, 1, ROLE_CAND);
     add_draws(NSETS - 1, 0, 4);
     add("n20_K20_th0.7_f0.01_set", 20, 20, 0.7, 0.01, 1, ROLE_CAND);
+    add_draws(NSETS - 1, 0, 4);
+    add("n30_K10_th0.7_f0.01_set", 30, 10, 0.7, 0.01, 1, ROLE_CAND);
     add_draws(NSETS - 1, 0, 4);
     return;
   }
