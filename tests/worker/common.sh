@@ -18,11 +18,11 @@ tiny_job() {
 }
 
 # ck_job ID: ~135 particles for ~5000 steps (about a second), checkpoints every 0.1 s
-# of wall time, so that a kill mid-run finds checkpoints. Its numerics are pinned (the
-# defaults' larger steps would end it before a kill lands). The id is left out of the
+# of wall time, so that a kill mid-run finds checkpoints. It runs the reference numerics
+# (the defaults' larger steps and skips would end it before a kill lands). The id is left out of the
 # content, so every ID runs the same physics.
 ck_job() {
-  echo "{\"type\":\"job\",\"id\":\"$1\",\"encounter\":{\"q\":1.6,\"v_inf\":6,\"start_distance\":2.0},\"body\":{\"packing\":\"hcp\",\"particle_radius\":150,\"radius\":1000},\"numerics\":{\"steps_per_contact\":50,\"theta\":0.3,\"gravity_every\":1,\"approach_f\":0},\"run\":{\"end_after_periapse\":0.1,\"checkpoint_every\":0.1},\"output\":{\"dir\":\"$T/runs\"}}"
+  echo "{\"type\":\"job\",\"id\":\"$1\",\"encounter\":{\"q\":1.6,\"v_inf\":6,\"start_distance\":2.0},\"body\":{\"packing\":\"hcp\",\"particle_radius\":150,\"radius\":1000},\"numerics\":{\"accuracy\":\"reference\"},\"run\":{\"end_after_periapse\":0.1,\"checkpoint_every\":0.1},\"output\":{\"dir\":\"$T/runs\"}}"
 }
 
 # wait_for FILE [SECONDS]: until FILE exists (polls every 20 ms).

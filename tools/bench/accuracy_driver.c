@@ -169,8 +169,8 @@ static void ensembles(void)
  * reference (what it costs on its own); then combinations towards the defaults. */
 static void matrix(int mode)
 {
-  add("reference", 50, 1, 0.3, 0, 0, 1);
-  if (mode != 3) add("ref_seed2", 50, 1, 0.3, 0, 0, 2); /* --large: no second seed (time) */
+  add("reference", 50, 1, 0.3, 0, 0, ROLE_REF);
+  if (mode != 3) add("ref_seed2", 50, 1, 0.3, 0, 0, ROLE_SEED); /* --large: no second seed (time) */
   /* the round-off draws on particle id 0; a chaotic outcome's spread needs more than one
    * (--full, --large: +-1e-12 m, +-2e-12 m) */
   for (int k = 0; k < (mode >= 2 ? 4 : 1); k++) {
@@ -189,7 +189,7 @@ static void matrix(int mode)
     return;
   }
   if (mode == 0) { /* smoke: proves the plumbing only */
-    add("n20_K10_th0.7", 20, 10, 0.7, 0, 0, 0);
+    add("n20_K10_th0.7", 20, 10, 0.7, 0, 0, ROLE_CAND);
     return;
   }
   char b[64];
@@ -200,29 +200,29 @@ static void matrix(int mode)
   if (mode == 2) {
     /* the combinations (the candidates for the defaults) run before the single-knob
      * sweeps, so that a benchmark cut short still answers the question */
-    for (int i = 0; i < 2; i++) { snprintf(b, sizeof b, "n%d", ns[i]); add(b, ns[i], 1, 0.3, 0, 0, 0); }
-    add("n30_th0.5", 30, 1, 0.5, 0, 0, 0); /* the defaults before this benchmark */
-    add("n30_th0.5_set", 30, 1, 0.5, 0, 1, 0);
-    add("n30_th0.7_set", 30, 1, 0.7, 0, 1, 0);
-    add("n30_K2_th0.5_set", 30, 2, 0.5, 0, 1, 0);
-    add("n30_K5_th0.5_f0.003_set", 30, 5, 0.5, 0.003, 1, 0);
-    add("n30_K5_th0.5_f0.01_set", 30, 5, 0.5, 0.01, 1, 0); /* the paper-size run's */
-    add("n30_K10_th0.5_f0.01_set", 30, 10, 0.5, 0.01, 1, 0);
-    add("n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01, 1, 0);
-    add("n20_K10_th0.5_f0.01_set", 20, 10, 0.5, 0.01, 1, 0);
-    add("n20_K50_th0.7_f0.03_set", 20, 50, 0.7, 0.03, 1, 0);
-    add("settled", 50, 1, 0.3, 0, 1, 0);
+    for (int i = 0; i < 2; i++) { snprintf(b, sizeof b, "n%d", ns[i]); add(b, ns[i], 1, 0.3, 0, 0, ROLE_CAND); }
+    add("n30_th0.5", 30, 1, 0.5, 0, 0, ROLE_CAND); /* the defaults of session 1 */
+    add("n30_th0.5_set", 30, 1, 0.5, 0, 1, ROLE_CAND);
+    add("n30_th0.7_set", 30, 1, 0.7, 0, 1, ROLE_CAND);
+    add("n30_K2_th0.5_set", 30, 2, 0.5, 0, 1, ROLE_CAND);
+    add("n30_K5_th0.5_f0.003_set", 30, 5, 0.5, 0.003, 1, ROLE_CAND);
+    add("n30_K5_th0.5_f0.01_set", 30, 5, 0.5, 0.01, 1, ROLE_CAND); /* examples/job-paper-shedding-fast.json's */
+    add("n30_K10_th0.5_f0.01_set", 30, 10, 0.5, 0.01, 1, ROLE_CAND);
+    add("n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01, 1, ROLE_CAND); /* the defaults now */
+    add("n20_K10_th0.5_f0.01_set", 20, 10, 0.5, 0.01, 1, ROLE_CAND);
+    add("n20_K50_th0.7_f0.03_set", 20, 50, 0.7, 0.03, 1, ROLE_CAND);
+    add("settled", 50, 1, 0.3, 0, 1, ROLE_CAND);
     ensembles();
-    for (int i = 0; i < 5; i++) { snprintf(b, sizeof b, "K%d", Ks[i]); add(b, 50, Ks[i], 0.3, 0, 0, 0); }
-    for (int i = 0; i < 2; i++) { snprintf(b, sizeof b, "theta%.1f", ths[i]); add(b, 50, 1, ths[i], 0, 0, 0); }
-    for (int i = 0; i < 4; i++) { snprintf(b, sizeof b, "f%g", fs[i]); add(b, 50, 1, 0.3, fs[i], 0, 0); }
+    for (int i = 0; i < 5; i++) { snprintf(b, sizeof b, "K%d", Ks[i]); add(b, 50, Ks[i], 0.3, 0, 0, ROLE_CAND); }
+    for (int i = 0; i < 2; i++) { snprintf(b, sizeof b, "theta%.1f", ths[i]); add(b, 50, 1, ths[i], 0, 0, ROLE_CAND); }
+    for (int i = 0; i < 4; i++) { snprintf(b, sizeof b, "f%g", fs[i]); add(b, 50, 1, 0.3, fs[i], 0, ROLE_CAND); }
   } else { /* quick */
-    add("n30", 30, 1, 0.3, 0, 0, 0);
-    add("K10", 50, 10, 0.3, 0, 0, 0);
-    add("theta0.7", 50, 1, 0.7, 0, 0, 0);
-    add("f0.01", 50, 1, 0.3, 0.01, 0, 0);
-    add("settled", 50, 1, 0.3, 0, 1, 0);
-    add("n30_K10_th0.5_f0.01_set", 30, 10, 0.5, 0.01, 1, 0);
+    add("n30", 30, 1, 0.3, 0, 0, ROLE_CAND);
+    add("K10", 50, 10, 0.3, 0, 0, ROLE_CAND);
+    add("theta0.7", 50, 1, 0.7, 0, 0, ROLE_CAND);
+    add("f0.01", 50, 1, 0.3, 0.01, 0, ROLE_CAND);
+    add("settled", 50, 1, 0.3, 0, 1, ROLE_CAND);
+    add("n30_K10_th0.5_f0.01_set", 30, 10, 0.5, 0.01, 1, ROLE_CAND);
   }
 }
 
@@ -586,6 +586,12 @@ static double ref_draw_cost(int nenc, const res *R)
 }
 
 #ifdef HAVE_CAIRO
+/* whether the plot shows setting s as one run (en = 0) or as its ensemble's mean (en = 1) */
+static int shown(const score *sc, int s, int en)
+{
+  return en ? sc[s].ens && sc[s].ecomplete : sc[s].complete && SETS[s].role == ROLE_CAND;
+}
+
 /* one point per setting: circles for one run, squares for an ensemble's mean */
 static void plot(const char *path, const score *sc, double ref_cost)
 {
@@ -599,8 +605,7 @@ static void plot(const char *path, const score *sc, double ref_cost)
   double cmin = INFINITY, cmax = 0, emin = 0.1, emax = 2;
   for (int s = 0; s < NSETS; s++)
     for (int en = 0; en < 2; en++) {
-      int show = en ? sc[s].ens && sc[s].ecomplete : sc[s].complete && SETS[s].role == ROLE_CAND;
-      if (!show) continue;
+      if (!shown(sc, s, en)) continue;
       double c = en ? sc[s].ecost : sc[s].cost, e = en ? sc[s].erel : sc[s].rel;
       cmin = fmin(cmin, c);
       cmax = fmax(cmax, c);
@@ -658,8 +663,7 @@ static void plot(const char *path, const score *sc, double ref_cost)
   cairo_set_font_size(cr, 10);
   for (int s = 0; s < NSETS; s++)
     for (int en = 0; en < 2; en++) {
-      int show = en ? sc[s].ens && sc[s].ecomplete : sc[s].complete && SETS[s].role == ROLE_CAND;
-      if (!show) continue;
+      if (!shown(sc, s, en)) continue;
       double e = fmax(en ? sc[s].erel : sc[s].rel, pow(10, ly0 + 0.05));
       double x = PX(en ? sc[s].ecost : sc[s].cost), y = PY(e);
       int in = en ? inside_ens(&sc[s]) : inside1(&sc[s]);
@@ -778,7 +782,8 @@ static int verdict(const report *p, int *by_ens, int *inside)
   return pick;
 }
 
-static void write_verdict(FILE **outs, const report *p)
+/* returns the chosen setting, -1 when none is complete */
+static int write_verdict(FILE **outs, const report *p)
 {
   int by_ens, in;
   int pick = verdict(p, &by_ens, &in);
@@ -786,7 +791,7 @@ static void write_verdict(FILE **outs, const report *p)
     printf("\nno complete candidate\n");
     for (int o = 0; o < 2; o++)
       if (outs[o]) fprintf(outs[o], "bench accuracy speedup=0 max_err_mlr=nan max_err_eps=nan max_err_p=nan within_tolerance=no\n");
-    return;
+    return -1;
   }
   const score *c = &p->sc[pick];
   const double *err = by_ens ? c->bias : c->err;
@@ -798,6 +803,7 @@ static void write_verdict(FILE **outs, const report *p)
     fprintf(outs[o], "bench accuracy speedup=%.3g max_err_mlr=%.4g max_err_eps=%.4g max_err_p=%.4g within_tolerance=%s\n",
             speedup, err[0], err[1], err[2], in ? "yes" : "no");
   }
+  return pick;
 }
 
 static void write_csv(const char *path, const report *p)
@@ -822,7 +828,10 @@ static int warm_piles(int nenc, double radius, const char *runs)
     int dup = 0;
     for (int e2 = 0; e2 < e; e2++) dup |= strcmp(ENCS[e2].packing, ENCS[e].packing) == 0;
     if (dup) continue;
-    for (int sd = 1; sd <= 2; sd++) {
+    int seeds = 1;
+    for (int v = 0; v < NSETS; v++)
+      if (SETS[v].role == ROLE_SEED) seeds = 2;
+    for (int sd = 1; sd <= seeds; sd++) {
       char job[4200], out[4200], *text = NULL, cmd[9000];
       snprintf(job, sizeof job, "%.1800s/warm_%s_%d.job.json", runs, ENCS[e].packing, sd);
       snprintf(out, sizeof out, "%.1800s/warm_%s_%d.out", runs, ENCS[e].packing, sd);
@@ -958,10 +967,8 @@ int main(int argc, char **argv)
   if (ref_ok) plot(path, sc, ref_cost);
   printf("\nplot: %s\n", ref_ok ? path : "(none: a reference run failed)");
 #endif
-  write_verdict(outs, &rp);
+  int pick = write_verdict(outs, &rp);
   if (md) fclose(md);
-  int by_ens, in;
-  int pick = verdict(&rp, &by_ens, &in);
   for (int t = 0; t < nt; t++) free(tasks[t].text);
   free(tasks);
   free(R);
