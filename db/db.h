@@ -13,7 +13,8 @@
 
 #include <stddef.h>
 
-#define DB_SCHEMA_VERSION 2 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m */
+#define DB_SCHEMA_VERSION 3 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
+                             * 3: and departure_f */
 
 enum {
   DB_OK = 0,

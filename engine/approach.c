@@ -287,23 +287,6 @@ void eng_rigid_apply_records(const eng_rigid *rb, eng_contact_rec *recs, size_t 
 
 /* ---- the one call for a scene ------------------------------------------------------ */
 
-static eng_status copy_particles(const eng_particles *p, eng_particles *q, char *err,
-                                 size_t errlen)
-{
-  eng_status st = eng_particles_alloc(q, p->n, err, errlen);
-  if (st) return st;
-  q->n = p->n;
-  size_t nd = p->n * sizeof(double);
-  double *const src[] = {p->x, p->y, p->z, p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
-                         p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m, p->s};
-  double *const dst[] = {q->x, q->y, q->z, q->vx, q->vy, q->vz, q->wx, q->wy, q->wz,
-                         q->fx, q->fy, q->fz, q->tx, q->ty, q->tz, q->m, q->s};
-  for (size_t k = 0; k < sizeof src / sizeof src[0]; k++) memcpy(dst[k], src[k], nd);
-  memcpy(q->fixed, p->fixed, p->n * sizeof *p->fixed);
-  memcpy(q->id, p->id, p->n * sizeof *p->id);
-  return ENG_OK;
-}
-
 eng_status eng_approach_skip(eng_sim *sim, double t_switch, long *skipped, char *err,
                              size_t errlen)
 {
@@ -319,7 +302,7 @@ eng_status eng_approach_skip(eng_sim *sim, double t_switch, long *skipped, char 
   if (!(blocks >= 1)) return ENG_OK; /* NaN, past or less than one sync interval ahead */
   long k = (long)blocks * sync;
   eng_particles q;
-  eng_status st = copy_particles(eng_sim_particles(sim), &q, err, errlen);
+  eng_status st = eng_particles_copy(eng_sim_particles(sim), &q, err, errlen);
   if (st) return st;
   const eng_contact_rec *rc;
   size_t nrec = eng_sim_contacts(sim, &rc);

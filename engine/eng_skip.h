@@ -25,6 +25,23 @@
  * 2. Settled end of run (engine/settle.c): a tracker fed one sample per analysis output
  *    says when M_lr/M0, eps_lr and P_lr/P0 have changed less than a tolerance over a
  *    window and the LR's internal kinetic energy has decayed, capped by a maximum time.
+ *
+ * 3. Departure as free rigid bodies (engine/depart.c). After periapse, once chi < f for
+ *    the largest remnant (its mass and outer radius), its M_lr/M0 and eps_lr have held
+ *    still over the settle window with its internal kinetic energy decayed (the settled
+ *    test without the spin: a tumbling or wobbling remnant's |w| = |I^-1 L| swings by a
+ *    few per cent for ever, so that test may never pass), and every other clump is
+ *    unable to reach it before the end on its two-body conic (receding on an open one, or
+ *    missing it, or coming back only later), each clump is carried to the end of the run as a
+ *    torque-free rigid body (the approach's rotator), the LR drifting and every other
+ *    clump's centre of mass on its two-body conic about the LR. The
+ *    outcome is then measured at the same end time as a full run's, wobble phase
+ *    included. What is neglected from the switch on: (a) the tidal torque, as for the
+ *    approach (<~ (3/4) f (w_b/w)^2 (B - A)/C of the spin), and the tide on the clumps'
+ *    relative orbits; (b) the gravity between clumps other than the LR, and the LR's
+ *    reflex motion (clumps other than the LR may have met each other later: their list
+ *    is not exact; the LR's outcome is); (c) the residual internal motion
+ *    of each clump, frozen in its body frame as in the approach.
  */
 #ifndef RUBBLE_ENG_SKIP_H
 #define RUBBLE_ENG_SKIP_H
@@ -90,6 +107,33 @@ void eng_rigid_apply_records(const eng_rigid *rb, eng_contact_rec *recs, size_t 
 eng_status eng_approach_skip(eng_sim *sim, double t_switch, long *skipped, char *err,
                              size_t errlen);
 
+/* ---- departure (engine/depart.c) ---- */
+
+typedef struct eng_clump_body {
+  double mass;    /* kg */
+  double com[3];  /* m */
+  double vel[3];  /* velocity of the centre of mass, m/s */
+  double radius;  /* outer radius: max |x_i - com| + s_i, m */
+} eng_clump_body;
+
+/* Mass, centre of mass, its velocity and the outer radius of clump c of cl (found on p). */
+void eng_clump_state(const eng_particles *p, const eng_clumps *cl, size_t c, eng_clump_body *b);
+/* 1 when no clump other than the largest (clump 0) comes within ENG_FOF_LINK (R_0 + R_c)
+ * of it before t_end on the two-body conic of their centres of mass (mu = G (M_0 + M_c),
+ * from the state at time t): it is receding on an open conic, or its periapse lies
+ * beyond that distance, or its ellipse brings it back only after t_end; else 0 with
+ * *blocker (may be NULL) the first clump that does. */
+int eng_depart_clear(const eng_particles *p, const eng_clumps *cl, double G, double t,
+                     double t_end, size_t *blocker);
+/* The one call for a scene: the sim is at a sync point at time t; its clumps (friends of
+ * friends at ENG_FOF_LINK) are advanced as torque-free rigid bodies (eng_rigid) to
+ * t1 = t + k h, the last sync point at or before t_end: the largest drifts at its
+ * velocity, every other clump's centre of mass follows its two-body conic about it (a
+ * single particle only moves), each clump's contact springs turn with it, and the sim is
+ * restored there (step += k). *skipped gets k (0: nothing done, t_end less than a sync interval ahead).
+ * ENG_ERR_STATE when the sim is not at a sync point; ENG_ERR_NOMEM. */
+eng_status eng_depart_skip(eng_sim *sim, double t_end, long *skipped, char *err, size_t errlen);
+
 /* ---- settled end of run (engine/settle.c) ---- */
 
 #define ENG_SETTLE_CAP 512 /* samples kept: feed at most this many per window */
@@ -145,5 +189,9 @@ eng_status eng_settle_init(eng_settle *s, const eng_settle_params *par, char *er
  * ke_frac * (peak of ke seen) or below ke_floor. */
 eng_status eng_settle_feed(eng_settle *s, const eng_settle_sample *x,
                            eng_settle_verdict *verdict, char *err, size_t errlen);
+/* The settled test on the newest sample without the spin: 1 when t >= t_min, the samples
+ * reach back a whole window, M_lr/M0 and eps_lr stayed within their tolerances over it
+ * and the internal KE has decayed (as for SETTLED); 0 otherwise or with no samples. */
+int eng_settle_quiet(const eng_settle *s);
 
 #endif

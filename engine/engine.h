@@ -47,6 +47,8 @@ typedef struct eng_particles {
 
 eng_status eng_particles_alloc(eng_particles *p, size_t n, char *err, size_t errlen);
 void eng_particles_free(eng_particles *p);
+/* q = a fresh copy of p (every array, ids and flags); free it with eng_particles_free. */
+eng_status eng_particles_copy(const eng_particles *p, eng_particles *q, char *err, size_t errlen);
 /* Checks masses, radii and finiteness of every value; names the particle and field. */
 eng_status eng_particles_check(const eng_particles *p, char *err, size_t errlen);
 

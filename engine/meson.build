@@ -16,8 +16,8 @@ eng_candidates = [
   'ellipsoid.c', 'theory.c',
   # guards (issue 7)
   'guard.c',
-  # skips: rigid approach, settled end (issue 7, engineer G)
-  'approach.c', 'settle.c',
+  # skips: rigid approach, settled end, rigid departure (issue 7)
+  'approach.c', 'settle.c', 'depart.c',
 ]
 eng_src = []
 foreach f : eng_candidates

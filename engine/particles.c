@@ -46,6 +46,21 @@ eng_status eng_particles_alloc(eng_particles *p, size_t n, char *err, size_t err
   return ENG_OK;
 }
 
+eng_status eng_particles_copy(const eng_particles *p, eng_particles *q, char *err, size_t errlen)
+{
+  eng_status st = eng_particles_alloc(q, p->n, err, errlen);
+  if (st) return st;
+  size_t nd = p->n * sizeof(double);
+  double *const src[] = {p->x, p->y, p->z, p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
+                         p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m, p->s};
+  double *const dst[] = {q->x, q->y, q->z, q->vx, q->vy, q->vz, q->wx, q->wy, q->wz,
+                         q->fx, q->fy, q->fz, q->tx, q->ty, q->tz, q->m, q->s};
+  for (size_t k = 0; k < sizeof src / sizeof src[0]; k++) memcpy(dst[k], src[k], nd);
+  memcpy(q->fixed, p->fixed, p->n * sizeof *p->fixed);
+  memcpy(q->id, p->id, p->n * sizeof *p->id);
+  return ENG_OK;
+}
+
 static int check_finite(const double *a, size_t n, const char *name, const eng_particles *p,
                         char *err, size_t errlen)
 {

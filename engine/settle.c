@@ -51,8 +51,9 @@ static const eng_settle_sample *nth(const eng_settle *s, size_t k) /* k = 0: old
   return &s->buf[(s->head + ENG_SETTLE_CAP - s->count + k) % ENG_SETTLE_CAP];
 }
 
-/* The window test on the kept samples; x is the newest (already stored). */
-static int settled(const eng_settle *s, const eng_settle_sample *x)
+/* The window test on the kept samples; x is the newest (already stored); the spin is
+ * tested only when use_p. */
+static int window_test(const eng_settle *s, const eng_settle_sample *x, int use_p)
 {
   const eng_settle_params *P = &s->par;
   if (x->t < P->t_min || s->count < 2) return 0;
@@ -70,7 +71,7 @@ static int settled(const eng_settle *s, const eng_settle_sample *x)
       hi[a] = fmax(hi[a], v[a]);
     }
   }
-  if (hi[0] - lo[0] > P->tol_m || hi[1] - lo[1] > P->tol_eps || hi[2] - lo[2] > P->tol_p)
+  if (hi[0] - lo[0] > P->tol_m || hi[1] - lo[1] > P->tol_eps || (use_p && hi[2] - lo[2] > P->tol_p))
     return 0;
   return x->ke <= P->ke_frac * s->ke_peak || x->ke <= P->ke_floor;
 }
@@ -97,9 +98,14 @@ eng_status eng_settle_feed(eng_settle *s, const eng_settle_sample *x,
   if (s->count < ENG_SETTLE_CAP) s->count++;
   s->ke_peak = fmax(s->ke_peak, x->ke);
   s->fed++;
-  if (settled(s, x)) *verdict = ENG_SETTLE_SETTLED;
+  if (window_test(s, x, 1)) *verdict = ENG_SETTLE_SETTLED;
   else if (x->t >= s->par.t_max) *verdict = ENG_SETTLE_TIMEOUT;
   return ENG_OK;
+}
+
+int eng_settle_quiet(const eng_settle *s)
+{
+  return s->count > 0 && window_test(s, nth(s, s->count - 1), 0);
 }
 
 double eng_settle_internal_ke(const eng_particles *p, const size_t *idx, size_t n,

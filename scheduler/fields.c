@@ -67,6 +67,7 @@ static const sch_field fields[] = {
   {"numerics.accuracy", SCH_ENUM, "", NULL, e_accuracy, 0, 0, 0, 1, "accuracy"},
   {"numerics.approach_f", SCH_NUM, "", NULL, NULL, 0, 1, 0, 1, "approach_f"},
   {"numerics.approach_dlimit", SCH_NUM, "", NULL, NULL, 0, INF, 0, 1, "approach_dlimit"},
+  {"numerics.departure_f", SCH_NUM, "", NULL, NULL, 0, 1, 0, 1, "departure_f"},
   {"run.end_after_periapse", SCH_NUM, "h", u_h, NULL, 0, INF, 0, 1, "end_after_periapse"},
   {"run.snapshot_every", SCH_NUM, "s", u_s, NULL, 0, INF, 0, 1, "snapshot_every"},
   {"run.series_every", SCH_NUM, "s", u_s, NULL, 0, INF, 0, 1, NULL},

@@ -12,7 +12,8 @@
 
 static const char *const fixed[] = {"numerics.h", "numerics.steps_per_contact", "numerics.theta",
                                     "numerics.gravity_every", "numerics.approach_f",
-                                    "numerics.approach_dlimit", "numerics.accuracy", "run.end", NULL};
+                                    "numerics.approach_dlimit", "numerics.departure_f",
+                                    "numerics.accuracy", "run.end", NULL};
 
 static int is_fixed(const char *path) {
   for (int i = 0; fixed[i]; i++)

@@ -162,6 +162,7 @@ SELECT
   json_extract(j.params, '$.numerics.accuracy') AS accuracy,
   json_extract(j.params, '$.numerics.approach_f') AS approach_f,
   json_extract(j.params, '$.numerics.approach_dlimit') AS approach_dlimit,
+  json_extract(j.params, '$.numerics.departure_f') AS departure_f,
   json_extract(j.params, '$.run.end') AS run_end,
   json_extract(j.params, '$.body.perturb_m') AS perturb_m,
   json_extract(j.params, '$.run.end_after_periapse') AS end_after_periapse,

@@ -184,6 +184,7 @@ static void check_reference(const wrk_numerics *nu, wrk_errlist *e)
   if (nu->approach_f != 0) wrk_errlist_add(e, "numerics.approach_f", "must be 0 %s, got %g", why, nu->approach_f);
   if (nu->approach_dlimit != 0)
     wrk_errlist_add(e, "numerics.approach_dlimit", "must be 0 %s, got %g", why, nu->approach_dlimit);
+  if (nu->departure_f != 0) wrk_errlist_add(e, "numerics.departure_f", "must be 0 %s, got %g", why, nu->departure_f);
 }
 
 static void parse_numerics(const cJSON *j, wrk_job *job, wrk_errlist *e)
@@ -201,6 +202,7 @@ static void parse_numerics(const cJSON *j, wrk_job *job, wrk_errlist *e)
   nu->skin = num(n, "skin", 0);
   nu->approach_f = num(n, "approach_f", ref ? 0 : WRK_DEF_APPROACH_F);
   nu->approach_dlimit = num(n, "approach_dlimit", 0);
+  nu->departure_f = num(n, "departure_f", ref ? 0 : WRK_DEF_DEPARTURE_F);
   if (ref) check_reference(nu, e);
 }
 
@@ -343,6 +345,7 @@ cJSON *wrk_job_resolved_json(const wrk_job *job)
   cJSON_AddStringToObject(n, "accuracy", job->num.reference ? "reference" : "default");
   cJSON_AddNumberToObject(n, "approach_f", job->num.approach_f);
   cJSON_AddNumberToObject(n, "approach_dlimit", job->num.approach_dlimit);
+  cJSON_AddNumberToObject(n, "departure_f", job->num.departure_f);
   cJSON *ru = cJSON_AddObjectToObject(r, "run");
   cJSON_AddNumberToObject(ru, "end_after_periapse", job->run.end_after_periapse / 3600.0);
   cJSON_AddNumberToObject(ru, "snapshot_every", job->run.snapshot_every);

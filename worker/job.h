@@ -31,6 +31,7 @@ typedef struct wrk_body {
 #define WRK_DEF_THETA 0.7
 #define WRK_DEF_GRAVITY_EVERY 20
 #define WRK_DEF_APPROACH_F 0.01
+#define WRK_DEF_DEPARTURE_F 0.01
 #define WRK_DEF_END "settled"
 #define WRK_REF_STEPS_PER_CONTACT 50
 #define WRK_REF_THETA 0.3
@@ -45,6 +46,7 @@ typedef struct wrk_numerics {
   int reference;            /* accuracy = "reference" */
   double approach_f;        /* rigid approach until chi = f (0 = off) */
   double approach_dlimit;   /* ... or until approach_dlimit * d_limit (0 = off) */
+  double departure_f;       /* rigid departure once chi < f after periapse (0 = off) */
 } wrk_numerics;
 
 typedef struct wrk_runctl {

@@ -51,6 +51,9 @@ typedef struct run {
   int settle_on;           /* run.end = "settled" */
   eng_settle settle;       /* the settled-end tracker */
   int settled;             /* the tracker said SETTLED */
+  int depart_on;           /* numerics.departure_f > 0 (and series rows to test it on) */
+  struct { double pending, done, skipped, t_switch; } depart; /* rigid departure: due at the
+                            * next sync point, done; steps skipped, switch time (s) */
   double m0;               /* initial mass, kg */
 } run;
 
@@ -130,7 +133,8 @@ static int write_checkpoint(run *r, char *err, size_t errlen)
   size_t nrec = eng_sim_contacts(r->sim, &recs);
   int rc = wrk_ckpt_add_blob(&c, "contacts", recs, nrec * sizeof *recs) |
            wrk_ckpt_add_blob(&c, "approach", &r->approach, sizeof r->approach) |
-           wrk_ckpt_add_blob(&c, "settle", &r->settle, sizeof r->settle);
+           wrk_ckpt_add_blob(&c, "settle", &r->settle, sizeof r->settle) |
+           wrk_ckpt_add_blob(&c, "departure", &r->depart, sizeof r->depart);
   char path[4200];
   snprintf(path, sizeof path, "%s/checkpoint.h5", r->dir);
   if (rc == 0) rc = wrk_ckpt_write(path, &c, err, errlen);
@@ -173,8 +177,10 @@ static void try_resume(run *r)
   }
   fprintf(stderr, "rubble-worker: job %s: %s\n", r->job->id, note);
   const wrk_blob *ba = wrk_ckpt_blob(&c, "approach"), *bs = wrk_ckpt_blob(&c, "settle");
+  const wrk_blob *bd = wrk_ckpt_blob(&c, "departure");
   if (ba && ba->size == sizeof r->approach) memcpy(&r->approach, ba->data, sizeof r->approach);
   if (bs && bs->size == sizeof r->settle) memcpy(&r->settle, bs->data, sizeof r->settle);
+  if (bd && bd->size == sizeof r->depart) memcpy(&r->depart, bd->data, sizeof r->depart);
   r->approach_pending = 0; /* the skip happens before the first step, never after a checkpoint */
   r->next_snap = c.next_snap;
   r->next_snap_step = c.next_snap_step;
@@ -224,6 +230,21 @@ static int snapshot(run *r, const int64_t *labels, char *err, size_t errlen)
   return rc;
 }
 
+/* The departure skip's test at a series row (eng_skip.h, 3): past periapse, the tide on
+ * the LR below departure_f of its surface gravity, the LR quiet (eng_settle_quiet) and
+ * no other clump able to reach it before the end. */
+static int departure_due(const run *r, const eng_particles *p, const eng_clumps *cl, double d,
+                         double G)
+{
+  if (eng_sim_time(r->sim) <= r->enc.t_to_peri || !eng_settle_quiet(&r->settle)) return 0;
+  eng_clump_body lr;
+  eng_clump_state(p, cl, 0, &lr);
+  double chi = eng_approach_ratio(r->job->enc.planet.mass, lr.mass, lr.radius, d);
+  double t_end = r->enc.t_to_peri + r->job->run.end_after_periapse;
+  return chi < r->job->num.departure_f &&
+         eng_depart_clear(p, cl, G, eng_sim_time(r->sim), t_end, NULL);
+}
+
 static int series_row(run *r, char *err, size_t errlen)
 {
   const eng_particles *p = eng_sim_particles(r->sim);
@@ -242,8 +263,10 @@ static int series_row(run *r, char *err, size_t errlen)
     double w2 = p->wx[i] * p->wx[i] + p->wy[i] * p->wy[i] + p->wz[i] * p->wz[i];
     kin += 0.5 * p->m[i] * (ux * ux + uy * uy + uz * uz) + 0.2 * p->m[i] * p->s[i] * p->s[i] * w2;
   }
-  eng_clumps_free(&cl);
-  if (st != ENG_OK) return -1;
+  if (st != ENG_OK) {
+    eng_clumps_free(&cl);
+    return -1;
+  }
   double R[3], t = eng_sim_time(r->sim);
   eng_orbit_state(&r->enc.orbit, t, R, NULL);
   double d = sqrt(pow(R[0] + sh.com[0], 2) + pow(R[1] + sh.com[1], 2) + pow(R[2] + sh.com[2], 2));
@@ -251,17 +274,20 @@ static int series_row(run *r, char *err, size_t errlen)
                         sh.period, sh.omega_hat, sh.mass, (double)sh.n, kin};
   char path[4200];
   snprintf(path, sizeof path, "%s/series.h5", r->dir);
-  if (wrk_series_append(path, &row, err, errlen) != 0) return -1;
-  r->series_rows++;
-  if (r->settle_on && !r->settled) {
+  int rc = wrk_series_append(path, &row, err, errlen);
+  if (rc == 0) r->series_rows++;
+  if (rc == 0 && (r->settle_on || r->depart_on) && !r->settled && !r->depart.done) {
     /* P_lr/P0, or P_lr in hours for a progenitor that did not spin; 0 when not spinning */
     double p0 = r->job->body.period > 0 ? r->job->body.period : 3600.0;
     eng_settle_sample x = {t, sh.mass / r->m0, sh.eps, isfinite(sh.period) ? sh.period / p0 : 0, ke_int};
     eng_settle_verdict v;
-    if (eng_settle_feed(&r->settle, &x, &v, err, errlen) != ENG_OK) return -1;
-    r->settled = v == ENG_SETTLE_SETTLED;
+    rc = eng_settle_feed(&r->settle, &x, &v, err, errlen) != ENG_OK ? -1 : 0;
+    r->settled = r->settle_on && v == ENG_SETTLE_SETTLED;
+    if (rc == 0 && !r->settled && r->depart_on && departure_due(r, p, &cl, d, ap.G))
+      r->depart.pending = 1;
   }
-  return 0;
+  eng_clumps_free(&cl);
+  return rc;
 }
 
 static cJSON *settings_json(const run *r)
@@ -280,13 +306,18 @@ static cJSON *settings_json(const run *r)
   cJSON *skips = cJSON_AddArrayToObject(s, "skips");
   if (r->approach.skipped > 0) cJSON_AddItemToArray(skips, cJSON_CreateString("approach_rigid"));
   if (r->settled) cJSON_AddItemToArray(skips, cJSON_CreateString("settled_end"));
+  if (r->depart.skipped > 0) cJSON_AddItemToArray(skips, cJSON_CreateString("departure_rigid"));
   if (r->job->mat.mu_r == 0 && r->job->mat.mu_t == 0)
     cJSON_AddItemToArray(skips, cJSON_CreateString("rolling_twisting_off"));
   if (cfg->grav_every > 1) cJSON_AddItemToArray(skips, cJSON_CreateString("gravity_every_k"));
-  cJSON_AddStringToObject(s, "end_criterion", !r->settle_on ? "fixed_time_after_periapse" :
-                                              r->settled ? "settled" : "settled_not_reached_cap");
+  cJSON_AddStringToObject(s, "end_criterion", r->settled ? "settled" :
+                                              r->depart.skipped > 0 ? "departure_rigid_to_cap" :
+                                              !r->settle_on ? "fixed_time_after_periapse" :
+                                              "settled_not_reached_cap");
   cJSON_AddNumberToObject(s, "approach_skipped_steps", r->approach.skipped);
   if (r->approach.skipped > 0) cJSON_AddNumberToObject(s, "approach_t_switch_s", r->approach.t_switch);
+  cJSON_AddNumberToObject(s, "departure_skipped_steps", r->depart.skipped);
+  if (r->depart.skipped > 0) cJSON_AddNumberToObject(s, "departure_t_switch_s", r->depart.t_switch);
   cJSON_AddNumberToObject(s, "t_peri_s", r->enc.t_to_peri);
   cJSON_AddNumberToObject(s, "start_distance_m", r->enc.d0);
   cJSON_AddNumberToObject(s, "eccentricity", r->enc.orbit.e);
@@ -425,9 +456,32 @@ static int approach(run *r, char *err, size_t errlen)
   return 0;
 }
 
+/* Rigid departure (eng_depart_skip) from this sync point to the end; as for the approach,
+ * the events inside the skipped interval are not written. */
+static int departure(run *r, char *err, size_t errlen)
+{
+  double t_sw = eng_sim_time(r->sim), t_end = r->enc.t_to_peri + r->job->run.end_after_periapse;
+  long k = 0;
+  if (eng_depart_skip(r->sim, t_end, &k, err, errlen) != ENG_OK) return -1;
+  r->depart.pending = 0;
+  r->depart.done = 1;
+  r->depart.skipped = (double)k;
+  r->depart.t_switch = t_sw;
+  long step = eng_sim_step_count(r->sim);
+  while (r->snap_every > 0 && r->next_snap_step < step) r->next_snap_step += r->snap_every;
+  while (r->series_every > 0 && r->next_series_step < step) r->next_series_step += r->series_every;
+  fprintf(stderr, "rubble-worker: job %s: departure as rigid bodies from t = %.6g s: %ld steps skipped\n",
+          r->job->id, t_sw, k);
+  return 0;
+}
+
 static long next_event(const run *r, long step)
 {
   long e = r->total_steps;
+  if (r->depart.pending) {
+    long sync = eng_sim_sync_interval(r->sim), ns = (step / sync + 1) * sync;
+    if (ns < e) e = ns;
+  }
   if (r->snap_every > 0 && r->next_snap_step > step && r->next_snap_step < e) e = (long)r->next_snap_step;
   if (r->series_every > 0 && r->next_series_step > step && r->next_series_step < e) e = (long)r->next_series_step;
   return e;
@@ -453,6 +507,10 @@ static wrk_job_rc advance(run *r)
     if (r->approach_pending) {
       r->approach_pending = 0;
       if (approach(r, err, sizeof err) != 0) return engine_error(r, ENG_ERR_STATE, err);
+      continue;
+    }
+    if (r->depart.pending && eng_sim_at_sync(r->sim)) {
+      if (departure(r, err, sizeof err) != 0) return engine_error(r, ENG_ERR_STATE, err);
       continue;
     }
     eng_status st = eng_sim_run(r->sim, next_event(r, step) - step, on_step, 1, r, err, sizeof err);
@@ -527,8 +585,11 @@ static int setup_sim(run *r, eng_particles *pile, char *err, size_t errlen, cons
   r->approach_pending = job->num.approach_f > 0 || job->num.approach_dlimit > 0;
   /* a cap at or before settle_min_after_periapse leaves the settled end nothing to cut:
    * the run ends at the cap, reported as a fixed end */
-  r->settle_on = job->run.settled_end && r->enc.t_to_peri + job->run.settle_min < t_end;
-  if (r->settle_on) {
+  int cut = r->enc.t_to_peri + job->run.settle_min < t_end;
+  r->settle_on = job->run.settled_end && cut;
+  /* the departure is tested on the settle tracker's samples, taken at the series rows */
+  r->depart_on = job->num.departure_f > 0 && r->series_every > 0 && cut;
+  if (r->settle_on || r->depart_on) {
     eng_settle_params sp;
     eng_settle_default(&sp);
     sp.tol_m = sp.tol_eps = sp.tol_p = job->run.settle_tol;

@@ -154,8 +154,9 @@ int main(int argc, char **argv)
         job.mat.beta == 0.3, "paper material (DESIGN section 8)");
   /* the defaults the accuracy benchmark chose (docs/performance.md) */
   CHECK(job.num.steps_per_contact == 30 && job.num.theta == 0.7 && job.num.gravity_every == 20 &&
-        job.num.gravity == ENG_GRAVITY_TREE && job.num.approach_f == 0.01 && !job.num.reference,
-        "numerics defaults: t_c/30, theta 0.7, K = 20, tree, approach skip at f = 0.01");
+        job.num.gravity == ENG_GRAVITY_TREE && job.num.approach_f == 0.01 &&
+        job.num.departure_f == 0.01 && !job.num.reference,
+        "numerics defaults: t_c/30, theta 0.7, K = 20, tree, approach and departure skips at f = 0.01");
   CHECK(job.run.end_after_periapse == 48 * 3600.0 && job.run.checkpoint_every == 60 && job.run.settled_end,
         "run defaults: settled end, capped 48 h after periapse, checkpoint every 60 s");
   CHECK(strcmp(job.out_dir, "runs") == 0, "output.dir = runs");

@@ -73,6 +73,7 @@ typedef struct setting {
   int K;            /* gravity every K steps */
   double theta;
   double f;         /* approach_fraction, 0 = off */
+  double dep;       /* departure_f, 0 = off */
   int settled;      /* run.end = "settled" */
   int role;         /* ROLE_* */
   double pert;      /* body.perturb_m, m (0: none) */
@@ -113,6 +114,7 @@ static void add(const char *label, int spc, int K, double theta, double f, int s
   s->K = K;
   s->theta = theta;
   s->f = f;
+  s->dep = 0;
   s->settled = settled;
   s->role = role;
   s->pert = 0;
@@ -147,11 +149,12 @@ static void ensembles(void)
   add("control", 50, 1, 0.3, 0, 0, ROLE_CONTROL);
   SETS[NSETS - 1].pert = PERTS[4];
   add_draws(NSETS - 1, 5, 4);
-  static const struct { const char *l; int n, K; double th, f; } E[] = {
-    {"n30_K10_th0.5_f0.01_set", 30, 10, 0.5, 0.01}, {"n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01},
-    {"n30_K10_th0.7_f0.01_set", 30, 10, 0.7, 0.01},
-    {"n20_K10_th0.5_f0.01_set", 20, 10, 0.5, 0.01}, {"n20_K20_th0.7_f0.01_set", 20, 20, 0.7, 0.01},
-    {"n20_K20_th0.7_f0.03_set", 20, 20, 0.7, 0.03}, {"n20_K50_th0.7_f0.03_set", 20, 50, 0.7, 0.03},
+  static const struct { const char *l; int n, K; double th, f, dep; } E[] = {
+    {"n30_K10_th0.5_f0.01_set", 30, 10, 0.5, 0.01, 0}, {"n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01, 0},
+    {"n30_K10_th0.7_f0.01_set", 30, 10, 0.7, 0.01, 0},
+    {"n20_K10_th0.5_f0.01_set", 20, 10, 0.5, 0.01, 0}, {"n20_K20_th0.7_f0.01_set", 20, 20, 0.7, 0.01, 0},
+    {"n20_K20_th0.7_f0.03_set", 20, 20, 0.7, 0.03, 0}, {"n20_K50_th0.7_f0.03_set", 20, 50, 0.7, 0.03, 0},
+    {"n30_K20_th0.7_f0.01_dep0.01_set", 30, 20, 0.7, 0.01, 0.01},
   };
   for (size_t i = 0; i < sizeof E / sizeof E[0]; i++) {
     int found = -1;
@@ -160,6 +163,7 @@ static void ensembles(void)
     if (found < 0) {
       add(E[i].l, E[i].n, E[i].K, E[i].th, E[i].f, 1, ROLE_CAND);
       found = NSETS - 1;
+      SETS[found].dep = E[i].dep;
     }
     add_draws(found, 0, 4);
   }
@@ -185,6 +189,9 @@ static void matrix(int mode)
     add("n20_K20_th0.7_f0.01_set", 20, 20, 0.7, 0.01, 1, ROLE_CAND);
     add_draws(NSETS - 1, 0, 4);
     add("n30_K10_th0.7_f0.01_set", 30, 10, 0.7, 0.01, 1, ROLE_CAND);
+    add_draws(NSETS - 1, 0, 4);
+    add("n30_K20_th0.7_f0.01_dep0.01_set", 30, 20, 0.7, 0.01, 1, ROLE_CAND); /* + departure */
+    SETS[NSETS - 1].dep = 0.01;
     add_draws(NSETS - 1, 0, 4);
     return;
   }
@@ -239,7 +246,7 @@ static char *job_text(const enc *e, const setting *s, double radius, double end_
            "{\"packing\":\"%s\",\"particle_radius\":%g,\"seed\":%d%s}", e->packing, radius, seed, pert);
   /* a candidate names every knob (defaults change); the reference fixes them itself */
   char fa[64] = "";
-  if (!refnum) snprintf(fa, sizeof fa, ",\"approach_f\":%g", s->f);
+  if (!refnum) snprintf(fa, sizeof fa, ",\"approach_f\":%g,\"departure_f\":%g", s->f, s->dep);
   snprintf(num, sizeof num,
            "{\"steps_per_contact\":%d,\"theta\":%g,\"gravity\":\"tree\",\"gravity_every\":%d%s%s}",
            s->spc, s->theta, s->K, refnum ? ",\"accuracy\":\"reference\"" : "", fa);
@@ -726,7 +733,7 @@ static void table_settings(FILE *f, const report *p)
     const score *c = &p->sc[s];
     if (is_variant(s) || g->role == ROLE_DRAW) continue;
     fprintf(f, "| %s | t_c/%d | %d | %.1f | %g | %s", g->label, g->spc, g->K, g->theta, g->f,
-            g->settled ? "settled" : "fixed");
+            !g->settled ? "fixed" : g->dep > 0 ? "settled, departure" : "settled");
     if (!c->complete)
       fprintf(f, " | - | - | - | - | - | - | - | incomplete |\n");
     else
