@@ -297,10 +297,8 @@ eng_status eng_approach_skip(eng_sim *sim, double t_switch, long *skipped, char 
     return ENG_ERR_STATE;
   }
   double h = eng_sim_config(sim)->h, t = eng_sim_time(sim);
-  long sync = eng_sim_sync_interval(sim);
-  double blocks = floor((t_switch - t) / (h * (double)sync));
-  if (!(blocks >= 1)) return ENG_OK; /* NaN, past or less than one sync interval ahead */
-  long k = (long)blocks * sync;
+  long k = eng_sim_sync_steps_until(sim, t_switch);
+  if (k == 0) return ENG_OK;
   eng_particles q;
   eng_status st = eng_particles_copy(eng_sim_particles(sim), &q, err, errlen);
   if (st) return st;

@@ -110,29 +110,6 @@ int eng_depart_clear(const eng_particles *p, const eng_clumps *cl, double G, dou
   return 1;
 }
 
-/* Index of each id in p (ids unique): sorted (id, index) pairs, looked up by bisection. */
-typedef struct id_ix {
-  uint64_t id;
-  size_t i;
-} id_ix;
-
-static int cmp_id(const void *a, const void *b)
-{
-  uint64_t x = ((const id_ix *)a)->id, y = ((const id_ix *)b)->id;
-  return x < y ? -1 : x > y;
-}
-
-static size_t find_id(const id_ix *t, size_t n, uint64_t id)
-{
-  size_t lo = 0, hi = n;
-  while (lo < hi) {
-    size_t mid = lo + (hi - lo) / 2;
-    if (t[mid].id < id) lo = mid + 1;
-    else hi = mid;
-  }
-  return lo < n && t[lo].id == id ? t[lo].i : (size_t)-1;
-}
-
 static void turn(const double r[3][3], double v[3])
 {
   double o[3];
@@ -230,14 +207,12 @@ static eng_status carry(eng_particles *q, const eng_clumps *cl, size_t c,
 /* The contact records of pairs inside one clump turned by its rotation; any other record
  * (there is none: touching spheres are friends) is dropped. Returns the records kept. */
 static size_t turn_records(const eng_particles *q, const eng_clumps *cl, const double (*rot)[3][3],
-                           eng_contact_rec *recs, size_t nrec, id_ix *tab)
+                           eng_contact_rec *recs, size_t nrec, const eng_id_index *tab)
 {
-  for (size_t i = 0; i < q->n; i++) tab[i] = (id_ix){q->id[i], i};
-  qsort(tab, q->n, sizeof *tab, cmp_id);
   size_t kept = 0;
   for (size_t k = 0; k < nrec; k++) {
-    size_t a = find_id(tab, q->n, recs[k].id_a), b = find_id(tab, q->n, recs[k].id_b);
-    if (a == (size_t)-1 || b == (size_t)-1 || cl->label[a] != cl->label[b]) continue;
+    long a = eng_id_lookup(tab, q->n, recs[k].id_a), b = eng_id_lookup(tab, q->n, recs[k].id_b);
+    if (a < 0 || b < 0 || cl->label[a] != cl->label[b]) continue;
     eng_contact_rec r = recs[k];
     const double(*R)[3] = rot[cl->label[a]];
     turn(R, r.s);
@@ -262,12 +237,10 @@ eng_status eng_depart_skip(eng_sim *sim, double t_end, long *skipped, char *err,
                       eng_sim_step_count(sim));
     return ENG_ERR_STATE;
   }
-  double h = eng_sim_config(sim)->h, t = eng_sim_time(sim);
-  long sync = eng_sim_sync_interval(sim);
-  double blocks = floor((t_end - t) / (h * (double)sync));
-  if (!(blocks >= 1)) return ENG_OK;
-  long k = (long)blocks * sync;
-  double dt = (double)k * h;
+  double t = eng_sim_time(sim);
+  long k = eng_sim_sync_steps_until(sim, t_end);
+  if (k == 0) return ENG_OK;
+  double dt = (double)k * eng_sim_config(sim)->h;
   eng_particles q, tmp;
   eng_status st = eng_particles_copy(eng_sim_particles(sim), &q, err, errlen);
   if (st) return st;
@@ -281,7 +254,7 @@ eng_status eng_depart_skip(eng_sim *sim, double t_end, long *skipped, char *err,
   size_t nrec = eng_sim_contacts(sim, &rc);
   eng_contact_rec *recs = malloc((nrec ? nrec : 1) * sizeof *recs);
   double(*rot)[3][3] = malloc(cl.nclumps * sizeof *rot);
-  id_ix *tab = malloc((q.n ? q.n : 1) * sizeof *tab);
+  eng_id_index *tab = eng_id_index_build(&q);
   st = eng_particles_alloc(&tmp, cl.start[1] - cl.start[0], err, errlen); /* clump 0 is the largest */
   if (st == ENG_OK && (!recs || !rot || !tab)) st = nomem(err, errlen, "the clumps' rigid bodies");
   eng_clump_body lr;

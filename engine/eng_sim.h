@@ -76,6 +76,8 @@ long eng_sim_step_count(const eng_sim *sim);
  * particles (incl. force and torque), t, the step count and the contact records: a sim
  * restored from them continues bit for bit like the uninterrupted one. */
 long eng_sim_sync_interval(const eng_sim *sim);
+/* The largest multiple k of the sync interval with t_now + k h <= t (0: none, or t NaN). */
+long eng_sim_sync_steps_until(const eng_sim *sim, double t);
 int eng_sim_at_sync(const eng_sim *sim);
 
 /* Contact history of one touching pair, keyed by particle ids (id_a < id_b); vectors in

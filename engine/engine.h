@@ -49,6 +49,14 @@ eng_status eng_particles_alloc(eng_particles *p, size_t n, char *err, size_t err
 void eng_particles_free(eng_particles *p);
 /* q = a fresh copy of p (every array, ids and flags); free it with eng_particles_free. */
 eng_status eng_particles_copy(const eng_particles *p, eng_particles *q, char *err, size_t errlen);
+/* Particles by id: the (id, index) pairs of p sorted by id (NULL: out of memory; free()
+ * it), and the index of an id in them by bisection (-1: none). */
+typedef struct eng_id_index {
+  uint64_t id;
+  uint32_t idx;
+} eng_id_index;
+eng_id_index *eng_id_index_build(const eng_particles *p);
+long eng_id_lookup(const eng_id_index *t, size_t n, uint64_t id);
 /* Checks masses, radii and finiteness of every value; names the particle and field. */
 eng_status eng_particles_check(const eng_particles *p, char *err, size_t errlen);
 

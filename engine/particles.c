@@ -61,6 +61,32 @@ eng_status eng_particles_copy(const eng_particles *p, eng_particles *q, char *er
   return ENG_OK;
 }
 
+static int cmp_id(const void *a, const void *b)
+{
+  uint64_t x = ((const eng_id_index *)a)->id, y = ((const eng_id_index *)b)->id;
+  return x < y ? -1 : x > y;
+}
+
+eng_id_index *eng_id_index_build(const eng_particles *p)
+{
+  eng_id_index *t = malloc((p->n ? p->n : 1) * sizeof *t);
+  if (!t) return NULL;
+  for (size_t i = 0; i < p->n; i++) t[i] = (eng_id_index){p->id[i], (uint32_t)i};
+  qsort(t, p->n, sizeof *t, cmp_id);
+  return t;
+}
+
+long eng_id_lookup(const eng_id_index *t, size_t n, uint64_t id)
+{
+  size_t lo = 0, hi = n;
+  while (lo < hi) {
+    size_t mid = lo + (hi - lo) / 2;
+    if (t[mid].id < id) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo < n && t[lo].id == id ? (long)t[lo].idx : -1;
+}
+
 static int check_finite(const double *a, size_t n, const char *name, const eng_particles *p,
                         char *err, size_t errlen)
 {

@@ -257,6 +257,12 @@ const eng_config *eng_sim_config(const eng_sim *sim) { return &sim->cfg; }
 double eng_sim_time(const eng_sim *sim) { return sim->t; }
 long eng_sim_step_count(const eng_sim *sim) { return sim->step; }
 long eng_sim_sync_interval(const eng_sim *sim) { return sim->sync; }
+
+long eng_sim_sync_steps_until(const eng_sim *sim, double t)
+{
+  double blocks = floor((t - sim->t) / (sim->cfg.h * (double)sim->sync));
+  return blocks >= 1 ? (long)blocks * sim->sync : 0; /* NaN, past or under one interval: 0 */
+}
 int eng_sim_at_sync(const eng_sim *sim) { return sim->step % sim->sync == 0 && !sim->need_rebuild; }
 double eng_sim_max_overlap(const eng_sim *sim) { return sim->max_ov; }
 void eng_sim_reset_max_overlap(eng_sim *sim) { sim->max_ov = 0; }
@@ -370,36 +376,15 @@ size_t eng_sim_contacts(const eng_sim *sim, const eng_contact_rec **recs)
   return nr;
 }
 
-typedef struct { uint64_t id; uint32_t idx; } id_index;
-
-static int cmp_idx(const void *a, const void *b)
-{
-  uint64_t x = ((const id_index *)a)->id, y = ((const id_index *)b)->id;
-  return x < y ? -1 : x > y;
-}
-
-static long lookup(const id_index *t, size_t n, uint64_t id)
-{
-  size_t lo = 0, hi = n;
-  while (lo < hi) {
-    size_t mid = lo + (hi - lo) / 2;
-    if (t[mid].id < id) lo = mid + 1;
-    else hi = mid;
-  }
-  return lo < n && t[lo].id == id ? (long)t[lo].idx : -1;
-}
-
 static eng_status apply_records(eng_sim *sim, const eng_contact_rec *recs, size_t nrec,
                                 char *err, size_t errlen)
 {
   size_t n = sim->p.n;
-  id_index *t = malloc(n * sizeof *t);
+  eng_id_index *t = eng_id_index_build(&sim->p);
   if (!t) return ENG_ERR_NOMEM;
-  for (size_t i = 0; i < n; i++) t[i] = (id_index){sim->p.id[i], (uint32_t)i};
-  qsort(t, n, sizeof *t, cmp_idx);
   eng_pairs *pr = &sim->pairs;
   for (size_t r = 0; r < nrec; r++) {
-    long ia = lookup(t, n, recs[r].id_a), ib = lookup(t, n, recs[r].id_b);
+    long ia = eng_id_lookup(t, n, recs[r].id_a), ib = eng_id_lookup(t, n, recs[r].id_b);
     long k = -1;
     if (ia >= 0 && ib >= 0 && ia != ib)
       k = ia < ib ? eng_pairs_find(pr, (uint32_t)ia, (uint32_t)ib)

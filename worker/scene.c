@@ -433,8 +433,16 @@ static wrk_job_rc engine_error(run *r, eng_status st, const char *err)
   return strcmp(kind, "internal") == 0 ? WRK_JOB_INTERNAL : WRK_JOB_FAILED;
 }
 
-/* Rigid approach (eng_approach_skip) from the start to the switch distance; the events
- * that fell inside the skipped interval are not written. */
+/* After a skip: the snapshots and series rows that fell inside the skipped interval are
+ * not written. */
+static void skip_events(run *r)
+{
+  long step = eng_sim_step_count(r->sim);
+  while (r->snap_every > 0 && r->next_snap_step < step) r->next_snap_step += r->snap_every;
+  while (r->series_every > 0 && r->next_series_step < step) r->next_series_step += r->series_every;
+}
+
+/* Rigid approach (eng_approach_skip) from the start to the switch distance. */
 static int approach(run *r, char *err, size_t errlen)
 {
   const wrk_job *job = r->job;
@@ -448,16 +456,13 @@ static int approach(run *r, char *err, size_t errlen)
   if (eng_approach_skip(r->sim, t_sw, &k, err, errlen) != ENG_OK) return -1;
   r->approach.skipped = (double)k;
   r->approach.t_switch = t_sw;
-  long step = eng_sim_step_count(r->sim);
-  while (r->snap_every > 0 && r->next_snap_step < step) r->next_snap_step += r->snap_every;
-  while (r->series_every > 0 && r->next_series_step < step) r->next_series_step += r->series_every;
+  skip_events(r);
   fprintf(stderr, "rubble-worker: job %s: approach as a rigid rotator to d = %.4g m (t = %.6g s): %ld steps skipped\n",
           job->id, d_sw, t_sw, k);
   return 0;
 }
 
-/* Rigid departure (eng_depart_skip) from this sync point to the end; as for the approach,
- * the events inside the skipped interval are not written. */
+/* Rigid departure (eng_depart_skip) from this sync point to the end. */
 static int departure(run *r, char *err, size_t errlen)
 {
   double t_sw = eng_sim_time(r->sim), t_end = r->enc.t_to_peri + r->job->run.end_after_periapse;
@@ -467,9 +472,7 @@ static int departure(run *r, char *err, size_t errlen)
   r->depart.done = 1;
   r->depart.skipped = (double)k;
   r->depart.t_switch = t_sw;
-  long step = eng_sim_step_count(r->sim);
-  while (r->snap_every > 0 && r->next_snap_step < step) r->next_snap_step += r->snap_every;
-  while (r->series_every > 0 && r->next_series_step < step) r->next_series_step += r->series_every;
+  skip_events(r);
   fprintf(stderr, "rubble-worker: job %s: departure as rigid bodies from t = %.6g s: %ld steps skipped\n",
           r->job->id, t_sw, k);
   return 0;
