@@ -37,7 +37,9 @@
  * the tree's share of the reference step is larger), the reference and its four draws (no
  * second seed: time), and the ensembles of the defaults and of the same at t_c/20.
  * usage: accuracy_driver WORKER [--quick|--full|--large|--smoke] [--out DIR] [-j N]
- *                        [--radius M] [--end H] [--packings DIR] [--only ENCOUNTER]
+ *                        [--radius M] [--end H] [--packings DIR] [--only ENCOUNTER] [--runs N]
+ * --runs N (--large only, 2-10, default 5): runs per ensemble and of the reference (itself
+ * and N - 1 round-off draws), to halve the noise on a bias at the tolerance's edge.
  * --only runs the encounters whose name contains the text (the rest from the cache, or
  * marked not run): a long benchmark in pieces on a shared machine.
  */
@@ -104,6 +106,7 @@ static enc ENCS[] = {
 
 static setting *SETS;
 static int NSETS;
+static int NDRAW = 4; /* round-off draws per ensemble and of the reference (--runs N: N - 1) */
 
 static void add(const char *label, int spc, int K, double theta, double f, int settled, int role)
 {
@@ -177,7 +180,7 @@ static void matrix(int mode)
   if (mode != 3) add("ref_seed2", 50, 1, 0.3, 0, 0, ROLE_SEED); /* --large: no second seed (time) */
   /* the round-off draws on particle id 0; a chaotic outcome's spread needs more than one
    * (--full, --large: +-1e-12 m, +-2e-12 m) */
-  for (int k = 0; k < (mode >= 2 ? 4 : 1); k++) {
+  for (int k = 0; k < (mode >= 2 ? NDRAW : 1); k++) {
     char lb[32];
     snprintf(lb, sizeof lb, k ? "ref_perturb%d" : "ref_perturb", k + 1);
     add(lb, 50, 1, 0.3, 0, 0, ROLE_PERT);
@@ -185,14 +188,14 @@ static void matrix(int mode)
   }
   if (mode == 3) { /* large: the defaults, the same at t_c/20 and at K 10, as ensembles */
     add("n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01, 1, ROLE_CAND);
-    add_draws(NSETS - 1, 0, 4);
+    add_draws(NSETS - 1, 0, NDRAW);
     add("n20_K20_th0.7_f0.01_set", 20, 20, 0.7, 0.01, 1, ROLE_CAND);
-    add_draws(NSETS - 1, 0, 4);
+    add_draws(NSETS - 1, 0, NDRAW);
     add("n30_K10_th0.7_f0.01_set", 30, 10, 0.7, 0.01, 1, ROLE_CAND);
-    add_draws(NSETS - 1, 0, 4);
+    add_draws(NSETS - 1, 0, NDRAW);
     add("n30_K20_th0.7_f0.01_dep0.01_set", 30, 20, 0.7, 0.01, 1, ROLE_CAND); /* + departure */
     SETS[NSETS - 1].dep = 0.01;
-    add_draws(NSETS - 1, 0, 4);
+    add_draws(NSETS - 1, 0, NDRAW);
     return;
   }
   if (mode == 0) { /* smoke: proves the plumbing only */
@@ -750,7 +753,7 @@ static void table_ensembles(FILE *f, const report *p)
   fprintf(f, "\nEnsembles: the mean of each setting's runs (itself and its round-off draws) against the mean of the reference's %s; speedup against the reference draws' mean cost (%.1f s); bias = |mean difference|, the largest over the encounters; spread = the largest range of the setting's own runs; one-run inside = how many of its runs pass the one-run test above:\n\n"
              "| setting | runs | cpu s (mean) | speedup | bias M | bias eps | bias P | spread M | spread eps | spread P | class diffs | worst bias/tol | worst at | inside | one-run inside |\n"
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-          "five runs (the reference and its four draws)", p->ref_ecost);
+          NDRAW == 4 ? "five runs (the reference and its four draws)" : "runs (the reference and its draws)", p->ref_ecost);
   for (int s = 0; s < NSETS; s++) {
     const score *c = &p->sc[s];
     if (!c->ens) continue;
@@ -904,7 +907,7 @@ static score *score_all(int nenc, const res *R, double tol[][3], int ref_ok)
 int main(int argc, char **argv)
 {
   if (argc < 2) {
-    fprintf(stderr, "usage: accuracy_driver WORKER [--quick|--full|--large|--smoke] [--out DIR] [-j N] [--radius M] [--end H] [--packings DIR] [--only ENCOUNTER]\n");
+    fprintf(stderr, "usage: accuracy_driver WORKER [--quick|--full|--large|--smoke] [--out DIR] [-j N] [--radius M] [--end H] [--packings DIR] [--only ENCOUNTER] [--runs N]\n");
     return 2;
   }
   WORKER = argv[1];
@@ -923,12 +926,20 @@ int main(int argc, char **argv)
     else if (!strcmp(argv[i], "--end") && i + 1 < argc) end_h = atof(argv[++i]);
     else if (!strcmp(argv[i], "--packings") && i + 1 < argc) PACKINGS = argv[++i];
     else if (!strcmp(argv[i], "--only") && i + 1 < argc) ONLY = argv[++i];
+    else if (!strcmp(argv[i], "--runs") && i + 1 < argc) NDRAW = atoi(argv[++i]) - 1;
     else {
       fprintf(stderr, "accuracy_driver: unknown argument %s\n", argv[i]);
       return 2;
     }
   }
   if (jobs < 1) jobs = 1;
+  /* the draws are PERTS[0 ..]; --full's control takes PERTS[4 ..], so only --large may go
+   * past five runs */
+  int maxdraw = mode == 3 ? (int)(sizeof PERTS / sizeof PERTS[0]) : 4;
+  if (NDRAW < 1 || NDRAW > maxdraw) {
+    fprintf(stderr, "accuracy_driver: --runs: must be 2 .. %d in this mode, got %d\n", maxdraw + 1, NDRAW + 1);
+    return 2;
+  }
   /* reduced N: particle radius 170 m (N ~ 130) quick, 140 m (N ~ 230) full, 250 m smoke;
    * end 6 h / 24 h / 0.5 h after periapse (the paper: 48 h; an hour of this machine's
    * two shared cores does not reach it with the references included) */
