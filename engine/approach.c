@@ -115,13 +115,16 @@ static void quat_matrix(const double q[4], double r[3][3])
 
 /* ---- the rigid body ---------------------------------------------------------------- */
 
-eng_status eng_rigid_init(eng_rigid *rb, const eng_particles *p, char *err, size_t errlen)
+eng_status eng_rigid_init(eng_rigid *rb, const eng_particles *p, const size_t *idx, size_t n,
+                          char *err, size_t errlen)
 {
   memset(rb, 0, sizeof *rb);
   rb->q[0] = 1;
   rb->max_angle = 1e-3;
+  if (!idx) n = p->n;
   double m = 0, c[3] = {0, 0, 0}, v[3] = {0, 0, 0};
-  for (size_t i = 0; i < p->n; i++) {
+  for (size_t k = 0; k < n; k++) {
+    size_t i = idx ? idx[k] : k;
     if (p->fixed[i]) continue;
     m += p->m[i];
     c[0] += p->m[i] * p->x[i];
@@ -141,7 +144,8 @@ eng_status eng_rigid_init(eng_rigid *rb, const eng_particles *p, char *err, size
   }
   rb->mass = m;
   double I[3][3] = {{0}};
-  for (size_t i = 0; i < p->n; i++) {
+  for (size_t k = 0; k < n; k++) {
+    size_t i = idx ? idx[k] : k;
     if (p->fixed[i]) continue;
     double r[3] = {p->x[i] - rb->com[0], p->y[i] - rb->com[1], p->z[i] - rb->com[2]};
     double u[3] = {p->vx[i] - rb->vcom[0], p->vy[i] - rb->vcom[1], p->vz[i] - rb->vcom[2]};
@@ -229,13 +233,16 @@ void eng_rigid_advance(eng_rigid *rb, double dt)
 
 void eng_rigid_matrix(const eng_rigid *rb, double r[3][3]) { quat_matrix(rb->q, r); }
 
-void eng_rigid_apply(const eng_rigid *rb, const eng_particles *in, eng_particles *out)
+void eng_rigid_apply(const eng_rigid *rb, const eng_particles *in, eng_particles *out,
+                     const size_t *idx, size_t n)
 {
   double R[3][3];
   quat_matrix(rb->q, R);
   double c[3];
   for (int a = 0; a < 3; a++) c[a] = rb->com[a] + rb->vcom[a] * rb->t;
-  for (size_t i = 0; i < in->n; i++) {
+  if (!idx) n = in->n;
+  for (size_t k = 0; k < n; k++) {
+    size_t i = idx ? idx[k] : k;
     if (in->fixed[i]) continue;
     double r0[3] = {in->x[i] - rb->com[0], in->y[i] - rb->com[1], in->z[i] - rb->com[2]};
     double w0r[3], u0[3], r[3], u[3], wr[3];
@@ -312,10 +319,10 @@ eng_status eng_approach_skip(eng_sim *sim, double t_switch, long *skipped, char 
   }
   if (nrec) memcpy(recs, rc, nrec * sizeof *recs);
   eng_rigid rb;
-  st = eng_rigid_init(&rb, &q, err, errlen);
+  st = eng_rigid_init(&rb, &q, NULL, 0, err, errlen);
   if (st == ENG_OK) {
     eng_rigid_advance(&rb, (double)k * h);
-    eng_rigid_apply(&rb, &q, &q);
+    eng_rigid_apply(&rb, &q, &q, NULL, 0);
     eng_rigid_apply_records(&rb, recs, nrec);
     st = eng_sim_restore(sim, &q, t + (double)k * h, eng_sim_step_count(sim) + k, recs, nrec,
                          err, errlen);

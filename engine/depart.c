@@ -34,6 +34,15 @@ void eng_clump_state(const eng_particles *p, const eng_clumps *cl, size_t c, eng
   }
 }
 
+/* Centre-of-mass position and velocity of b relative to the LR. */
+static void rel_state(const eng_clump_body *lr, const eng_clump_body *b, double r[3], double v[3])
+{
+  for (int a = 0; a < 3; a++) {
+    r[a] = b->com[a] - lr->com[a];
+    v[a] = b->vel[a] - lr->vel[a];
+  }
+}
+
 /* The two-body conic of a clump about the LR from their relative state r, v at time t
  * (mu = G (M_lr + M_c)): elements in o, the orbit plane's axes P (to periapse), Q, W (along
  * r x v). 0 when the orbit is degenerate (radial, or not finite). */
@@ -75,8 +84,8 @@ static double time_within(const eng_orbit *o, double t, double rc)
   double tp = o->t_peri, dt = 0;
   if (tp < t) { /* periapse passed: an ellipse comes round again, an open conic never */
     if (o->e >= 1) return INFINITY;
-    double a = o->q / (1 - o->e);
-    tp += 2 * M_PI * sqrt(a * a * a / o->gm) * ceil((t - tp) / (2 * M_PI * sqrt(a * a * a / o->gm)));
+    double a = o->q / (1 - o->e), T = 2 * M_PI * sqrt(a * a * a / o->gm);
+    tp += T * ceil((t - tp) / T);
   }
   double r0 = rc;
   if (o->e < 1) r0 = fmin(r0, o->q * (1 + o->e) / (1 - o->e));
@@ -94,10 +103,7 @@ int eng_depart_clear(const eng_particles *p, const eng_clumps *cl, double G, dou
   for (size_t c = 1; c < cl->nclumps; c++) {
     eng_clump_state(p, cl, c, &b);
     double r[3], v[3], P[3], Q[3], W[3];
-    for (int a = 0; a < 3; a++) {
-      r[a] = b.com[a] - lr.com[a];
-      v[a] = b.vel[a] - lr.vel[a];
-    }
+    rel_state(&lr, &b, r, v);
     eng_orbit o;
     /* within the friends-of-friends link of the LR counts as reaching it */
     double rc = ENG_FOF_LINK * (lr.radius + b.radius);
@@ -128,9 +134,8 @@ static void com_motion(const eng_particles *q, const eng_clumps *cl, size_t c,
   eng_clump_body b;
   eng_clump_state(q, cl, c, &b);
   double r[3], v[3], P[3], Q[3], W[3];
+  rel_state(lr, &b, r, v);
   for (int a = 0; a < 3; a++) {
-    r[a] = b.com[a] - lr->com[a];
-    v[a] = b.vel[a] - lr->vel[a];
     dx[a] = b.vel[a] * dt;
     dv[a] = 0;
   }
@@ -150,57 +155,37 @@ static void com_motion(const eng_particles *q, const eng_clumps *cl, size_t c,
  * goes to rot. A single particle only moves (a sphere's spin needs no orientation). */
 static eng_status carry(eng_particles *q, const eng_clumps *cl, size_t c,
                         const eng_clump_body *lr, double G, double t, double dt,
-                        eng_particles *tmp, double rot[3][3], char *err, size_t errlen)
+                        double rot[3][3], char *err, size_t errlen)
 {
   size_t n = cl->start[c + 1] - cl->start[c];
   const size_t *mem = cl->member + cl->start[c];
   memset(rot, 0, 9 * sizeof(double));
   rot[0][0] = rot[1][1] = rot[2][2] = 1;
-  double dx[3], dv[3];
+  double dx[3], dv[3], drift[3] = {0, 0, 0};
   com_motion(q, cl, c, lr, G, t, dt, dx, dv);
-  if (n == 1) {
-    size_t i = mem[0];
-    if (!q->fixed[i]) {
-      q->x[i] += dx[0];
-      q->y[i] += dx[1];
-      q->z[i] += dx[2];
-      q->vx[i] += dv[0];
-      q->vy[i] += dv[1];
-      q->vz[i] += dv[2];
-    }
-    return ENG_OK;
-  }
-  double **src[] = {&q->x, &q->y, &q->z, &q->vx, &q->vy, &q->vz, &q->wx, &q->wy, &q->wz,
-                    &q->fx, &q->fy, &q->fz, &q->tx, &q->ty, &q->tz, &q->m, &q->s};
-  double **dst[] = {&tmp->x, &tmp->y, &tmp->z, &tmp->vx, &tmp->vy, &tmp->vz, &tmp->wx,
-                    &tmp->wy, &tmp->wz, &tmp->fx, &tmp->fy, &tmp->fz, &tmp->tx, &tmp->ty,
-                    &tmp->tz, &tmp->m, &tmp->s};
   size_t nf = 0;
-  tmp->n = n;
-  for (size_t k = 0; k < n; k++) {
-    for (size_t f = 0; f < sizeof src / sizeof src[0]; f++) (*dst[f])[k] = (*src[f])[mem[k]];
-    tmp->fixed[k] = q->fixed[mem[k]];
-    nf += !tmp->fixed[k];
-  }
+  for (size_t k = 0; k < n; k++) nf += !q->fixed[mem[k]];
   if (nf == 0) return ENG_OK; /* a wall moves not */
-  eng_rigid rb;
-  eng_status st = eng_rigid_init(&rb, tmp, err, errlen);
-  if (st) return st;
-  eng_rigid_advance(&rb, dt);
-  eng_rigid_apply(&rb, tmp, tmp);
-  eng_rigid_matrix(&rb, rot);
-  /* eng_rigid_apply drifted the centre of mass by v_c dt: the conic's motion instead */
-  for (size_t k = 0; k < n; k++) {
-    if (tmp->fixed[k]) continue;
-    tmp->x[k] += dx[0] - rb.vcom[0] * dt;
-    tmp->y[k] += dx[1] - rb.vcom[1] * dt;
-    tmp->z[k] += dx[2] - rb.vcom[2] * dt;
-    tmp->vx[k] += dv[0];
-    tmp->vy[k] += dv[1];
-    tmp->vz[k] += dv[2];
+  if (n > 1) {
+    eng_rigid rb;
+    eng_status st = eng_rigid_init(&rb, q, mem, n, err, errlen);
+    if (st) return st;
+    eng_rigid_advance(&rb, dt);
+    eng_rigid_apply(&rb, q, q, mem, n);
+    eng_rigid_matrix(&rb, rot);
+    /* eng_rigid_apply drifted the centre of mass by v_c dt: the conic's motion instead */
+    for (int a = 0; a < 3; a++) drift[a] = rb.vcom[a] * dt;
   }
-  for (size_t k = 0; k < n; k++)
-    for (size_t f = 0; f < sizeof src / sizeof src[0]; f++) (*src[f])[mem[k]] = (*dst[f])[k];
+  for (size_t k = 0; k < n; k++) {
+    size_t i = mem[k];
+    if (q->fixed[i]) continue;
+    q->x[i] += dx[0] - drift[0];
+    q->y[i] += dx[1] - drift[1];
+    q->z[i] += dx[2] - drift[2];
+    q->vx[i] += dv[0];
+    q->vy[i] += dv[1];
+    q->vz[i] += dv[2];
+  }
   return ENG_OK;
 }
 
@@ -241,7 +226,7 @@ eng_status eng_depart_skip(eng_sim *sim, double t_end, long *skipped, char *err,
   long k = eng_sim_sync_steps_until(sim, t_end);
   if (k == 0) return ENG_OK;
   double dt = (double)k * eng_sim_config(sim)->h;
-  eng_particles q, tmp;
+  eng_particles q;
   eng_status st = eng_particles_copy(eng_sim_particles(sim), &q, err, errlen);
   if (st) return st;
   eng_clumps cl;
@@ -255,19 +240,17 @@ eng_status eng_depart_skip(eng_sim *sim, double t_end, long *skipped, char *err,
   eng_contact_rec *recs = malloc((nrec ? nrec : 1) * sizeof *recs);
   double(*rot)[3][3] = malloc(cl.nclumps * sizeof *rot);
   eng_id_index *tab = eng_id_index_build(&q);
-  st = eng_particles_alloc(&tmp, cl.start[1] - cl.start[0], err, errlen); /* clump 0 is the largest */
-  if (st == ENG_OK && (!recs || !rot || !tab)) st = nomem(err, errlen, "the clumps' rigid bodies");
+  if (!recs || !rot || !tab) st = nomem(err, errlen, "the clumps' rigid bodies");
   eng_clump_body lr;
   eng_clump_state(&q, &cl, 0, &lr);
   for (size_t c = 0; st == ENG_OK && c < cl.nclumps; c++)
-    st = carry(&q, &cl, c, &lr, eng_sim_config(sim)->G, t, dt, &tmp, rot[c], err, errlen);
+    st = carry(&q, &cl, c, &lr, eng_sim_config(sim)->G, t, dt, rot[c], err, errlen);
   if (st == ENG_OK) {
     if (nrec) memcpy(recs, rc, nrec * sizeof *recs);
     size_t kept = turn_records(&q, &cl, (const double(*)[3][3])rot, recs, nrec, tab);
     st = eng_sim_restore(sim, &q, t + dt, eng_sim_step_count(sim) + k, recs, kept, err, errlen);
     if (st == ENG_OK) *skipped = k;
   }
-  if (tmp.x) eng_particles_free(&tmp);
   free(tab);
   free(rot);
   free(recs);

@@ -80,21 +80,25 @@ typedef struct eng_rigid {
   double max_angle;     /* RK4 sub-step: at most this rotation angle, rad (1e-3) */
 } eng_rigid;
 
-/* Mass, centre of mass, L, I0 and w0 of the free particles (n >= 1). A body with a
- * singular inertia tensor (one particle or all on a line is fine: each sphere's own
- * 0.4 m s^2 keeps I regular) or non-finite state is ENG_ERR_CONFIG. */
-eng_status eng_rigid_init(eng_rigid *rb, const eng_particles *p, char *err, size_t errlen);
+/* Mass, centre of mass, L, I0 and w0 of the free particles among idx[0..n-1] (idx NULL:
+ * all of p, n ignored). A body with no free particle, a singular inertia tensor (one
+ * particle or all on a line is fine: each sphere's own 0.4 m s^2 keeps I regular) or
+ * non-finite state is ENG_ERR_CONFIG. */
+eng_status eng_rigid_init(eng_rigid *rb, const eng_particles *p, const size_t *idx, size_t n,
+                          char *err, size_t errlen);
 /* Advances the orientation by dt >= 0 (torque-free: L fixed, w = R I0^-1 R^T L, the
  * quaternion integrated by RK4 with sub-steps of at most max_angle: error per unit
  * rotation ~ max_angle^4; L is conserved exactly because I w = L by construction). */
 void eng_rigid_advance(eng_rigid *rb, double dt);
 /* Rotation matrix R(t) of the current orientation. */
 void eng_rigid_matrix(const eng_rigid *rb, double r[3][3]);
-/* Writes into out (same n as the p given to eng_rigid_init, state of time 0) the rigid
- * state at the current time: x = c(t) + R (x0 - c0), v = v_c + w x (x - c) + R u0 with
- * u0 = v0 - v_c - w0 x (x0 - c0), spins w + R (w_i0 - w0), force and torque R f0, R t0.
- * Fixed particles are left as they are. in and out may be the same. */
-void eng_rigid_apply(const eng_rigid *rb, const eng_particles *in, eng_particles *out);
+/* Writes into out the rigid state at the current time of the particles idx[0..n-1] (idx
+ * NULL: all; the same set as given to eng_rigid_init, in holding their state of time 0):
+ * x = c(t) + R (x0 - c0), v = v_c + w x (x - c) + R u0 with u0 = v0 - v_c - w0 x (x0 - c0),
+ * spins w + R (w_i0 - w0), force and torque R f0, R t0. Fixed particles are left as they
+ * are. in and out may be the same. */
+void eng_rigid_apply(const eng_rigid *rb, const eng_particles *in, eng_particles *out,
+                     const size_t *idx, size_t n);
 /* Turns the vectors of contact records (s, theta_r, n_old) by the current rotation. */
 void eng_rigid_apply_records(const eng_rigid *rb, eng_contact_rec *recs, size_t n);
 

@@ -35,6 +35,7 @@ typedef struct run {
   wrk_pile_info pile;
   int health_hit;          /* the health check came from the cache */
   long total_steps;
+  double t_end;            /* the run's end, t_peri + end_after_periapse, s */
   long snap_every, series_every; /* in steps; 0 = off */
   int64_t next_snap;       /* index */
   int64_t next_snap_step, next_series_step;
@@ -240,9 +241,8 @@ static int departure_due(const run *r, const eng_particles *p, const eng_clumps 
   eng_clump_body lr;
   eng_clump_state(p, cl, 0, &lr);
   double chi = eng_approach_ratio(r->job->enc.planet.mass, lr.mass, lr.radius, d);
-  double t_end = r->enc.t_to_peri + r->job->run.end_after_periapse;
   return chi < r->job->num.departure_f &&
-         eng_depart_clear(p, cl, G, eng_sim_time(r->sim), t_end, NULL);
+         eng_depart_clear(p, cl, G, eng_sim_time(r->sim), r->t_end, NULL);
 }
 
 static int series_row(run *r, char *err, size_t errlen)
@@ -465,9 +465,9 @@ static int approach(run *r, char *err, size_t errlen)
 /* Rigid departure (eng_depart_skip) from this sync point to the end. */
 static int departure(run *r, char *err, size_t errlen)
 {
-  double t_sw = eng_sim_time(r->sim), t_end = r->enc.t_to_peri + r->job->run.end_after_periapse;
+  double t_sw = eng_sim_time(r->sim);
   long k = 0;
-  if (eng_depart_skip(r->sim, t_end, &k, err, errlen) != ENG_OK) return -1;
+  if (eng_depart_skip(r->sim, r->t_end, &k, err, errlen) != ENG_OK) return -1;
   r->depart.pending = 0;
   r->depart.done = 1;
   r->depart.skipped = (double)k;
@@ -575,7 +575,7 @@ static int setup_sim(run *r, eng_particles *pile, char *err, size_t errlen, cons
   }
   st = new_sim(r, &cfg, pile, err, errlen);
   if (st != ENG_OK) { *kind = st == ENG_ERR_NOMEM ? "internal" : "bad_input"; return -1; }
-  double t_end = r->enc.t_to_peri + job->run.end_after_periapse;
+  double t_end = r->t_end = r->enc.t_to_peri + job->run.end_after_periapse;
   r->total_steps = (long)ceil((t_end - cfg.t0) / cfg.h);
   r->snap_every = job->run.snapshot_every > 0 ? (long)fmax(1, round(job->run.snapshot_every / cfg.h)) : 0;
   double se = job->run.series_every > 0 ? job->run.series_every : job->run.snapshot_every;

@@ -78,7 +78,7 @@ static double top_error(double max_angle, double T, eng_rigid *out)
   }
   eng_rigid rb;
   char err[256];
-  if (eng_rigid_init(&rb, &p, err, sizeof err) != ENG_OK) {
+  if (eng_rigid_init(&rb, &p, NULL, 0, err, sizeof err) != ENG_OK) {
     printf("FAIL: init: %s\n", err);
     exit(1);
   }
@@ -89,7 +89,7 @@ static double top_error(double max_angle, double T, eng_rigid *out)
   double L[3] = {A * w0[0], A * w0[1], C * w0[2]};
   double Ln = sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);
   eng_rigid_advance(&rb, T);
-  eng_rigid_apply(&rb, &p, &q);
+  eng_rigid_apply(&rb, &p, &q, NULL, 0);
   double e3[3] = {0, 0, 1}, R1[3][3], R2[3][3], R[3][3];
   rot_axis(L, Ln * T / A, R1);
   rot_axis(e3, (A - C) * w0[2] * T / A, R2);
@@ -200,12 +200,12 @@ static void test_ssdem(void)
   if (st) { printf("FAIL: spin run: %s\n", err); exit(1); }
   double t_run = nsteps * cfg.h;
   eng_rigid rb;
-  if (eng_rigid_init(&rb, &q, err, sizeof err) != ENG_OK) { printf("FAIL: %s\n", err); exit(1); }
+  if (eng_rigid_init(&rb, &q, NULL, 0, err, sizeof err) != ENG_OK) { printf("FAIL: %s\n", err); exit(1); }
   eng_rigid_advance(&rb, t_run);
   eng_particles r;
   st_alloc(&r, 6);
   for (int k = 0; k < 6; k++) { r.m[k] = q.m[k]; r.s[k] = q.s[k]; }
-  eng_rigid_apply(&rb, &q, &r);
+  eng_rigid_apply(&rb, &q, &r, NULL, 0);
   double delta = 2 * m0 * (c + w * w * a) / cfg.mat.k_n;
   double dev = 0, dev_const = 0, Rc[3][3];
   rot_axis(w0, w * t_run, Rc);
@@ -261,9 +261,9 @@ static void test_ssdem(void)
            "approach skip: step %ld, t = %.9g s (expected %ld, %.9g s)", eng_sim_step_count(sim),
            eng_sim_time(sim), step_a + skipped, t_a + skipped * cfg.h);
   eng_rigid rb2;
-  eng_rigid_init(&rb2, &before, err, sizeof err);
+  eng_rigid_init(&rb2, &before, NULL, 0, err, sizeof err);
   eng_rigid_advance(&rb2, skipped * cfg.h);
-  eng_rigid_apply(&rb2, &before, &before);
+  eng_rigid_apply(&rb2, &before, &before, NULL, 0);
   sp = eng_sim_particles(sim);
   double dmax = 0;
   for (size_t k = 0; k < 6; k++) {
