@@ -28,6 +28,7 @@ typedef struct chunk_out {
 
 typedef struct kparams {
   double h, kn, ks, mus, mur, mut, beta, cnc, csc;
+  double iks, ikn; /* 1/k_S, 1/k_N (0 for a zero stiffness: its spring holds no force) */
 } kparams;
 
 /* sin(phi) and 1 - cos(phi) without libm calls (vectorisable): phi/2 reduced to
@@ -52,6 +53,21 @@ static inline void sincos_omc(double phi, double *sn, double *omc)
   *omc = 2 * s * s;
 }
 
+/* v minus its component along the unit n, rescaled to the length v had. A zero v stays
+ * zero; dividing by 1 there keeps the unused quotient finite. */
+static inline void tangent(double nx, double ny, double nz, double *vx, double *vy,
+                           double *vz)
+{
+  double vn = *vx * nx + *vy * ny + *vz * nz;
+  double l0 = *vx * *vx + *vy * *vy + *vz * *vz;
+  double px = *vx - vn * nx, py = *vy - vn * ny, pz = *vz - vn * nz;
+  double l1 = px * px + py * py + pz * pz;
+  double sc = sqrt(l0 / (l1 > 0 ? l1 : 1.0));
+  *vx = px * sc;
+  *vy = py * sc;
+  *vz = pz * sc;
+}
+
 /* The reference kernel, pairs q0..m-1 of the chunk. Every operation is written in the order
  * the AVX-512 kernel below repeats, and neither contracts a*b + c into an FMA, so the two
  * give the same bits (tests/contact/test_contact_simd.c). */
@@ -70,6 +86,7 @@ static void kernel(const eng_sim *restrict sim, const kparams *kp, size_t k0, si
   double *restrict hny = sim->pairs.h[ENG_H_NY] + k0, *restrict hnz = sim->pairs.h[ENG_H_NZ] + k0;
   const double h = kp->h, kn = kp->kn, ks = kp->ks, mus = kp->mus, mur = kp->mur;
   const double mut = kp->mut, beta = kp->beta, cnc = kp->cnc, csc = kp->csc;
+  const double iks = kp->iks, ikn = kp->ikn;
 
   for (size_t q = q0; q < m; q++) {
     const int32_t i = I[q], j = J[q];
@@ -134,56 +151,73 @@ static void kernel(const eng_sim *restrict sim, const kparams *kp, size_t k0, si
     double t2x = cc * tx + (ay * tz - az * ty) + av * ax;
     double t2y = cc * ty + (az * tx - ax * tz) + av * ay;
     double t2z = cc * tz + (ax * ty - ay * tx) + av * az;
+    /* the two rotations leave a second-order part along n: project S and theta_R back
+     * onto the tangent plane, lengths kept (DESIGN section 7) */
+    tangent(nx, ny, nz, &s2x, &s2y, &s2z);
+    tangent(nx, ny, nz, &t2x, &t2y, &t2z);
     sx = s2x + utx * h;
     sy = s2y + uty * h;
     sz = s2z + utz * h;
-    /* normal: F_N = (-k_N x + C_N u.n) n */
-    double fnm = -kn * xo + cn * un, fabsn = fabs(fnm);
-    /* tangential: F_T = k_S S + C_S u_t, Coulomb slider at mu_S |F_N| */
-    double ftx = ks * sx + cs * utx, fty = ks * sy + cs * uty, ftz = ks * sz + cs * utz;
-    double lim = mus * fabsn;
-    int slip = ftx * ftx + fty * fty + ftz * ftz > lim * lim;
-    double utm = sqrt(utx * utx + uty * uty + utz * utz);
-    double csu = cs * utm;
-    double fsl = (csu < lim ? csu : lim) / (utm > 1e-300 ? utm : 1e-300);
-    ftx = slip ? fsl * utx : ftx;
-    fty = slip ? fsl * uty : fty;
-    ftz = slip ? fsl * utz : ftz;
-    sx = slip ? 0.0 : sx;
-    sy = slip ? 0.0 : sy;
-    sz = slip ? 0.0 : sz;
+    /* normal: F_N = (-k_N x + C_N u.n) n (Schwartz et al. 2012, eq. 3). The friction limits
+     * use its compressive part F_c = max(0, k_N x - C_N u.n): a contact under net tension
+     * (the dashpot pulling harder than the spring pushes) holds no friction or torque. */
+    double fnm = -kn * xo + cn * un, mfn = -fnm;
+    double fc = mfn > 0 ? mfn : 0.0;
+    /* tangential spring-dashpot-slider (Schwartz et al. 2012, sect. 2.2; Luding 2008,
+     * sect. 2.3): trial F_T = k_S S + C_S u_t; past mu_S F_c it slips, F_T is scaled to
+     * the limit along itself and the spring truncated to S = (F_T - C_S u_t)/k_S, the
+     * length that gives that force with the dashpot (0 where the dashpot alone exceeds it) */
+    double cux = cs * utx, cuy = cs * uty, cuz = cs * utz;
+    double ftx = ks * sx + cux, fty = ks * sy + cuy, ftz = ks * sz + cuz;
+    double lim = mus * fc, lim2 = lim * lim;
+    double f2 = ftx * ftx + fty * fty + ftz * ftz;
+    int slip = f2 > lim2;
+    double fsc = lim / sqrt(slip ? f2 : 1.0); /* |trial| > lim >= 0 where used */
+    double sk = cux * cux + cuy * cuy + cuz * cuz > lim2 ? 0.0 : iks;
+    ftx = slip ? fsc * ftx : ftx;
+    fty = slip ? fsc * fty : fty;
+    ftz = slip ? fsc * ftz : ftz;
+    sx = slip ? (ftx - cux) * sk : sx;
+    sy = slip ? (fty - cuy) * sk : sy;
+    sz = slip ? (ftz - cuz) * sk : sz;
     /* torques of F_T: l_p n x F_T on p, l_n n x F_T on n */
     double mx = ny * ftz - nz * fty, my = nz * ftx - nx * ftz, mz = nx * fty - ny * ftx;
-    /* rolling and twisting, b = beta R* */
-    double b = beta * si * sj / ssum, b2 = b * b;
+    /* rolling and twisting, b = beta R* (Zhang et al. 2017, sect. 2.1; stiffnesses
+     * k_R = k_N b^2, k_Tw = 2 k_S b^2, limits mu_R b F_c and mu_T mu_S b F_c) */
+    double b = beta * si * sj / ssum, b2 = b * b, ib2 = 1.0 / (b2 > 0 ? b2 : 1.0);
     double dwx = wjx - wix, dwy = wjy - wiy, dwz = wjz - wiz;
     double wtw = nx * dwx + ny * dwy + nz * dwz;
     double cr = 0.5 * (ln - lp) / (lp * ln);
     double wrx = dwx - wtw * nx + cr * (ny * uz - nz * uy);
     double wry = dwy - wtw * ny + cr * (nz * ux - nx * uz);
     double wrz = dwz - wtw * nz + cr * (nx * uy - ny * ux);
-    double kr = kn * b2, crr = cn * b2, ktw = 2 * ks * b2, ctw = 2 * cs * b2;
+    double kroll = kn * b2, croll = cn * b2, ktw = 2 * ks * b2, ctw = 2 * cs * b2;
     tx = t2x + wrx * h;
     ty = t2y + wry * h;
     tz = t2z + wrz * h;
-    double mrmax = mur * b * fabsn;
-    double th2 = tx * tx + ty * ty + tz * tz;
-    int rslip = kr * kr * th2 > mrmax * mrmax;
-    /* only used when slipping, where |theta_R| > M_R,max / k_R > 0; dividing by 1 otherwise
-     * keeps the unused value finite (no overflow trap when theta_R = 0) */
-    double thm = sqrt(th2);
-    double rsc = mrmax / (rslip ? thm : 1.0);
-    double mrx = rslip ? rsc * tx : kr * tx + crr * wrx;
-    double mry = rslip ? rsc * ty : kr * ty + crr * wry;
-    double mrz = rslip ? rsc * tz : kr * tz + crr * wrz;
-    tx = rslip ? tx - wrx * h : tx;
-    ty = rslip ? ty - wry * h : ty;
-    tz = rslip ? tz - wrz * h : tz;
+    /* the same slider for rolling: trial M_R = k_R theta_R + C_R w_r scaled to its limit,
+     * theta_R truncated to (M_R - C_R w_r)/k_R */
+    double cwx = croll * wrx, cwy = croll * wry, cwz = croll * wrz;
+    double mrx = kroll * tx + cwx, mry = kroll * ty + cwy, mrz = kroll * tz + cwz;
+    double mrmax = mur * b * fc, mrmax2 = mrmax * mrmax;
+    double m2 = mrx * mrx + mry * mry + mrz * mrz;
+    int rslip = m2 > mrmax2;
+    double rsc = mrmax / sqrt(rslip ? m2 : 1.0);
+    double rk = cwx * cwx + cwy * cwy + cwz * cwz > mrmax2 ? 0.0 : ikn * ib2;
+    mrx = rslip ? rsc * mrx : mrx;
+    mry = rslip ? rsc * mry : mry;
+    mrz = rslip ? rsc * mrz : mrz;
+    tx = rslip ? (mrx - cwx) * rk : tx;
+    ty = rslip ? (mry - cwy) * rk : ty;
+    tz = rslip ? (mrz - cwz) * rk : tz;
+    /* and for twisting */
     tt += wtw * h;
-    double mtmax = mut * mus * b * fabsn;
-    int tslip = fabs(ktw * tt) > mtmax;
-    double mt = tslip ? copysign(mtmax, tt) : ktw * tt + ctw * wtw;
-    tt = tslip ? tt - wtw * h : tt;
+    double ctu = ctw * wtw, mtt = ktw * tt + ctu;
+    double mtmax = mut * mus * b * fc;
+    int tslip = fabs(mtt) > mtmax;
+    double tk = fabs(ctu) > mtmax ? 0.0 : 0.5 * iks * ib2;
+    double mt = tslip ? copysign(mtmax, mtt) : mtt;
+    tt = tslip ? (mt - ctu) * tk : tt;
     double Mx = mrx + mt * nx, My = mry + mt * ny, Mz = mrz + mt * nz;
     /* outputs: exactly +0 and a cleared history for listed pairs not touching */
     o->fx[q] = touch ? fnm * nx + ftx : 0.0;
@@ -328,6 +362,20 @@ VT void v_sincos_omc(vd phi, vd *sn, vd *omc)
 /* a*b - c*d, in that order */
 #define VCR(a, b, c, d) VSUB(VMUL(a, b), VMUL(c, d))
 
+/* tangent() of the scalar kernel, the same operations */
+VT void v_tangent(vd nx, vd ny, vd nz, vd *vx, vd *vy, vd *vz)
+{
+  vd vn = VADD(VADD(VMUL(*vx, nx), VMUL(*vy, ny)), VMUL(*vz, nz));
+  vd l0 = VADD(VADD(VMUL(*vx, *vx), VMUL(*vy, *vy)), VMUL(*vz, *vz));
+  vd px = VSUB(*vx, VMUL(vn, nx)), py = VSUB(*vy, VMUL(vn, ny)), pz = VSUB(*vz, VMUL(vn, nz));
+  vd l1 = VADD(VADD(VMUL(px, px), VMUL(py, py)), VMUL(pz, pz));
+  vd one = v_c(1.0);
+  vd sc = _mm512_sqrt_pd(VDIV(l0, VSEL(VGT(l1, _mm512_setzero_pd()), l1, one)));
+  *vx = VMUL(px, sc);
+  *vy = VMUL(py, sc);
+  *vz = VMUL(pz, sc);
+}
+
 /* The eleven kernel fields of the records of particles I[0..7], one vector per field:
  * each record is read with two contiguous loads (fields 0-7, then 8-11) and the 8 x 11
  * block transposed in registers, cheaper than eleven gathers on this hardware; the
@@ -385,7 +433,8 @@ static size_t kernel_avx512(const eng_sim *restrict sim, const kparams *kp, size
   const vd h = v_c(kp->h), kn = v_c(kp->kn), ks = v_c(kp->ks), mus = v_c(kp->mus);
   const vd mur = v_c(kp->mur), mut = v_c(kp->mut), beta = v_c(kp->beta);
   const vd cnc = v_c(kp->cnc), csc = v_c(kp->csc), zero = _mm512_setzero_pd();
-  const vd half = v_c(0.5), one = v_c(1.0), tiny = v_c(1e-300), mkn = v_c(-kp->kn);
+  const vd half = v_c(0.5), one = v_c(1.0), mkn = v_c(-kp->kn);
+  const vd iks = v_c(kp->iks), ikn = v_c(kp->ikn);
   const vd hh = VMUL(half, h), two_ks = VMUL(v_c(2), ks);
   const __m512i sign = _mm512_set1_epi64((long long)0x8000000000000000ull);
   size_t q = 0;
@@ -448,54 +497,65 @@ static size_t kernel_avx512(const eng_sim *restrict sim, const kparams *kp, size
     vd t2x = VADD(VADD(VMUL(cc, tx), VCR(ay, tz, az, ty)), VMUL(av, ax));
     vd t2y = VADD(VADD(VMUL(cc, ty), VCR(az, tx, ax, tz)), VMUL(av, ay));
     vd t2z = VADD(VADD(VMUL(cc, tz), VCR(ax, ty, ay, tx)), VMUL(av, az));
+    v_tangent(nx, ny, nz, &s2x, &s2y, &s2z);
+    v_tangent(nx, ny, nz, &t2x, &t2y, &t2z);
     sx = VADD(s2x, VMUL(utx, h));
     sy = VADD(s2y, VMUL(uty, h));
     sz = VADD(s2z, VMUL(utz, h));
-    vd fnm = VADD(VMUL(mkn, xo), VMUL(cn, un)), fabsn = _mm512_abs_pd(fnm);
-    vd ftx = VADD(VMUL(ks, sx), VMUL(cs, utx)), fty = VADD(VMUL(ks, sy), VMUL(cs, uty));
-    vd ftz = VADD(VMUL(ks, sz), VMUL(cs, utz));
-    vd lim = VMUL(mus, fabsn);
-    __mmask8 slip = VGT(VADD(VADD(VMUL(ftx, ftx), VMUL(fty, fty)), VMUL(ftz, ftz)), VMUL(lim, lim));
-    vd utm = _mm512_sqrt_pd(VADD(VADD(VMUL(utx, utx), VMUL(uty, uty)), VMUL(utz, utz)));
-    vd csu = VMUL(cs, utm);
-    vd fsl = VDIV(_mm512_min_pd(csu, lim), _mm512_max_pd(utm, tiny));
-    ftx = VSEL(slip, VMUL(fsl, utx), ftx);
-    fty = VSEL(slip, VMUL(fsl, uty), fty);
-    ftz = VSEL(slip, VMUL(fsl, utz), ftz);
-    sx = VSEL(slip, zero, sx);
-    sy = VSEL(slip, zero, sy);
-    sz = VSEL(slip, zero, sz);
+    vd fnm = VADD(VMUL(mkn, xo), VMUL(cn, un)), mfn = VSUB(zero, fnm);
+    vd fc = VSEL(VGT(mfn, zero), mfn, zero);
+    vd cux = VMUL(cs, utx), cuy = VMUL(cs, uty), cuz = VMUL(cs, utz);
+    vd ftx = VADD(VMUL(ks, sx), cux), fty = VADD(VMUL(ks, sy), cuy), ftz = VADD(VMUL(ks, sz), cuz);
+    vd lim = VMUL(mus, fc), lim2 = VMUL(lim, lim);
+    vd f2 = VADD(VADD(VMUL(ftx, ftx), VMUL(fty, fty)), VMUL(ftz, ftz));
+    __mmask8 slip = VGT(f2, lim2);
+    vd fsc = VDIV(lim, _mm512_sqrt_pd(VSEL(slip, f2, one)));
+    vd sk = VSEL(VGT(VADD(VADD(VMUL(cux, cux), VMUL(cuy, cuy)), VMUL(cuz, cuz)), lim2), zero, iks);
+    ftx = VSEL(slip, VMUL(fsc, ftx), ftx);
+    fty = VSEL(slip, VMUL(fsc, fty), fty);
+    ftz = VSEL(slip, VMUL(fsc, ftz), ftz);
+    sx = VSEL(slip, VMUL(VSUB(ftx, cux), sk), sx);
+    sy = VSEL(slip, VMUL(VSUB(fty, cuy), sk), sy);
+    sz = VSEL(slip, VMUL(VSUB(ftz, cuz), sk), sz);
     vd mx = VCR(ny, ftz, nz, fty), my = VCR(nz, ftx, nx, ftz), mz = VCR(nx, fty, ny, ftx);
     vd b = VDIV(VMUL(VMUL(beta, si), sj), ssum), b2 = VMUL(b, b);
+    vd ib2 = VDIV(one, VSEL(VGT(b2, zero), b2, one));
     vd dwx = VSUB(wjx, wix), dwy = VSUB(wjy, wiy), dwz = VSUB(wjz, wiz);
     vd wtw = VADD(VADD(VMUL(nx, dwx), VMUL(ny, dwy)), VMUL(nz, dwz));
     vd cr = VDIV(VMUL(half, VSUB(ln, lp)), VMUL(lp, ln));
     vd wrx = VADD(VSUB(dwx, VMUL(wtw, nx)), VMUL(cr, VCR(ny, uz, nz, uy)));
     vd wry = VADD(VSUB(dwy, VMUL(wtw, ny)), VMUL(cr, VCR(nz, ux, nx, uz)));
     vd wrz = VADD(VSUB(dwz, VMUL(wtw, nz)), VMUL(cr, VCR(nx, uy, ny, ux)));
-    vd kr = VMUL(kn, b2), crr = VMUL(cn, b2), ktw = VMUL(two_ks, b2), ctw = VMUL(VMUL(v_c(2), cs), b2);
+    vd kroll = VMUL(kn, b2), croll = VMUL(cn, b2), ktw = VMUL(two_ks, b2);
+    vd ctw = VMUL(VMUL(v_c(2), cs), b2);
     tx = VADD(t2x, VMUL(wrx, h));
     ty = VADD(t2y, VMUL(wry, h));
     tz = VADD(t2z, VMUL(wrz, h));
-    vd mrmax = VMUL(VMUL(mur, b), fabsn);
-    vd th2 = VADD(VADD(VMUL(tx, tx), VMUL(ty, ty)), VMUL(tz, tz));
-    __mmask8 rslip = VGT(VMUL(VMUL(kr, kr), th2), VMUL(mrmax, mrmax));
-    vd thm = _mm512_sqrt_pd(th2);
-    vd rsc = VDIV(mrmax, VSEL(rslip, thm, one));
-    vd mrx = VSEL(rslip, VMUL(rsc, tx), VADD(VMUL(kr, tx), VMUL(crr, wrx)));
-    vd mry = VSEL(rslip, VMUL(rsc, ty), VADD(VMUL(kr, ty), VMUL(crr, wry)));
-    vd mrz = VSEL(rslip, VMUL(rsc, tz), VADD(VMUL(kr, tz), VMUL(crr, wrz)));
-    tx = VSEL(rslip, VSUB(tx, VMUL(wrx, h)), tx);
-    ty = VSEL(rslip, VSUB(ty, VMUL(wry, h)), ty);
-    tz = VSEL(rslip, VSUB(tz, VMUL(wrz, h)), tz);
+    vd cwx = VMUL(croll, wrx), cwy = VMUL(croll, wry), cwz = VMUL(croll, wrz);
+    vd mrx = VADD(VMUL(kroll, tx), cwx), mry = VADD(VMUL(kroll, ty), cwy);
+    vd mrz = VADD(VMUL(kroll, tz), cwz);
+    vd mrmax = VMUL(VMUL(mur, b), fc), mrmax2 = VMUL(mrmax, mrmax);
+    vd m2 = VADD(VADD(VMUL(mrx, mrx), VMUL(mry, mry)), VMUL(mrz, mrz));
+    __mmask8 rslip = VGT(m2, mrmax2);
+    vd rsc = VDIV(mrmax, _mm512_sqrt_pd(VSEL(rslip, m2, one)));
+    vd rk = VSEL(VGT(VADD(VADD(VMUL(cwx, cwx), VMUL(cwy, cwy)), VMUL(cwz, cwz)), mrmax2), zero,
+                 VMUL(ikn, ib2));
+    mrx = VSEL(rslip, VMUL(rsc, mrx), mrx);
+    mry = VSEL(rslip, VMUL(rsc, mry), mry);
+    mrz = VSEL(rslip, VMUL(rsc, mrz), mrz);
+    tx = VSEL(rslip, VMUL(VSUB(mrx, cwx), rk), tx);
+    ty = VSEL(rslip, VMUL(VSUB(mry, cwy), rk), ty);
+    tz = VSEL(rslip, VMUL(VSUB(mrz, cwz), rk), tz);
     tt = VADD(tt, VMUL(wtw, h));
-    vd mtmax = VMUL(VMUL(VMUL(mut, mus), b), fabsn);
-    __mmask8 tslip = VGT(_mm512_abs_pd(VMUL(ktw, tt)), mtmax);
+    vd ctu = VMUL(ctw, wtw), mtt = VADD(VMUL(ktw, tt), ctu);
+    vd mtmax = VMUL(VMUL(VMUL(mut, mus), b), fc);
+    __mmask8 tslip = VGT(_mm512_abs_pd(mtt), mtmax);
+    vd tk = VSEL(VGT(_mm512_abs_pd(ctu), mtmax), zero, VMUL(VMUL(half, iks), ib2));
     vd csgn = _mm512_castsi512_pd(_mm512_or_si512(
         _mm512_andnot_si512(sign, _mm512_castpd_si512(mtmax)),
-        _mm512_and_si512(sign, _mm512_castpd_si512(tt))));
-    vd mt = VSEL(tslip, csgn, VADD(VMUL(ktw, tt), VMUL(ctw, wtw)));
-    tt = VSEL(tslip, VSUB(tt, VMUL(wtw, h)), tt);
+        _mm512_and_si512(sign, _mm512_castpd_si512(mtt))));
+    vd mt = VSEL(tslip, csgn, mtt);
+    tt = VSEL(tslip, VMUL(VSUB(mt, ctu), tk), tt);
     vd Mx = VADD(mrx, VMUL(mt, nx)), My = VADD(mry, VMUL(mt, ny)), Mz = VADD(mrz, VMUL(mt, nz));
 #define ST(a, v) _mm512_storeu_pd(a, _mm512_maskz_mov_pd(touch, v))
     ST(o->fx + q, VADD(VMUL(fnm, nx), ftx));
@@ -556,7 +616,8 @@ void eng_contact_forces(eng_sim *sim)
 {
   const eng_material *mt = &sim->cfg.mat;
   kparams kp = {sim->cfg.h, mt->k_n, mt->k_s, mt->mu_s, mt->mu_r, mt->mu_t, mt->beta,
-                sim->cn_coef, sim->cs_coef};
+                sim->cn_coef, sim->cs_coef, mt->k_s > 0 ? 1.0 / mt->k_s : 0.0,
+                mt->k_n > 0 ? 1.0 / mt->k_n : 0.0};
   external_forces(sim);
   chunk_out o;
   double acc[3] = {0, 0, 0};

@@ -12,7 +12,9 @@
 #include <stdint.h>
 
 /* Bump when a change alters any physical result: it is part of every job id. */
-#define ENG_PHYSICS_VERSION "2" /* 2: the contact predictor includes the slow kick */
+/* 2: the contact predictor includes the slow kick; 3: the Coulomb slider holds at its
+ * limit, the springs are kept tangent, the limits use the compressive normal force */
+#define ENG_PHYSICS_VERSION "3"
 
 #define ENG_G 6.67430e-11 /* gravitational constant, m^3 kg^-1 s^-2 (CODATA 2018) */
 

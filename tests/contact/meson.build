@@ -1,6 +1,6 @@
 # Contact engine tests (issue 2). Each program is one concern; the expected values are
 # derived in each file's comment.
-contact_unit = ['restitution', 'unequal', 'oblique', 'rolling', 'gas', 'neighbors',
+contact_unit = ['restitution', 'unequal', 'oblique', 'rolling', 'slider', 'gas', 'neighbors',
                 'skin', 'determinism', 'restore', 'badinput', 'far', 'simd', 'heavy']
 foreach t : contact_unit
   src = 'test_contact_' + t + '.c'

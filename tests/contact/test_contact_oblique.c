@@ -4,12 +4,15 @@
  * a plane, normal fixed to 1e-5 rad during the contact) with v = (3, 0, -1). The contact
  * point keeps sliding when the friction impulse cannot stop its tangential motion:
  * Delta u_t = (1 + m r^2/I) mu_S J_n/m = 3.5 mu_S (1 + e) v_n = 1.33 < 3 (mu_S = 0.2,
- * e = 0.9). Then F_T = mu_S |F_N| at every step (the damping cap C_S |u_t| stays above it:
- * eps_S = 0.1 gives C_S ~ 630 N s/m, C_S |u_t| > 1000 N > mu_S max|F_N| ~ 200 N), so
- * J_t = mu_S int |F_N| dt. The normal impulse is int F_N dt; the two differ by the tension
- * phase at the end of the contact (the dashpot pulls when C_N |x'| > k_N x): for a damped
- * oscillator that phase carries a fraction 2 (g/w0)^2 e/(1 + e) = 0.1 % of J_n at
- * eps_N = 0.9 (g/w0 = 0.0335), so J_t/J_n = mu_S (1 + 0.2 %). Tolerance 2 % (issue).
+ * e = 0.9). Then F_T = mu_S F_c at every step, F_c = max(0, k_N x - C_N x') the
+ * compressive normal force (the slider holds at its limit; here the dashpot alone also
+ * exceeds it: eps_S = 0.1 gives C_S ~ 630 N s/m, C_S |u_t| > 1000 N > mu_S max F_c ~ 200 N,
+ * so the spring stays at 0), so J_t = mu_S int F_c dt. The normal impulse is int F_N dt;
+ * the two differ by the tension phase at the end of the contact (the dashpot pulls when
+ * C_N |x'| > k_N x, F_c = 0 there): for a damped oscillator that phase carries a fraction
+ * 2 (g/w0)^2 e/(1 + e) = 0.1 % of J_n at eps_N = 0.9 (g/w0 = 0.0335), so
+ * J_t/J_n = mu_S (1 + 0.1 %). Tolerance 2 % (issue). (Before the limits used |F_N|, the
+ * tension phase counted with its sign reversed: 1 + 0.2 %.)
  * B) Sticking. With v = (0.3, 0, -1), eps_S = 0.9 and mu_S = 10 the tangential spring holds
  * the contact point. The stuck contact point is a tangential oscillator of effective mass
  * m/(1 + m r^2/I) = m/3.5 on k_S = (2/7) k_N, i.e. of frequency sqrt(k_N/m), the same as

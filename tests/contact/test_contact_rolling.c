@@ -14,11 +14,9 @@
  * beta = 0.3 (limit mu_R beta = 0.315, rolling) and beta = 0.8 (limit mu_S = 0.6, sliding),
  * mu_S = 0.6, mu_R = 1.05: displacement < 1e-3 r at rest, > 0.1 r above.
  * The sphere starts in that static equilibrium, springs loaded (set through
- * eng_sim_restore: S = m g sin(theta)/k_S, theta_R = l_n F/k_R). Starting from unloaded
- * springs instead would be a sudden load: the spring overshoots to ~1.8x its static value,
- * slips, and the slip rule (S = 0) restarts the cycle, so the sphere creeps down in
- * stick-slip below the static limit; that is the model's response to an impact, not to a
- * static load.
+ * eng_sim_restore: S = m g sin(theta)/k_S, theta_R = l_n F/k_R). (The sudden load from
+ * unloaded springs, which crept in stick-slip under the earlier slip rule S = 0, is
+ * test_contact_slider's; the Coulomb slider holds there too.)
  *
  * Spin. On top (theta = 0) with an initial spin w0 (1 rad/s about x: rolling; 1 rad/s about
  * the normal z: twisting). With mu_R = 1.05, mu_T = 1.3 (beta = 0.5) the moments up to

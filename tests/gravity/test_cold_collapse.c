@@ -9,8 +9,11 @@
  * Why contacts do not matter here: N = 200 spheres of radius s = 2 m in R = 1 km
  * would fill a ball of only ~14 m, against the ~60-200 m bounce radius, so only a few
  * percent of the particles meet during the bounce (n sigma L ~ 1e-4 per m over a few
- * hundred m); the contacts are elastic (eps = 1) so that the few that happen do not
- * dissipate sub-clumps into a dense core; the softening length s = 2 m is far below
+ * hundred m); the contacts are elastic (eps = 1) and frictionless (mu_S = mu_R = mu_T = 0)
+ * so that the few that happen do not dissipate sub-clumps into a dense core (with the
+ * Coulomb slider a sliding contact dissipates mu_S F_N |u_t| even at eps_S = 1: with the
+ * default mu_S the core clumps and its minimum comes late; the earlier slider, which
+ * dropped to the dashpot's force on slip, dissipated nothing at eps_S = 1); the softening length s = 2 m is far below
  * every collective scale. Contacts are still resolved: near the centre the infall
  * speed reaches sqrt(2 G M/r) ~ 10 m/s at r ~ 20 m; with h = 0.157 s/(6 v),
  * v = 2.9 R/t_ff, and t_c = 10 h, such an impact's overlap 10 m/s t_c/pi is ~0.3 s,
@@ -55,6 +58,9 @@ int main(void)
   eng_config_default(&c);
   c.mat.eps_n = 1.0;
   c.mat.eps_s = 1.0;
+  c.mat.mu_s = 0.0;
+  c.mat.mu_r = 0.0;
+  c.mat.mu_t = 0.0;
   c.skin = 30.0;
   double mu = 0.5 * p.m[0], le = log(c.mat.eps_n);
   c.mat.k_n = mu * (M_PI * M_PI + le * le) / (tc * tc);   /* DESIGN section 7: t_c */

@@ -180,13 +180,16 @@ int main(void)
   /* 4. A bad time step shows. The settled pile hardly moves, so excite it: every particle
    * gets a random velocity of 0.05 m/s (xorshift, fixed seed; kinetic energy ~1e-3 |E_0|,
    * overlap swing ~0.1 m, far below the 3 % guard), and the contacts are made elastic
-   * (eps_n = eps_s = 1) so that damping cannot hide the integrator's error. Kick-drift-kick
+   * (eps_n = eps_s = 1) and frictionless (mu_S = mu_R = mu_T = 0) so that damping cannot
+   * hide the integrator's error (a Coulomb slider dissipates mu_S F_N |u_t| at every
+   * slipping contact: a steady loss far above the swing; the earlier slider, which fell to
+   * the dashpot's force on slip, dissipated nothing at eps_S = 1). Kick-drift-kick
    * on a contact spring of frequency w keeps a shadow energy; the energy at synchronised
    * states swings about it with relative amplitude ~(w h)^2/4, w ~ pi/t_c: the swings, and
    * so the largest rise above the running minimum, scale as h^2, (50/10.5)^2 = 22.7 from
-   * h = t_c/50 to t_c/10.5 (the largest h the config check allows is t_c/10). Friction and
-   * rolling slip only remove energy. We require a factor 5: the h^2 law with room for the
-   * nonlinear contact births and deaths of the lattice. */
+   * h = t_c/50 to t_c/10.5 (the largest h the config check allows is t_c/10). We require
+   * a factor 5: the h^2 law with room for the nonlinear contact births and deaths of the
+   * lattice. */
   uint64_t s = 88172645463325252ull;
   for (size_t i = 0; i < p.n; i++) {
     double u[3];
@@ -201,6 +204,7 @@ int main(void)
   for (int k = 0; k < 2; k++) {
     job_config(&job, &p, spcs[k], ENG_GRAVITY_DIRECT, &cfg);
     cfg.mat.eps_n = cfg.mat.eps_s = 1;
+    cfg.mat.mu_s = cfg.mat.mu_r = cfg.mat.mu_t = 0;
     /* the h law shows at every step's synchronised state; a K-block of 20 steps (the
      * default) spans 0.4 t_c here and samples the contact swing too coarsely */
     cfg.grav_every = 1;

@@ -1,5 +1,5 @@
 # Benchmarks (never tests): built here, run by tools/bench.sh NAME.
-foreach b : ['contacts', 'gravity', 'piles', 'accuracy', 'stability']
+foreach b : ['contacts', 'gravity', 'piles', 'accuracy', 'stability', 'material']
   if fs.exists('bench_' + b + '.c')
     executable('bench_' + b, 'bench_' + b + '.c', dependencies: [engine_dep, m_dep])
   endif
