@@ -25,6 +25,8 @@ typedef enum eng_status {
   ENG_ERR_NOMEM,     /* allocation failed */
   ENG_ERR_NUMERICAL, /* NaN/Inf, runaway overlap or velocity: the message gives the cause */
   ENG_ERR_STATE,     /* API misuse (wrong sizes, restoring foreign state) */
+  ENG_ERR_PHYSICAL,  /* a physical outcome, not an error of the numerics: the body cannot
+                      * hold the state asked for (a spin beyond its strength) */
   ENG_STOPPED        /* the progress callback asked to stop; the state is consistent */
 } eng_status;
 

@@ -75,10 +75,10 @@ eng_status eng_pile_settle(eng_sim *sim, const eng_pile_settle_opts *o,
     if (t >= o->t_min && ke < o->ke_stop) break;
     if (t >= o->t_max) {
       if (o->accept_at_max) break;
-      if (err) snprintf(err, errlen, "%s: not settled after %.0f s of simulated time: kinetic "
-                        "energy in the co-rotating frame %.3g J, wanted < %.3g J",
-                        o->stage, t, ke, o->ke_stop);
-      return ENG_ERR_NUMERICAL;
+      if (err) snprintf(err, errlen, "still flowing after %.0f s of simulated time (%s): "
+                        "kinetic energy in the co-rotating frame %.3g J, settled below %.3g J",
+                        t, o->stage, ke, o->ke_stop);
+      return ENG_ERR_PHYSICAL;
     }
     if (cb && cb(o->stage, fmin(1.0, t / o->t_max), user)) return ENG_STOPPED;
     if (f < 1.0) damp(eng_sim_particles_mut(sim), &s, f);

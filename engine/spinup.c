@@ -48,6 +48,11 @@ eng_status eng_pile_spinup(const eng_pile_params *pp, eng_particles *p, eng_pile
                             pp->settle_drag, 10L * pp->grav_every, 0.0, 0};
   double t = 0.0, ke = 0.0;
   st = eng_pile_settle(sim, &o, cb, user, &t, &ke, err, errlen);
+  if (st == ENG_ERR_PHYSICAL && err) { /* a spin the body cannot hold: say so */
+    char why[512];
+    snprintf(why, sizeof why, "%s", err);
+    snprintf(err, errlen, "the body does not hold P0 = %.4g h: %s", pp->period / 3600, why);
+  }
   if (st == ENG_OK) {
     eng_particles q;
     st = eng_pile_copy_by_id(eng_sim_particles(sim), &q, err, errlen);

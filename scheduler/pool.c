@@ -377,7 +377,8 @@ static void on_line(worker *w, char *line) {
              cJSON_IsString(msg) ? msg->valuestring : "(no message)");
     /* bad input and a numerical failure repeat identically (the run is deterministic):
      * no retry. io, internal and timeout (max_wall spent, checkpointed) are retried. */
-    fail_job(w, reason, !strcmp(kind, "bad_input") || !strcmp(kind, "numerical"));
+    fail_job(w, reason, !strcmp(kind, "bad_input") || !strcmp(kind, "numerical") ||
+                        !strcmp(kind, "physical"));
     w->after_error = 1;
     dispatch(w);
   } else if (strcmp(t, "progress")) {

@@ -57,7 +57,7 @@ int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
   }
   if (st != ENG_OK) {
     *kind = st == ENG_STOPPED ? "stopped" : st == ENG_ERR_NUMERICAL ? "numerical" :
-            st == ENG_ERR_NOMEM ? "internal" : "bad_input";
+            st == ENG_ERR_PHYSICAL ? "physical" : st == ENG_ERR_NOMEM ? "internal" : "bad_input";
     return -1;
   }
   snprintf(info->builder, sizeof info->builder, "eng_pile_build %s (pile v%s): N = %zu, settled %.0f s",

@@ -30,7 +30,7 @@ void wrk_pile_engine_params(const wrk_job *job, eng_pile_params *pp);
 /* Fetches the settled, spun-up pile for job from packings_dir (or builds it with
  * eng_pile_build, cb/user its progress callback, and stores it). p is allocated here.
  * Returns 0, or -1 with err and *kind one of "io", "bad_input", "numerical",
- * "internal", or "stopped" (the callback asked to stop). */
+ * "physical" (the body does not hold P0), "internal", or "stopped" (the callback asked to stop). */
 int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
                  wrk_pile_info *info, eng_pile_progress_fn cb, void *user,
                  const char **kind, char *err, size_t errlen);

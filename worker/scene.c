@@ -637,7 +637,7 @@ wrk_job_rc wrk_scene_run(const wrk_job *job, wrk_ctx *ctx)
       return WRK_JOB_STOPPED;
     }
     wrk_proto_error(job->id, kind, err, NULL);
-    if (strcmp(kind, "numerical") == 0) return WRK_JOB_FAILED;
+    if (strcmp(kind, "numerical") == 0 || strcmp(kind, "physical") == 0) return WRK_JOB_FAILED;
     return strcmp(kind, "io") == 0 ? WRK_JOB_IO : strcmp(kind, "internal") == 0 ? WRK_JOB_INTERNAL : WRK_JOB_FAILED;
   }
   if (setup_sim(&r, &pile, err, sizeof err, &kind) != 0) {

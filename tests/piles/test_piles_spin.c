@@ -10,7 +10,11 @@
  * period stays within the 1 % the issue allows. The thresholds are the issue's.
  * The spin-up itself conserves L from the rigid start, so the settled period must also be
  * within 1 % of P0 (deformation during settling changes I by far less).
- * Reduced N (r = 150 m: N ~ 150-200) keeps the hour at ~14,000 steps of h = t_c/30. */
+ * Reduced N (r = 150 m: N ~ 150-200) keeps the hour at ~14,000 steps of h = t_c/30.
+ * A spin no cohesionless body holds is a physical outcome, not a numerical failure: at
+ * P0 = 1.5 h, Omega_hat ~ 1.4, above 1 (the surface's orbital rate for a sphere, every
+ * friction angle's limit), the pile sheds and never settles: eng_pile_build returns
+ * ENG_ERR_PHYSICAL and says "does not hold P0 = 1.5 h". */
 #include "common.h"
 
 static void hold(eng_packing packing, double r, const char *name)
@@ -65,9 +69,26 @@ static void hold(eng_packing packing, double r, const char *name)
   eng_particles_free(&p);
 }
 
+static void too_fast(void)
+{
+  eng_pile_params pp;
+  eng_pile_default(&pp, ENG_PACK_RCP);
+  pp.particle_radius = 150;
+  pp.period = 1.5 * 3600;
+  eng_particles p;
+  eng_pile_report rep;
+  char err[512] = "";
+  eng_status st = eng_pile_build(&pp, &p, &rep, NULL, NULL, err, sizeof err);
+  printf("# P0 = 1.5 h: %s: %s\n", eng_status_name(st), err);
+  CHECK(st == ENG_ERR_PHYSICAL && strstr(err, "does not hold P0 = 1.5 h"),
+        "P0 = 1.5 h: a physical outcome that says so");
+  if (st == ENG_OK) eng_particles_free(&p);
+}
+
 int main(void)
 {
   traps();
+  too_fast();
   hold(ENG_PACK_HCP, 150, "HCP r = 150 m");
   hold(ENG_PACK_RCP, 150, "RCP r = 150 m");
   return failures ? 1 : 0;
