@@ -71,6 +71,8 @@ typedef struct db_queued {
   char *params;
   int retries;        /* of the first campaign holding it */
   double heartbeat_s;
+  char *worker;       /* the last attempt's worker ("slurm:<array job>_<task>"), or NULL */
+  char *note;         /* its worker_start (Slurm: "queued" or "running"), or NULL */
 } db_queued;
 
 /* Pending jobs in dispatch order (campaign creation order, then ord), optionally of one
@@ -78,8 +80,15 @@ typedef struct db_queued {
 int db_queue_pending(db *d, const char *campaign, db_queued **out, size_t *n,
                      char *err, size_t errlen);
 void db_queued_free(db_queued *q, size_t n);
+/* Running jobs whose worker starts with prefix ("slurm:"), in the same order and form. */
+int db_queue_held(db *d, const char *campaign, const char *prefix, db_queued **out, size_t *n,
+                  char *err, size_t errlen);
+/* A running job's worker and its note (worker_start; Slurm jobs: "queued" or "running"). */
+int db_job_relabel(db *d, const char *id, const char *worker, const char *note, char *err,
+                   size_t errlen);
 
-/* Jobs left 'running' (by a scheduler that died): id, worker pid, its start stamp. */
+/* Jobs left 'running' by a local pool (a scheduler that died): id, worker pid, its start
+ * stamp. Jobs held by Slurm are not touched here or by db_queue_recover. */
 typedef int (*db_running_cb)(void *ud, const char *id, long long pid, const char *start);
 int db_queue_running(db *d, db_running_cb cb, void *ud, char *err, size_t errlen);
 /* Every 'running' job back to 'pending' (attempts kept), with an event each. */
@@ -132,6 +141,12 @@ int db_fragments(db *d, const char *campaign, const db_filter *f, size_t nf, db_
 /* One job by id or unique id prefix: its row, then its result row (if any). */
 int db_job_show(db *d, const char *id_prefix, db_row_cb job_cb, db_row_cb result_cb,
                 db_row_cb fragment_cb, db_row_cb event_cb, void *ud, char *err, size_t errlen);
+
+/* Per campaign and backend ("local" or "slurm", from the last attempt's worker) the jobs
+ * that are not pending by state (a Slurm job running: "queued" or "running"), with the
+ * mean and longest run_s of the done ones: columns campaign, backend, state, jobs,
+ * mean_run_s, max_run_s. */
+int db_backends(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, size_t errlen);
 
 /* Failed jobs with their reasons. */
 int db_failed(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, size_t errlen);

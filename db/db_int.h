@@ -39,5 +39,7 @@ int db_rows(db *d, sqlite3_stmt *st, db_row_cb cb, void *ud, char *err, size_t e
 int db_tx_enter(db *d, int *mine, char *err, size_t errlen);
 int db_tx_leave(db *d, int mine, int rc, char *err, size_t errlen);
 double db_now(void);
+/* A job whose last attempt ran on this host's pool (a Slurm job's worker is "slurm:..."). */
+#define DB_LOCAL_JOB "(worker IS NULL OR worker NOT LIKE 'slurm:%')"
 
 #endif

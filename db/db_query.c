@@ -241,3 +241,20 @@ int db_failed(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, si
   sqlite3_finalize(st);
   return rc;
 }
+
+int db_backends(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, size_t errlen) {
+  sqlite3_stmt *st;
+  int rc = db_prep(d,
+      "SELECT c.name AS campaign, CASE WHEN j.worker LIKE 'slurm:%' THEN 'slurm' ELSE 'local' END "
+      "AS backend, CASE WHEN j.state = 'running' AND j.worker LIKE 'slurm:%' THEN "
+      "coalesce(j.worker_start, 'queued') ELSE j.state END AS state, count(*) AS jobs, "
+      "avg(j.run_s) AS mean_run_s, max(j.run_s) AS max_run_s FROM jobs j "
+      "JOIN campaign_jobs cj ON cj.job_id = j.id JOIN campaigns c ON c.id = cj.campaign_id "
+      "WHERE j.state != 'pending' AND (?1 IS NULL OR c.name = ?1) "
+      "GROUP BY c.id, 2, 3 ORDER BY c.id, 2, 3", &st, err, errlen);
+  if (rc) return rc;
+  sqlite3_bind_text(st, 1, campaign, -1, SQLITE_STATIC);
+  rc = db_rows(d, st, cb, ud, err, errlen);
+  sqlite3_finalize(st);
+  return rc;
+}

@@ -14,21 +14,26 @@ static const char *const result_cols[] = {
     "max_overlap_frac", "engine_version", "build_id", "final_state_hash", "settings"};
 #define N_RESULT_COLS (sizeof result_cols / sizeof result_cols[0])
 
-int db_queue_pending(db *d, const char *campaign, db_queued **out, size_t *n,
-                     char *err, size_t errlen) {
+/* held == NULL: the pending jobs; else the running ones whose worker starts with held. */
+static int queue_select(db *d, const char *campaign, const char *held, db_queued **out,
+                        size_t *n, char *err, size_t errlen) {
   sqlite3_stmt *st;
   *out = NULL;
   *n = 0;
   /* A job held by several campaigns is dispatched once, at its earliest place; the bare
    * columns come from the row that gives min(k) (SQLite's min/max rule). */
   int rc = db_prep(d,
-      "SELECT j.id, j.params, c.retries, c.heartbeat_s, min(c.id * 4294967296 + cj.ord) AS k "
+      "SELECT j.id, j.params, c.retries, c.heartbeat_s, j.worker, j.worker_start, "
+      "min(c.id * 4294967296 + cj.ord) AS k "
       "FROM jobs j JOIN campaign_jobs cj ON cj.job_id = j.id "
       "JOIN campaigns c ON c.id = cj.campaign_id "
-      "WHERE j.state = 'pending' AND (?1 IS NULL OR c.name = ?1) GROUP BY j.id ORDER BY k",
+      "WHERE (?2 IS NULL AND j.state = 'pending' OR j.state = 'running' AND "
+      "substr(j.worker, 1, length(?2)) = ?2) AND (?1 IS NULL OR c.name = ?1) "
+      "GROUP BY j.id ORDER BY k",
       &st, err, errlen);
   if (rc) return rc;
   sqlite3_bind_text(st, 1, campaign, -1, SQLITE_STATIC);
+  sqlite3_bind_text(st, 2, held, -1, SQLITE_STATIC);
   size_t cap = 0;
   db_queued *q = NULL;
   for (;;) {
@@ -51,6 +56,10 @@ int db_queue_pending(db *d, const char *campaign, db_queued **out, size_t *n,
     q[*n].params = strdup((const char *)sqlite3_column_text(st, 1));
     q[*n].retries = sqlite3_column_int(st, 2);
     q[*n].heartbeat_s = sqlite3_column_double(st, 3);
+    const char *w = (const char *)sqlite3_column_text(st, 4);
+    q[*n].worker = w ? strdup(w) : NULL;
+    const char *note = (const char *)sqlite3_column_text(st, 5);
+    q[*n].note = note ? strdup(note) : NULL;
     (*n)++;
   }
   sqlite3_finalize(st);
@@ -63,8 +72,20 @@ int db_queue_pending(db *d, const char *campaign, db_queued **out, size_t *n,
   return DB_OK;
 }
 
+int db_queue_pending(db *d, const char *campaign, db_queued **out, size_t *n,
+                     char *err, size_t errlen) {
+  return queue_select(d, campaign, NULL, out, n, err, errlen);
+}
+
+int db_queue_held(db *d, const char *campaign, const char *prefix, db_queued **out, size_t *n,
+                  char *err, size_t errlen) {
+  return queue_select(d, campaign, prefix, out, n, err, errlen);
+}
+
 void db_queued_free(db_queued *q, size_t n) {
   for (size_t i = 0; i < n; i++) {
+    free(q[i].worker);
+    free(q[i].note);
     free(q[i].id);
     free(q[i].params);
   }
@@ -73,8 +94,8 @@ void db_queued_free(db_queued *q, size_t n) {
 
 int db_queue_running(db *d, db_running_cb cb, void *ud, char *err, size_t errlen) {
   sqlite3_stmt *st;
-  int rc = db_prep(d, "SELECT id, worker_pid, worker_start FROM jobs WHERE state = 'running'",
-                   &st, err, errlen);
+  int rc = db_prep(d, "SELECT id, worker_pid, worker_start FROM jobs WHERE state = 'running' AND "
+                   DB_LOCAL_JOB, &st, err, errlen);
   if (rc) return rc;
   while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
     const char *start = (const char *)sqlite3_column_text(st, 2);
@@ -108,8 +129,10 @@ int db_queue_recover(db *d, size_t *n, char *err, size_t errlen) {
   if ((rc = db_tx_enter(d, &mine, err, errlen))) return rc;
   rc = db_exec(d, "INSERT INTO events (job_id, at, kind, message) SELECT id, "
                   "(julianday('now') - 2440587.5) * 86400.0, 'recovered', 'left running by a scheduler that stopped; "
-                  "back to pending' FROM jobs WHERE state = 'running'", err, errlen);
-  if (!rc) rc = db_exec(d, "UPDATE jobs SET state = 'pending' WHERE state = 'running'", err, errlen);
+                  "back to pending' FROM jobs WHERE state = 'running' AND " DB_LOCAL_JOB, err, errlen);
+  if (!rc)
+    rc = db_exec(d, "UPDATE jobs SET state = 'pending' WHERE state = 'running' AND " DB_LOCAL_JOB,
+                 err, errlen);
   if (!rc) *n = (size_t)sqlite3_changes(d->h);
   return db_tx_leave(d, mine, rc, err, errlen);
 }
@@ -253,5 +276,22 @@ int db_job_requeue(db *d, const char *id, const char *reason, char *err, size_t 
     db_release(st);
   }
   if (!rc) rc = add_event(d, id, "interrupted", reason, err, errlen);
+  return db_tx_leave(d, mine, rc, err, errlen);
+}
+
+int db_job_relabel(db *d, const char *id, const char *worker, const char *note, char *err,
+                   size_t errlen) {
+  sqlite3_stmt *st;
+  int mine, rc;
+  if ((rc = db_tx_enter(d, &mine, err, errlen))) return rc;
+  rc = db_stmt(d, "UPDATE jobs SET worker = ?2, worker_start = ?3 WHERE id = ?1 AND state = 'running'",
+               &st, err, errlen);
+  if (!rc) {
+    sqlite3_bind_text(st, 1, id, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 2, worker, -1, SQLITE_STATIC);
+    sqlite3_bind_text(st, 3, note, -1, SQLITE_STATIC);
+    if (sqlite3_step(st) != SQLITE_DONE) rc = db_sql_err(d, err, errlen, "job relabel");
+    db_release(st);
+  }
   return db_tx_leave(d, mine, rc, err, errlen);
 }

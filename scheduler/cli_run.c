@@ -15,7 +15,10 @@
 static void help(FILE *f) {
   fprintf(f,
       "usage: rubble run [--db FILE] [--workers K] [--campaign NAME] [--worker PATH]\n"
-      "                  [--retries N] [--heartbeat S] [--grace S] [--json]\n\n"
+      "                  [--retries N] [--heartbeat S] [--grace S] [--json]\n"
+      "       rubble run --backend slurm [--partition P] [--account A] [--time HH:MM:SS]\n"
+      "                  [--cpus-per-task C] [--array-limit K] [--jobs-per-task M]\n"
+      "                  [--sbatch-arg ARG]... [--poll S] [--db FILE] [--campaign NAME] ...\n\n"
       "Runs the pending jobs on K rubble-worker processes (default: the number of cores).\n"
       "Jobs left running by a scheduler that died (kill -9, reboot) go back to pending\n"
       "first and resume from their checkpoints; nothing done is redone. A worker silent\n"
@@ -28,7 +31,15 @@ static void help(FILE *f) {
       "  --heartbeat S   override the campaign's heartbeat_s\n"
       "  --grace S       after Ctrl-C, SIGKILL workers still running after S s (30)\n"
       "  --json          progress and summary as JSON lines\n"
-      "Worker stderr is appended to FILE.workers.log; files go to runs/<job-id>/ beside FILE.\n");
+      "Worker stderr is appended to FILE.workers.log; files go to runs/<job-id>/ beside FILE.\n\n"
+      "--backend slurm submits the pending jobs as Slurm array jobs instead (sbatch; the\n"
+      "database's folder must be shared with the nodes: jobs/, results/, runs/, slurm/\n"
+      "go there) and polls squeue and results/ every --poll S seconds (5) until all are\n"
+      "done or failed. Ctrl-C leaves the Slurm jobs running; running it again collects\n"
+      "them and submits only what is neither done nor queued. --jobs-per-task M runs M\n"
+      "jobs one after another in each array task; --array-limit K runs at most K tasks\n"
+      "at once; --sbatch-arg passes one more option to sbatch. Tasks never open the\n"
+      "database. See README.md, \"On a cluster\".\n");
 }
 
 static int lock_db(const char *dbp) {
@@ -54,17 +65,40 @@ int sch_cli_run(int argc, char **argv) {
       {"campaign", required_argument, NULL, 'c'}, {"worker", required_argument, NULL, 'W'},
       {"retries", required_argument, NULL, 'r'},  {"heartbeat", required_argument, NULL, 'b'},
       {"grace", required_argument, NULL, 'g'},    {"json", no_argument, NULL, 'j'},
-      {"help", no_argument, NULL, 'h'},           {0, 0, 0, 0}};
+      {"help", no_argument, NULL, 'h'},           {"backend", required_argument, NULL, 'B'},
+      /* the Slurm backend's options, handed to sch_slurm_opt by name */
+      {"partition", required_argument, NULL, 'S'}, {"account", required_argument, NULL, 'S'},
+      {"time", required_argument, NULL, 'S'},     {"cpus-per-task", required_argument, NULL, 'S'},
+      {"array-limit", required_argument, NULL, 'S'}, {"jobs-per-task", required_argument, NULL, 'S'},
+      {"sbatch-arg", required_argument, NULL, 'S'}, {"poll", required_argument, NULL, 'S'},
+      {0, 0, 0, 0}};
   sch_run_opts o = {0};
   o.db_path = sch_default_db();
   o.workers = (int)sysconf(_SC_NPROCESSORS_ONLN);
   o.retries = -1;
   o.stop_grace_s = 30;
   const char *worker = NULL;
-  int c;
+  sch_slurm_opts so = {.jobs_per_task = 1};
+  int c, slurm = 0, li, slurm_opt = 0;
   char *end;
-  while ((c = getopt_long(argc, argv, "hd:k:c:W:r:b:g:", opts, NULL)) != -1) {
+  while ((c = getopt_long(argc, argv, "hd:k:c:W:r:b:g:", opts, &li)) != -1) {
     switch (c) {
+    case 'B':
+      if (strcmp(optarg, "local") && strcmp(optarg, "slurm")) {
+        fprintf(stderr, "rubble run: --backend %s: expected local or slurm\n", optarg);
+        return 2;
+      }
+      slurm = !strcmp(optarg, "slurm");
+      break;
+    case 'S': {
+      char e[512];
+      if (sch_slurm_opt(&so, opts[li].name, optarg, e, sizeof e)) {
+        fprintf(stderr, "rubble run: %s\n", e);
+        return 2;
+      }
+      slurm_opt = 1;
+      break;
+    }
     case 'd': o.db_path = optarg; break;
     case 'c': o.campaign = optarg; break;
     case 'W': worker = optarg; break;
@@ -102,6 +136,10 @@ int sch_cli_run(int argc, char **argv) {
     }
   }
   if (o.workers < 1) o.workers = 1;
+  if (slurm_opt && !slurm) {
+    fprintf(stderr, "rubble run: Slurm options need --backend slurm\n");
+    return 2;
+  }
   char wpath[4096], err[1024];
   if (sch_find_worker(worker, wpath, sizeof wpath, err, sizeof err)) {
     fprintf(stderr, "rubble run: %s\n", err);
@@ -127,7 +165,8 @@ int sch_cli_run(int argc, char **argv) {
     fprintf(stderr, "rubble run: %zu job(s) left running by a stopped scheduler are pending again\n",
             recovered);
   sch_run_stats st;
-  int rc = sch_pool_run(d, &o, &st, err, sizeof err);
+  int rc = slurm ? sch_slurm_run(d, &o, &so, &st, err, sizeof err)
+                 : sch_pool_run(d, &o, &st, err, sizeof err);
   db_close(d);
   close(lock);
   if (rc) {

@@ -18,12 +18,13 @@ static const struct {
     {"show", sch_cli_show, "one job: parameters, state, result, fragments, files"},
     {"map", sch_cli_map, "the outcome-map figure (PNG or SVG) of a campaign"},
     {"theory", sch_cli_theory, "Holsapple limits: tidal d_limit and spin limits"},
+    {"slurm-task", sch_cli_slurm_task, "one Slurm array task (submitted by run --backend slurm)"},
 };
 #define N_CMDS (sizeof cmds / sizeof cmds[0])
 
 static void usage(FILE *f) {
   fprintf(f, "usage: rubble COMMAND [options]   (rubble COMMAND --help for each)\n\ncommands:\n");
-  for (size_t i = 0; i < N_CMDS; i++) fprintf(f, "  %-8s %s\n", cmds[i].name, cmds[i].what);
+  for (size_t i = 0; i < N_CMDS; i++) fprintf(f, "  %-10s %s\n", cmds[i].name, cmds[i].what);
   fprintf(f, "\nThe database is --db FILE, else $RUBBLE_DB, else ./rubble.db.\n");
 }
 

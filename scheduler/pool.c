@@ -345,6 +345,12 @@ static void on_result(worker *w, const char *line) {
   dispatch(w);
 }
 
+/* bad input and a numerical failure repeat identically (the run is deterministic): no
+ * retry. io, internal and timeout (max_wall spent, checkpointed) are retried. */
+int sch_error_permanent(const char *kind) {
+  return !strcmp(kind, "bad_input") || !strcmp(kind, "numerical");
+}
+
 static void on_line(worker *w, char *line) {
   pool *pl = w->pl;
   w->last_seen = now_s();
@@ -375,9 +381,7 @@ static void on_line(worker *w, char *line) {
     char reason[1024];
     snprintf(reason, sizeof reason, "worker error (%s): %s", kind,
              cJSON_IsString(msg) ? msg->valuestring : "(no message)");
-    /* bad input and a numerical failure repeat identically (the run is deterministic):
-     * no retry. io, internal and timeout (max_wall spent, checkpointed) are retried. */
-    fail_job(w, reason, !strcmp(kind, "bad_input") || !strcmp(kind, "numerical"));
+    fail_job(w, reason, sch_error_permanent(kind));
     w->after_error = 1;
     dispatch(w);
   } else if (strcmp(t, "progress")) {

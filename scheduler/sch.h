@@ -120,6 +120,29 @@ int sch_pool_recover(db *d, double wait_s, size_t *n, char *err, size_t errlen);
 /* /proc start time of a process, "" if unknown (pid reuse guard). */
 void sch_proc_start(long long pid, char *out, size_t outlen);
 
+/* Worker error kinds that repeat identically (the run is deterministic): no retry. */
+int sch_error_permanent(const char *kind);
+
+/* ---- slurm.c: the Slurm backend of `rubble run`; slurm_task.c: one array task ---- */
+#define SCH_SLURM_EXTRA 32
+typedef struct sch_slurm_opts {
+  const char *partition, *account, *time; /* NULL: Slurm's defaults */
+  int cpus_per_task;                      /* 0: Slurm's default */
+  int array_limit;                        /* 0: no %K limit */
+  int jobs_per_task;                      /* >= 1 */
+  double poll_s;                          /* squeue and results/ every poll_s (5) */
+  const char *extra[SCH_SLURM_EXTRA];     /* --sbatch-arg, one argv element each */
+  int n_extra;
+} sch_slurm_opts;
+/* One option (name without "--") of `rubble run --backend slurm`; -1 and err if bad. */
+int sch_slurm_opt(sch_slurm_opts *so, const char *name, const char *arg, char *err, size_t errlen);
+/* Submits the pending jobs (o->campaign, o->worker, o->retries apply) and polls until
+ * every job is done or failed, or Ctrl-C (the Slurm jobs keep running: st->interrupted). */
+int sch_slurm_run(db *d, const sch_run_opts *o, const sch_slurm_opts *so, sch_run_stats *st,
+                  char *err, size_t errlen);
+/* Writes text to path through a temporary file, fsync and rename (and fsyncs the folder). */
+int sch_write_atomic(const char *path, const char *text, char *err, size_t errlen);
+
 /* ---- progress.c ---- */
 typedef struct sch_progress sch_progress;
 sch_progress *sch_progress_new(long long total, int json);
@@ -190,5 +213,6 @@ int sch_cli_export(int argc, char **argv);
 int sch_cli_show(int argc, char **argv);
 int sch_cli_map(int argc, char **argv);
 int sch_cli_theory(int argc, char **argv);
+int sch_cli_slurm_task(int argc, char **argv);
 
 #endif

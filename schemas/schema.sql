@@ -35,9 +35,9 @@ CREATE TABLE jobs (
   started_at      REAL,                 -- last dispatch
   finished_at     REAL,                 -- done or failed
   run_s           REAL,                 -- wall time of the finishing attempt, s
-  worker          TEXT,                 -- worker slot and pid of the last attempt
+  worker          TEXT,                 -- worker slot and pid of the last attempt; Slurm: slurm:<array job>_<task>
   worker_pid      INTEGER,
-  worker_start    TEXT,                 -- the worker's process start time (/proc), pid reuse guard
+  worker_start    TEXT,                 -- the worker's process start time (/proc), pid reuse guard; Slurm: queued | running
   progress        REAL,                 -- last reported fraction 0..1
   sim_t           REAL,                 -- last reported simulated time, s
   eta_s           REAL                  -- last reported remaining wall time, s

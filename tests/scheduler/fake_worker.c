@@ -9,7 +9,9 @@
  *   FAKE_LOG=FILE    appends "computed ID" when a job's result is computed (not replayed)
  * Checkpoint: <output.dir>/<id>/ckpt holds the next step (temporary file + rename);
  * <id>/result.json holds a finished result, which a rerun replays instead of recomputing.
- * SIGTERM or EOF on stdin mid-job: checkpoint, exit 75 (as the real worker). */
+ * SIGTERM or EOF on stdin mid-job: checkpoint, exit 75 (as the real worker).
+ * `fake_worker run JOB.json` runs one job file as `rubble-worker run` does (Slurm tasks):
+ * stdin is not watched, a crash or hang as above, exit 75 on SIGTERM. */
 #define _GNU_SOURCE
 #include <errno.h>
 #include <fcntl.h>
@@ -120,7 +122,12 @@ static char *make_result(const cJSON *job, const char *id, long steps) {
 }
 
 /* Waits up to ms for stdin; returns 1 on EOF. */
+static int g_run_mode;
 static int stdin_eof(int ms) {
+  if (g_run_mode) {
+    usleep((useconds_t)ms * 1000);
+    return 0;
+  }
   struct pollfd p = {.fd = 0, .events = POLLIN};
   int r = poll(&p, 1, ms);
   if (r > 0 && (p.revents & (POLLIN | POLLHUP))) {
@@ -201,8 +208,21 @@ static int run_job(cJSON *job) {
   return 0;
 }
 
-int main(void) {
+int main(int argc, char **argv) {
   signal(SIGTERM, on_term);
+  if (argc == 3 && !strcmp(argv[1], "run")) {
+    char *text = read_file(argv[2]);
+    cJSON *job = text ? cJSON_Parse(text) : NULL;
+    free(text);
+    if (!job) {
+      fprintf(stderr, "fake_worker: %s: cannot read the job\n", argv[2]);
+      return 66;
+    }
+    g_run_mode = 1;
+    run_job(job);
+    cJSON_Delete(job);
+    return 0;
+  }
   char *line = NULL;
   size_t cap = 0;
   ssize_t n;
