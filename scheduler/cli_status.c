@@ -10,14 +10,56 @@
 static void help(FILE *f) {
   fprintf(f,
       "usage: rubble status [--db FILE] [--campaign NAME] [--json]\n\n"
-      "Pending, running, done and failed jobs per campaign, then each failed job with the\n"
-      "reason of its last attempt.\n");
+      "Pending, running, done and failed jobs per campaign; per backend (local, slurm) the\n"
+      "jobs running (Slurm: queued or running) and done with their mean and longest run\n"
+      "time; then each failed job with the reason of its last attempt.\n");
 }
 
 typedef struct st_ud {
   int json;
   cJSON *arr;
+  cJSON *backends; /* the current campaign's, JSON */
+  char line[512];  /* the current backend's text line */
+  char backend[16];
+  db *d;
 } st_ud;
+
+static void backend_flush(st_ud *s) {
+  if (*s->line) printf("  %-8s%s\n", s->backend, s->line);
+  s->line[0] = '\0';
+}
+
+/* One db_backends row: campaign, backend, state, jobs, mean_run_s, max_run_s. */
+static int backend_row(void *ud, int ncol, const char *const *names, const char *const *vals,
+                       const int *types) {
+  st_ud *s = ud;
+  (void)names;
+  (void)types;
+  if (ncol < 6) return 1;
+  const char *be = vals[1], *state = vals[2];
+  long long n = atoll(vals[3]);
+  if (s->json) {
+    cJSON *b = cJSON_GetObjectItemCaseSensitive(s->backends, be);
+    if (!b) b = cJSON_AddObjectToObject(s->backends, be);
+    cJSON_AddNumberToObject(b, state, (double)n);
+    if (vals[4] && !strcmp(state, "done")) {
+      cJSON_AddNumberToObject(b, "mean_run_s", atof(vals[4]));
+      cJSON_AddNumberToObject(b, "max_run_s", atof(vals[5]));
+    }
+    return 0;
+  }
+  if (strcmp(s->backend, be)) {
+    backend_flush(s);
+    snprintf(s->backend, sizeof s->backend, "%s", be);
+  }
+  size_t l = strlen(s->line);
+  if (vals[4] && !strcmp(state, "done"))
+    snprintf(s->line + l, sizeof s->line - l, "%s%lld done (run time mean %.1f s, max %.1f s)",
+             l ? ", " : "", n, atof(vals[4]), atof(vals[5]));
+  else
+    snprintf(s->line + l, sizeof s->line - l, "%s%lld %s", l ? ", " : "", n, state);
+  return 0;
+}
 
 static int one(void *ud, const db_campaign_info *c) {
   st_ud *s = ud;
@@ -30,11 +72,19 @@ static int one(void *ud, const db_campaign_info *c) {
     cJSON_AddNumberToObject(o, "done", (double)c->n_done);
     cJSON_AddNumberToObject(o, "failed", (double)c->n_failed);
     cJSON_AddItemToObject(o, "axes", cJSON_Parse(c->axes));
+    s->backends = cJSON_AddObjectToObject(o, "backends");
     cJSON_AddItemToArray(s->arr, o);
   } else {
     printf("%-20s %6lld jobs: %lld pending, %lld running, %lld done, %lld failed   axes %s\n",
            c->name, c->n_jobs, c->n_pending, c->n_running, c->n_done, c->n_failed, c->axes);
+    s->backend[0] = s->line[0] = '\0';
   }
+  char err[512];
+  if (db_backends(s->d, c->name, backend_row, s, err, sizeof err)) {
+    fprintf(stderr, "rubble status: %s\n", err);
+    return 1;
+  }
+  if (!s->json) backend_flush(s);
   return 0;
 }
 
@@ -57,7 +107,7 @@ int sch_cli_status(int argc, char **argv) {
   db *d;
   if (sch_open_db(dbp, 0, &d)) return 1;
   char err[1024];
-  st_ud s = {json, cJSON_CreateArray()};
+  st_ud s = {.json = json, .arr = cJSON_CreateArray(), .d = d};
   int rc = db_campaigns(d, camp, one, &s, err, sizeof err);
   if (rc) {
     /* reported below */

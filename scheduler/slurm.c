@@ -737,7 +737,7 @@ int sch_slurm_run(db *d, const sch_run_opts *o, const sch_slurm_opts *so, sch_ru
                     "`rubble run --backend slurm` again collects them\n", c.held);
   }
   if (prog) {
-    sch_progress_update(prog, st->done, c.held, st->failed, pending, 0, 1);
+    sch_progress_update(prog, st->done, c.running, st->failed, c.queued + pending, 0, 1);
     sch_progress_finish(prog);
     sch_progress_free(prog);
   }

@@ -1,9 +1,9 @@
 # One folder per area, each with its own meson.build registering test programs in the
-# suites 'unit', 'integration' or 'slow'. The default `meson test` runs unit and
-# integration (see tools/test.sh); 'slow' is opt-in.
+# suites 'unit', 'integration', 'slurm' or 'slow'. The default `meson test` runs unit,
+# integration and slurm (see tools/test.sh); 'slow' is opt-in.
 test_c_args = []
 foreach d : ['contact', 'gravity', 'kepler', 'analysis', 'piles', 'theory', 'worker',
-             'scheduler', 'stress', 'style']
+             'scheduler', 'slurm', 'stress', 'style']
   if fs.exists(d / 'meson.build')
     subdir(d)
   endif
