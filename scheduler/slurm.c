@@ -401,6 +401,8 @@ static int submit(slurm_run *r, const db_queued *q, size_t n, char *err, size_t 
     free(out.s);
     free(er.s);
     db_tx_rollback(r->d);
+    unlink(manifest); /* nothing was submitted under it */
+    r->next_sub--;
     return -1;
   }
   free(out.s);

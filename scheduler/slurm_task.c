@@ -17,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -193,6 +194,8 @@ static int run_one(const char *worker, const char *id, const char *task, char *e
     dup2(pe[1], STDERR_FILENO);
     signal(SIGTERM, SIG_DFL);
     signal(SIGINT, SIG_DFL);
+    prctl(PR_SET_PDEATHSIG, SIGTERM); /* this task killed: the worker checkpoints and ends */
+    if (getppid() == 1) _exit(127);
     execl(worker, worker, "run", jobpath, (char *)NULL);
     fprintf(stderr, "rubble slurm-task: cannot run %s: %s\n", worker, strerror(errno));
     _exit(127);

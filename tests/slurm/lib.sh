@@ -1,9 +1,10 @@
 # Shared by the slurm suite: the scheduler tests' helpers plus a private single-node Slurm
 # (cluster.sh) under the scratch directory, stopped when the test exits, even on failure.
 # Exit 77 (skipped, with the reason) when it cannot run here (not root, no Slurm).
-. "$(dirname "$0")/../scheduler/lib.sh"
-CLUSTER=$(cd "$(dirname "$0")" && pwd)/cluster.sh
+CLUSTER=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/cluster.sh
+. "$(dirname "$CLUSTER")/../scheduler/lib.sh"
 trap '"$CLUSTER" down "$T/cluster"; rm -rf "$T"' EXIT
+trap 'exit 143' TERM INT # a timed-out test still stops its cluster
 "$CLUSTER" up "$T/cluster" || exit $?
 export SLURM_CONF=$T/cluster/slurm.conf
 # until COMMAND... holds, at most $WAIT_S (60) seconds; non-zero if it never did

@@ -14,7 +14,7 @@ if is_variable('rubble_worker')
   slurm_env.set('REAL_WORKER', rubble_worker.full_path())
   slurm_deps += rubble_worker
 endif
-foreach t : ['identical', 'scancel_resume']
+foreach t : ['identical', 'scancel_resume', 'fail_retry', 'pack']
   test('slurm_' + t, find_program('test_' + t + '.sh'), env: slurm_env, depends: slurm_deps,
     suite: 'slurm', timeout: 120, is_parallel: false)
 endforeach
