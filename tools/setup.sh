@@ -20,6 +20,22 @@ rubble_install() {
   apt-get update -qq && apt-get install -y -qq "${missing[@]}" >/dev/null
 }
 
+# The slurm suite and benchmark run a private single-node Slurm (tests/slurm/cluster.sh):
+# installed as root when missing; without them those tests skip (exit 77) and say why.
+rubble_install_slurm() {
+  local p missing=()
+  for p in slurm-wlm munge; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  [ "$(id -u)" -eq 0 ] || { echo "rubble: not root: the slurm suite will be skipped" >&2; return 0; }
+  echo "rubble: installing ${missing[*]} (for the slurm suite)" >&2
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null 2>&1 ||
+    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}" >/dev/null 2>&1; } ||
+    echo "rubble: cannot install ${missing[*]}: the slurm suite will be skipped" >&2
+  return 0
+}
+
 # rubble_build DIR [meson options...]: configure DIR once (reused afterwards), then build.
 rubble_build() {
   local dir=$1; shift

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, runs the default test suites, then the unit suite
+# Installs what is missing, builds, runs the default test suites (unit, integration and
+# slurm, which starts a private single-node Slurm: tests/slurm), then the unit suite
 # again under AddressSanitizer + UndefinedBehaviorSanitizer. Non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . tools/setup.sh
 rubble_install
+rubble_install_slurm
 rubble_build build
 meson test -C build --print-errorlogs --num-processes "${RUBBLE_TEST_JOBS:-2}"
 rubble_build build-asan -Db_sanitize=address,undefined -Dbuildtype=debugoptimized
