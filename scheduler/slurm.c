@@ -18,6 +18,7 @@
 #include <math.h>
 #include <poll.h>
 #include <signal.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -332,81 +333,90 @@ static int write_manifest(const slurm_run *r, int sub, const db_queued *q, size_
   return rc;
 }
 
+/* sbatch's argument vector: each option one element, values never seen by a shell. */
+typedef struct args {
+  const char *v[24 + SCH_SLURM_EXTRA];
+  char store[16][PATH_MAX + 64];
+  int n, ns;
+} args;
+
+static void arg_fmt(args *a, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void arg_fmt(args *a, const char *fmt, ...) {
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(a->store[a->ns], sizeof a->store[a->ns], fmt, ap);
+  va_end(ap);
+  a->v[a->n++] = a->store[a->ns++];
+}
+
+static void sbatch_args(const slurm_run *r, int sub, size_t ntask, const char *script,
+                        const char *manifest, args *a) {
+  const sch_slurm_opts *so = r->so;
+  a->n = a->ns = 0;
+  a->v[a->n++] = "sbatch";
+  a->v[a->n++] = "--parsable";
+  arg_fmt(a, "--job-name=%s", r->name);
+  arg_fmt(a, "--comment=sub-%06d", sub);
+  if (so->array_limit > 0) arg_fmt(a, "--array=0-%zu%%%d", ntask - 1, so->array_limit);
+  else arg_fmt(a, "--array=0-%zu", ntask - 1);
+  arg_fmt(a, "--chdir=%s", r->dir);
+  arg_fmt(a, "--output=%s/slurm/logs/%%A_%%a.out", r->dir);
+  arg_fmt(a, "--error=%s/slurm/logs/%%A_%%a.err", r->dir);
+  if (so->partition) arg_fmt(a, "--partition=%s", so->partition);
+  if (so->account) arg_fmt(a, "--account=%s", so->account);
+  if (so->time) arg_fmt(a, "--time=%s", so->time);
+  if (so->cpus_per_task > 0) arg_fmt(a, "--cpus-per-task=%d", so->cpus_per_task);
+  for (int i = 0; i < so->n_extra; i++) a->v[a->n++] = so->extra[i];
+  a->v[a->n++] = script;
+  a->v[a->n++] = r->rubble;
+  a->v[a->n++] = manifest;
+  a->v[a->n] = NULL;
+}
+
+/* Runs sbatch; the array job's id, or 0 with err set. */
+static long long sbatch(const args *a, char *err, size_t errlen) {
+  buf out, er;
+  int rc = capture((char *const *)a->v, &out, &er);
+  long long array = rc == 0 ? strtoll(out.s, NULL, 10) : 0;
+  if (array <= 0) {
+    chomp(er.s);
+    chomp(out.s);
+    sch_snprintf(err, errlen, "sbatch %s (exit %d): %s", rc < 0 ? "could not run" : "failed", rc,
+                 *er.s ? er.s : out.s);
+    array = 0;
+  }
+  free(out.s);
+  free(er.s);
+  return array;
+}
+
 /* One sbatch array for jobs q[0..n-1] (n <= MAX_ARRAY * jobs_per_task); the jobs are
- * marked running under their tasks in the same transaction as the submission, so a
+ * marked running under their tasks in the transaction that holds the submission, so a
  * failed sbatch leaves them pending. */
 static int submit(slurm_run *r, const db_queued *q, size_t n, char *err, size_t errlen) {
-  int per = r->so->jobs_per_task, sub = r->next_sub++;
+  int per = r->so->jobs_per_task, sub = r->next_sub;
   size_t ntask = (n + (size_t)per - 1) / (size_t)per;
   char manifest[PATH_MAX + 64], script[PATH_MAX + 32];
   for (size_t i = 0; i < n; i++)
     if (write_job_file(r, &q[i], err, errlen)) return -1;
   if (write_manifest(r, sub, q, n, manifest, sizeof manifest, err, errlen)) return -1;
   sch_snprintf(script, sizeof script, "%s/slurm/task.sh", r->dir);
-  if (sch_write_atomic(script, task_script, err, errlen) || chmod(script, 0755)) {
-    if (!*err) sch_snprintf(err, errlen, "%s: %s", script, strerror(errno));
+  if (sch_write_atomic(script, task_script, err, errlen)) return -1;
+  if (chmod(script, 0755)) {
+    sch_snprintf(err, errlen, "%s: %s", script, strerror(errno));
     return -1;
   }
-  char a_name[64], a_comment[32], a_array[64], a_chdir[PATH_MAX + 16], a_out[PATH_MAX + 48],
-      a_err[PATH_MAX + 48], a_part[300], a_acct[300], a_time[64], a_cpus[40];
-  const char *argv[32 + SCH_SLURM_EXTRA];
-  int k = 0;
-  argv[k++] = "sbatch";
-  argv[k++] = "--parsable";
-  snprintf(a_name, sizeof a_name, "--job-name=%s", r->name);
-  argv[k++] = a_name;
-  snprintf(a_comment, sizeof a_comment, "--comment=sub-%06d", sub);
-  argv[k++] = a_comment;
-  if (r->so->array_limit > 0)
-    snprintf(a_array, sizeof a_array, "--array=0-%zu%%%d", ntask - 1, r->so->array_limit);
-  else
-    snprintf(a_array, sizeof a_array, "--array=0-%zu", ntask - 1);
-  argv[k++] = a_array;
-  sch_snprintf(a_chdir, sizeof a_chdir, "--chdir=%s", r->dir);
-  argv[k++] = a_chdir;
-  sch_snprintf(a_out, sizeof a_out, "--output=%s/slurm/logs/%%A_%%a.out", r->dir);
-  argv[k++] = a_out;
-  sch_snprintf(a_err, sizeof a_err, "--error=%s/slurm/logs/%%A_%%a.err", r->dir);
-  argv[k++] = a_err;
-  if (r->so->partition) {
-    sch_snprintf(a_part, sizeof a_part, "--partition=%s", r->so->partition);
-    argv[k++] = a_part;
-  }
-  if (r->so->account) {
-    sch_snprintf(a_acct, sizeof a_acct, "--account=%s", r->so->account);
-    argv[k++] = a_acct;
-  }
-  if (r->so->time) {
-    snprintf(a_time, sizeof a_time, "--time=%s", r->so->time);
-    argv[k++] = a_time;
-  }
-  if (r->so->cpus_per_task > 0) {
-    snprintf(a_cpus, sizeof a_cpus, "--cpus-per-task=%d", r->so->cpus_per_task);
-    argv[k++] = a_cpus;
-  }
-  for (int i = 0; i < r->so->n_extra; i++) argv[k++] = r->so->extra[i];
-  argv[k++] = script;
-  argv[k++] = r->rubble;
-  argv[k++] = manifest;
-  argv[k] = NULL;
+  args a;
+  sbatch_args(r, sub, ntask, script, manifest, &a);
   if (db_tx_begin(r->d, err, errlen)) return -1;
-  buf out, er;
-  int rc = capture((char *const *)argv, &out, &er);
-  long long array = rc == 0 ? strtoll(out.s, NULL, 10) : 0;
-  if (rc != 0 || array <= 0) {
-    chomp(er.s);
-    chomp(out.s);
-    sch_snprintf(err, errlen, "sbatch %s (exit %d): %s%s", rc < 0 ? "could not run" : "failed", rc,
-                 er.s, *er.s ? "" : out.s);
-    free(out.s);
-    free(er.s);
+  long long array = sbatch(&a, err, errlen);
+  if (!array) {
     db_tx_rollback(r->d);
     unlink(manifest); /* nothing was submitted under it */
-    r->next_sub--;
     return -1;
   }
-  free(out.s);
-  free(er.s);
+  r->next_sub++;
+  int rc = 0;
   for (size_t i = 0; i < n && !rc; i++) {
     char label[96];
     snprintf(label, sizeof label, "slurm:%lld_%zu", array, i / (size_t)per);
@@ -535,18 +545,62 @@ static void published_free(published *pb) {
   free(pb->message);
 }
 
+/* The names in results/, sorted: one directory read per poll instead of a file open per
+ * held job (cheaper on a network file system). */
+typedef struct listing {
+  char **name;
+  size_t n;
+} listing;
+
+static int str_cmp(const void *a, const void *b) {
+  return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+static void list_results(const slurm_run *r, listing *l) {
+  char p[PATH_MAX + 16];
+  size_t cap = 0;
+  memset(l, 0, sizeof *l);
+  sch_snprintf(p, sizeof p, "%s/results", r->dir);
+  DIR *dh = opendir(p);
+  if (!dh) return;
+  struct dirent *e;
+  while ((e = readdir(dh))) {
+    size_t len = strlen(e->d_name);
+    if (len < 6 || strcmp(e->d_name + len - 5, ".json")) continue;
+    if (l->n == cap) {
+      cap = 2 * cap + 64;
+      l->name = realloc(l->name, cap * sizeof *l->name);
+      if (!l->name) abort();
+    }
+    l->name[l->n++] = strdup(e->d_name);
+  }
+  closedir(dh);
+  if (l->n) qsort(l->name, l->n, sizeof *l->name, str_cmp);
+}
+
+static int listed(const listing *l, const char *id) {
+  char key[128], *k = key;
+  snprintf(key, sizeof key, "%s.json", id);
+  return l->n && bsearch(&k, l->name, l->n, sizeof *l->name, str_cmp) != NULL;
+}
+
+static void listing_free(listing *l) {
+  for (size_t i = 0; i < l->n; i++) free(l->name[i]);
+  free(l->name);
+}
+
 typedef struct counts {
   long long held, queued, running;
 } counts;
 
 /* One job held by Slurm: its result, its failure, or its queue state. Inside the poll's
  * transaction. *ingested: its results file may go once committed. */
-static int poll_job(slurm_run *r, const db_queued *q, const snapshot *s, counts *c, int *ingested,
-                    char *err, size_t errlen) {
+static int poll_job(slurm_run *r, const db_queued *q, const snapshot *s, const listing *l,
+                    counts *c, int *ingested, char *err, size_t errlen) {
   const char *task = q->worker + 6; /* after "slurm:" */
   const qtask *in = snap_find(s, task);
   published pb;
-  int have = read_result(r, q->id, task, &pb);
+  int have = listed(l, q->id) && read_result(r, q->id, task, &pb);
   int rc = 0, retries = r->o->retries >= 0 ? r->o->retries : q->retries;
   *ingested = 0;
   if (have && !strcmp(pb.type, "result")) {
@@ -608,12 +662,14 @@ static int poll_once(slurm_run *r, counts *c, char *err, size_t errlen) {
     snap_free(&s);
     return -1;
   }
+  listing l;
+  list_results(r, &l); /* after squeue: a task gone from it has published already */
   int rc = n ? db_tx_begin(r->d, err, errlen) : 0;
   char **gone = calloc(n + 1, sizeof *gone);
   size_t ng = 0;
   for (size_t i = 0; i < n && !rc; i++) {
     int ingested;
-    rc = poll_job(r, &q[i], &s, c, &ingested, err, errlen);
+    rc = poll_job(r, &q[i], &s, &l, c, &ingested, err, errlen);
     if (ingested) gone[ng++] = q[i].id;
   }
   if (n && !rc) rc = db_tx_commit(r->d, err, errlen);
@@ -624,6 +680,7 @@ static int poll_once(slurm_run *r, counts *c, char *err, size_t errlen) {
     unlink(p);
   }
   free(gone);
+  listing_free(&l);
   db_queued_free(q, n);
   if (s.ok) {
     snap_free(&r->prev);
