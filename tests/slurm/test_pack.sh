@@ -2,7 +2,9 @@
 # Issue 14 test: --jobs-per-task 3 packs a 6-job campaign into 2 array tasks, each running
 # its 3 jobs one after another; --sbatch-arg reaches sbatch (--hold: the tasks wait, shown
 # as queued by `rubble status`, until released); a rerun collects them without
-# resubmitting. Bad options are refused with the reason, and a failed sbatch (no such
+# resubmitting, even when the database lost the submission (a scheduler killed between
+# sbatch and its commit: the jobs pending again), by the manifest that squeue's comment
+# names. Bad options are refused with the reason, and a failed sbatch (no such
 # partition) leaves every job pending.
 . "$(dirname "$0")/lib.sh"
 export FAKE_STEPS=2 FAKE_STEP_MS=20 FAKE_LOG=$T/computed.log
@@ -28,8 +30,10 @@ eq "two array tasks of three jobs" "$(q1 p.db "select group_concat(n) from (sele
 eq "the manifest says 3 jobs per task" "$(sqlite3 :memory: "select json_extract(readfile('slurm/sub-000001.json'), '$.jobs_per_task')")" 3
 array=$(q1 p.db "select substr(worker, 7, instr(worker, '_') - 7) from jobs limit 1")
 check "the array limit reached sbatch" sh -c "scontrol show job $array | grep -q 'ArrayTaskThrottle=1'"
+q1 p.db "update jobs set state = 'pending', worker = NULL, worker_start = NULL" # the lost commit
 check "release the held tasks" scontrol release "$array"
-check "rerun collects them" slurm_run p.db --worker "$FAKE_WORKER" --jobs-per-task 3
+check "rerun collects them" slurm_run p.db --worker "$FAKE_WORKER" --jobs-per-task 3 2> run2.err
+eq "jobs found in their tasks by the manifest" "$(grep -c 'found in Slurm task' run2.err)" 6
 eq "all done" "$(q1 p.db "select count(*) from jobs where state = 'done'")" 6
 eq "one submission" "$(ls slurm/sub-*.json | wc -l)" 1
 eq "two tasks ran (their stderr files)" "$(ls slurm/logs/*.err | wc -l)" 2
