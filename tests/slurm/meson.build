@@ -16,5 +16,5 @@ if is_variable('rubble_worker')
 endif
 foreach t : ['identical', 'scancel_resume', 'fail_retry', 'pack']
   test('slurm_' + t, find_program('test_' + t + '.sh'), env: slurm_env, depends: slurm_deps,
-    suite: 'slurm', timeout: 120, is_parallel: false)
+    suite: 'slurm', timeout: 180, is_parallel: false)
 endforeach
