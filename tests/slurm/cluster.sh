@@ -80,12 +80,23 @@ CONF
   export SLURM_CONF=$dir/slurm.conf
   slurmctld -f "$dir/slurm.conf" -i || { down; skip "slurmctld does not start: $(tail -n 3 "$dir/slurmctld.log")"; }
   slurmd -f "$dir/slurm.conf" -N "$host" || { down; skip "slurmd does not start: $(tail -n 3 "$dir/slurmd.log")"; }
+  local idle=0
   for _ in $(seq 100); do
-    if sinfo -h -o %t 2>/dev/null | grep -qx idle; then return 0; fi
+    if sinfo -h -o %t 2>/dev/null | grep -qx idle; then idle=1; break; fi
+    sleep 0.2
+  done
+  [ "$idle" = 1 ] || { down; skip "the node never became idle: $(tail -n 3 "$dir/slurmd.log")"; }
+  # a job must really run here (a container may forbid what slurmstepd needs)
+  printf '#!/bin/sh\ntouch "%s/probe.ok"\n' "$dir" > "$dir/probe.sh"
+  chmod +x "$dir/probe.sh"
+  sbatch --quiet --output=/dev/null "$dir/probe.sh" ||
+    { down; skip "sbatch fails: $(tail -n 3 "$dir/slurmctld.log")"; }
+  for _ in $(seq 150); do
+    [ -f "$dir/probe.ok" ] && return 0
     sleep 0.2
   done
   down
-  skip "the node never became idle: $(tail -n 3 "$dir/slurmd.log")"
+  skip "a probe job did not run in 30 s: $(tail -n 3 "$dir/slurmd.log")"
 }
 
 case $cmd in
