@@ -323,8 +323,12 @@ static int write_manifest(const slurm_run *r, int sub, const db_queued *q, size_
   cJSON_AddNumberToObject(m, "jobs_per_task", r->so->jobs_per_task);
   cJSON_AddStringToObject(m, "worker", r->worker);
   cJSON_AddNumberToObject(m, "created", (double)time(NULL));
-  cJSON *ids = cJSON_AddArrayToObject(m, "jobs");
-  for (size_t i = 0; i < n; i++) cJSON_AddItemToArray(ids, cJSON_CreateString(q[i].id));
+  cJSON *ids = cJSON_AddArrayToObject(m, "jobs"), *hb = cJSON_AddArrayToObject(m, "heartbeat_s");
+  for (size_t i = 0; i < n; i++) {
+    cJSON_AddItemToArray(ids, cJSON_CreateString(q[i].id));
+    double h = r->o->heartbeat_s > 0 ? r->o->heartbeat_s : q[i].heartbeat_s;
+    cJSON_AddItemToArray(hb, cJSON_CreateNumber(h));
+  }
   char *text = cJSON_Print(m);
   cJSON_Delete(m);
   sch_snprintf(path, pathlen, "%s/slurm/sub-%06d.json", r->dir, sub);

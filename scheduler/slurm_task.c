@@ -6,6 +6,7 @@
  *
  * results/<id>.json is two lines: the worker's last protocol line (result or error) or
  * an "interrupted" line, then a note {"task","run_s","exit"} for the scheduler.
+ * A worker silent for longer than its job's heartbeat_s is killed (a failed attempt).
  * SIGTERM (scancel, the time limit, preemption) is passed to the worker, which
  * checkpoints; the job and those of the slice not yet started are published as
  * interrupted, so the scheduler requeues them without counting a failure. */
@@ -78,6 +79,7 @@ int sch_write_atomic(const char *path, const char *text, char *err, size_t errle
 
 typedef struct outcome {
   char *line;        /* last result or error line, or NULL */
+  double silent_s;   /* > 0: killed after this long without a line (heartbeat) */
   char tail[TAIL];   /* the end of the worker's stderr */
   size_t tn;
 } outcome;
@@ -101,15 +103,22 @@ static void take_line(outcome *o, const char *line) {
 }
 
 /* Reads the worker's stdout (protocol lines) and stderr (copied to ours, its tail kept)
- * until both close. */
-static void pump(int out, int errfd, outcome *o) {
+ * until both close. Any stdout line is a heartbeat: a worker silent for longer than hb_s
+ * (> 0) is killed, as the local pool does. */
+static void pump(int out, int errfd, pid_t pid, double hb_s, outcome *o) {
   char buf[8192], *acc = NULL;
   size_t an = 0, acap = 0;
+  double seen = mono();
   struct pollfd p[2] = {{.fd = out, .events = POLLIN}, {.fd = errfd, .events = POLLIN}};
   while (p[0].fd >= 0 || p[1].fd >= 0) {
-    if (poll(p, 2, -1) < 0) {
+    int r = poll(p, 2, hb_s > 0 && !o->silent_s ? 250 : -1);
+    if (r < 0) {
       if (errno == EINTR) continue;
       break;
+    }
+    if (hb_s > 0 && !o->silent_s && mono() - seen > hb_s) {
+      o->silent_s = mono() - seen;
+      kill(pid, SIGKILL);
     }
     for (int k = 0; k < 2; k++) {
       if (p[k].fd < 0 || !(p[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
@@ -137,6 +146,7 @@ static void pump(int out, int errfd, outcome *o) {
         }
         acc[an] = '\0';
         take_line(o, acc);
+        seen = mono();
         an = 0;
       }
     }
@@ -176,8 +186,20 @@ static char *interrupted_line(const char *id, const char *why) {
   return s;
 }
 
+static char *error_line(const char *id, const char *kind, const char *why) {
+  cJSON *m = cJSON_CreateObject();
+  cJSON_AddStringToObject(m, "type", "error");
+  cJSON_AddStringToObject(m, "job", id);
+  cJSON_AddStringToObject(m, "kind", kind);
+  cJSON_AddStringToObject(m, "message", why);
+  char *s = cJSON_PrintUnformatted(m);
+  cJSON_Delete(m);
+  return s;
+}
+
 /* One job: 0 done (published), 1 interrupted (published), -1 could not publish. */
-static int run_one(const char *worker, const char *id, const char *task, char *err, size_t errlen) {
+static int run_one(const char *worker, const char *id, double hb_s, const char *task, char *err,
+                   size_t errlen) {
   char jobpath[256];
   int po[2], pe[2];
   snprintf(jobpath, sizeof jobpath, "jobs/%s.json", id);
@@ -211,7 +233,7 @@ static int run_one(const char *worker, const char *id, const char *task, char *e
   g_child = pid;
   if (g_term) kill(pid, SIGTERM); /* a signal that came before the child was known */
   outcome o = {0};
-  pump(po[0], pe[0], &o);
+  pump(po[0], pe[0], pid, hb_s, &o);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
   g_child = 0;
@@ -222,7 +244,11 @@ static int run_one(const char *worker, const char *id, const char *task, char *e
   if (!line) {
     char why[1400], tail[1100];
     last_line(&o, tail, sizeof tail);
-    if (g_term || code == 75) {
+    if (o.silent_s > 0) {
+      sch_snprintf(why, sizeof why, "no message from the worker for %.1f s (heartbeat timeout %g s): killed%s%s",
+                   o.silent_s, hb_s, *tail ? "; stderr: " : "", tail);
+      line = error_line(id, "crash", why);
+    } else if (g_term || code == 75) {
       stopped = 1;
       sch_snprintf(why, sizeof why, "task stopped (scancel, time limit or preemption); worker exit %d%s%s",
                    code, *tail ? "; stderr: " : "", tail);
@@ -234,13 +260,7 @@ static int run_one(const char *worker, const char *id, const char *task, char *e
       else
         sch_snprintf(why, sizeof why, "worker exited with status %d and no result%s%s", code,
                      *tail ? "; stderr: " : "", tail);
-      cJSON *m = cJSON_CreateObject();
-      cJSON_AddStringToObject(m, "type", "error");
-      cJSON_AddStringToObject(m, "job", id);
-      cJSON_AddStringToObject(m, "kind", code == 65 ? "bad_input" : "crash");
-      cJSON_AddStringToObject(m, "message", why);
-      line = cJSON_PrintUnformatted(m);
-      cJSON_Delete(m);
+      line = error_line(id, code == 65 ? "bad_input" : "crash", why);
     }
   }
   int rc = publish(id, line, task, run_s, code, err, errlen);
@@ -309,6 +329,7 @@ int sch_cli_slurm_task(int argc, char **argv) {
   const cJSON *jobs = cJSON_GetObjectItemCaseSensitive(m, "jobs");
   const cJSON *wk = cJSON_GetObjectItemCaseSensitive(m, "worker");
   const cJSON *per = cJSON_GetObjectItemCaseSensitive(m, "jobs_per_task");
+  const cJSON *hbs = cJSON_GetObjectItemCaseSensitive(m, "heartbeat_s"); /* one per job */
   if (!m || !cJSON_IsArray(jobs) || !cJSON_IsString(wk) || !cJSON_IsNumber(per) || per->valueint < 1) {
     fprintf(stderr, "rubble slurm-task: %s\n", m ? "manifest: needs jobs, worker, jobs_per_task" : err);
     cJSON_Delete(m);
@@ -334,7 +355,9 @@ int sch_cli_slurm_task(int argc, char **argv) {
       r = publish(id->valuestring, line, task, 0, 0, err, sizeof err) ? -1 : 1;
       free(line);
     } else {
-      r = run_one(wk->valuestring, id->valuestring, task, err, sizeof err);
+      const cJSON *hb = cJSON_GetArrayItem(hbs, (int)i);
+      r = run_one(wk->valuestring, id->valuestring, cJSON_IsNumber(hb) ? hb->valuedouble : 0, task,
+                  err, sizeof err);
     }
     if (r < 0) {
       fprintf(stderr, "rubble slurm-task: job %s: %s\n", id->valuestring, err);

@@ -4,7 +4,8 @@
 # the queue without publishing anything). Each is retried up to the campaign's `retries`
 # (1: two attempts, two submissions of it), then failed with the reason: the crash's
 # signal and stderr line, or the vanished task with its stderr file's last line; the
-# healthy job is done, and `rubble status` lists the failures.
+# healthy job is done, and `rubble status` lists the failures. --retries and --heartbeat
+# apply as in the local backend.
 . "$(dirname "$0")/lib.sh"
 export FAKE_STEPS=3 FAKE_STEP_MS=50 FAKE_CRASH_Q=1.6 FAKE_HANG_Q=2.0
 spec fr "1.2, 1.6, 2.0" "1" '"retries": 1' > fr.json
@@ -40,4 +41,10 @@ spec fr2 "1.6" "1" '"retries": 3' > fr2.json
 "$RUBBLE" init fr2.json --db g.db > /dev/null
 check "run with --retries 0" slurm_run g.db --worker "$FAKE_WORKER" --retries 0
 eq "--retries 0: failed at the first attempt" "$(q1 g.db "select state || ' ' || attempts from jobs")" "failed 1"
+# the heartbeat holds in a task as in the local pool: a silent worker is killed
+spec fr3 "2.0" "1" '"retries": 0' > fr3.json
+"$RUBBLE" init fr3.json --db h.db > /dev/null
+check "run with --heartbeat 1" slurm_run h.db --worker "$FAKE_WORKER" --heartbeat 1
+eq "the silent worker's job failed" "$(q1 h.db "select state from jobs")" failed
+eq "its reason names the heartbeat" "$(q1 h.db "select count(*) from jobs where last_error like 'Slurm task %no message from the worker for %heartbeat timeout 1 s%'")" 1
 finish
