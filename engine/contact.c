@@ -12,7 +12,16 @@
  * external_forces), so the force sum is bit-identical for any skin. Streaming the whole
  * list (~1.3 pairs per contact at skin 0.1 r in a settled pile) keeps the pair arrays and
  * the history contiguous: cheaper than gathering only the touching pairs; the scalar
- * scatter skips the non-touching ones (their +0 is the identity). */
+ * scatter skips the non-touching ones (their +0 is the identity).
+ *
+ * The rolling and twisting lever is b = beta R*, R* = s_p s_n/(s_p + s_n) (Zhang et al.
+ * 2017, sect. 2.1, as this project has read pkdgrav's SSDEM). A check of the factor: a
+ * disk of radius a under a uniform load slips in twist at (2/3) a mu_S F_N; with Jiang et
+ * al.'s (2015) a = beta r for equal spheres, r = 2 R*, that is (4/3) mu_S beta R* F_N, the
+ * form M_T,max = mu_T mu_S beta R* F_N with mu_T = 1.3 used by Zhang et al. With a lever
+ * 2 R* the same mu_T would mean twice that disk. LLNL Spheral's pkdgrav-derived model
+ * uses 2 l_p l_n/(l_p + l_n) = 2 R* (equal spheres) with the same coefficients: twice
+ * these limits. */
 #include <math.h>
 #include <string.h>
 #include "sim_internal.h"

@@ -5,9 +5,12 @@
  * w += dw z), then held for `hold` dynamical times t_dyn = 1/sqrt(G rho_bulk) with full
  * SSDEM and self-gravity (the project's default numerics: h = t_c/30, tree theta 0.7,
  * gravity every 20 steps). After each hold the body is analysed (FoF, DESIGN section 7):
- * it has failed when a particle has left the largest remnant, or when its elongation or
+ * it has failed when a particle has left the largest remnant, when its elongation or
  * its oblateness 1 - c/a (equivalent-ellipsoid axes, smooth in the particle positions)
- * has moved by more than 0.02 from the first level's. The failure spin lies between the
+ * has moved by more than 0.02 from the first level's, or when its spin has fallen by more
+ * than 1 % of the level during the hold: L is conserved, so the moment of inertia grew by
+ * 1 %, the body yielded (the first sign of failure: the shape thresholds follow a level
+ * or two later). The failure spin lies between the
  * last level held and the first failed; it is converted to a friction angle with
  * Holsapple's (2004, 2007) Drucker-Prager spin limit of a sphere (eng_theory_spin_limits,
  * as `rubble theory spin-limits`), by bisection in phi.
@@ -162,6 +165,10 @@ static result measure(double r, int set, double start, double step, double hold)
     }
     if (fabs(st.obl - ref.obl) > 0.02) {
       res.how = "flattening";
+      break;
+    }
+    if (st.omega < 0.99 * level) {
+      res.how = "spin fell";
       break;
     }
     last_held = level;
