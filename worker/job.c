@@ -128,6 +128,9 @@ static void parse_body(const cJSON *j, wrk_job *job, wrk_errlist *e)
     body->particle_density = num(b, "particle_density", body->packing == WRK_PACK_HCP ? 3.34 : 3.85) * 1e3;
   }
   body->period = num(b, "period", 4.3) * 3600.0;
+  if (body->period > 0 && body->period < 0.1 * 3600.0)
+    wrk_errlist_add(e, "body.period", "must be 0 (not spinning) or at least 0.1 h, got %g h",
+                    body->period / 3600.0);
   const cJSON *ax = member(b, "spin_axis");
   eng_spin_axis_prograde(body->spin_axis);
   if (cJSON_IsArray(ax) && cJSON_GetArraySize(ax) == 3) {
@@ -206,6 +209,37 @@ static void parse_numerics(const cJSON *j, wrk_job *job, wrk_errlist *e)
   if (ref) check_reference(nu, e);
 }
 
+/* output.dir becomes directory names: no control character (a newline would make a name
+ * with a newline) and no ".." component (the files stay under the worker's directory
+ * or the absolute root given). */
+static void check_out_dir(const char *d, wrk_errlist *e)
+{
+  if (!d) return;
+  for (const char *c = d; *c; c++)
+    if ((unsigned char)*c < 0x20 || *c == 0x7f) {
+      wrk_errlist_add(e, "output.dir", "must not contain control characters, got one (code %d) at character %zu",
+                      (unsigned char)*c, (size_t)(c - d));
+      return;
+    }
+  for (const char *c = d; (c = strstr(c, "..")) != NULL; c += 2)
+    if ((c == d || c[-1] == '/') && (c[2] == '\0' || c[2] == '/')) {
+      wrk_errlist_add(e, "output.dir", "must not contain a \"..\" component (files stay inside the run directory), got \"%.60s\"", d);
+      return;
+    }
+}
+
+/* The body must pass the planet without touching it: q R_p > R_p + body.radius. The
+ * model has no planet surface, so a grazing or colliding encounter has no meaning here. */
+static void check_clearance(const cJSON *j, const wrk_job *job, wrk_errlist *e)
+{
+  const cJSON *q = member(member(j, "encounter"), "q");
+  double rp = job->enc.planet.radius, rb = job->body.radius;
+  if (!cJSON_IsNumber(q) || !(rp > 0) || !(job->enc.q > 0)) return;
+  if (job->enc.q <= rp + rb)
+    wrk_errlist_add(e, "encounter.q", "must be > %.9g (1 + body.radius / R_p: the body must pass the planet without touching it), got %g",
+                    1.0 + rb / rp, q->valuedouble);
+}
+
 static void parse_run(const cJSON *j, wrk_job *job, wrk_errlist *e)
 {
   const cJSON *r = member(j, "run");
@@ -223,6 +257,7 @@ static void parse_run(const cJSON *j, wrk_job *job, wrk_errlist *e)
   if (job->run.settled_end && job->run.series_every <= 0 && job->run.snapshot_every <= 0)
     wrk_errlist_add(e, "run.series_every", "must be > 0 with run.end = \"settled\" (the criterion is checked at each series row)");
   job->out_dir = strdup(str(member(j, "output"), "dir", "runs"));
+  check_out_dir(job->out_dir, e);
 }
 
 /* Sets job->id from "id" or the content hash; also job->canonical. */
@@ -268,19 +303,17 @@ int wrk_job_from_json(const cJSON *j, wrk_job *job, wrk_errlist *errs)
   parse_material(j, job);
   parse_numerics(j, job, errs);
   parse_run(j, job, errs);
+  if (!wrk_errlist_has(errs, "encounter.q")) check_clearance(j, job, errs);
   job->given = cJSON_Duplicate(j, 1);
   cJSON_DeleteItemFromObjectCaseSensitive(job->given, "type");
   return errs->count > before ? -1 : 0;
 }
 
-int wrk_job_parse(const char *text, wrk_job *job, wrk_errlist *errs)
+int wrk_job_parse(const char *text, size_t len, wrk_job *job, wrk_errlist *errs)
 {
-  const char *end = NULL;
-  cJSON *j = cJSON_ParseWithOpts(text, &end, 0);
+  cJSON *j = wrk_json_parse_strict(text, len, errs);
   if (!j) {
     memset(job, 0, sizeof *job);
-    size_t off = end ? (size_t)(end - text) : 0;
-    wrk_errlist_add(errs, "", "not valid JSON (parse error at byte %zu)", off);
     return -1;
   }
   int rc = wrk_job_from_json(j, job, errs);

@@ -76,10 +76,11 @@ typedef struct wrk_job {
   char *canonical;         /* canonical JSON of given (without "id") */
 } wrk_job;
 
-/* Parses and validates one job. Every problem goes to errs (path + reason). Returns 0
+/* Parses (wrk_json_parse_strict: one value, no duplicate keys, no NUL) and validates one
+ * job. Every problem goes to errs (path + reason). Returns 0
  * on success; -1 with errs filled otherwise (job->id is still set when it could be
  * read, so that the error line names the job). The caller frees with wrk_job_free. */
-int wrk_job_parse(const char *text, wrk_job *job, wrk_errlist *errs);
+int wrk_job_parse(const char *text, size_t len, wrk_job *job, wrk_errlist *errs);
 int wrk_job_from_json(const cJSON *j, wrk_job *job, wrk_errlist *errs);
 void wrk_job_free(wrk_job *job);
 

@@ -2,6 +2,8 @@
  * file by hand; see worker/README.md for the protocol, files and exit codes. */
 #define _GNU_SOURCE
 #include <errno.h>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -44,7 +46,7 @@ static void usage(FILE *f)
 static void report_bad(const wrk_job *job, const wrk_errlist *errs)
 {
   char *msg = wrk_errlist_message(errs);
-  wrk_proto_error(job->id[0] ? job->id : NULL, "bad_input", msg ? msg : "invalid job", errs->items);
+  wrk_proto_error(job->id[0] ? job->id : NULL, WRK_ERR_BAD_INPUT, msg ? msg : "invalid job", errs->items);
   fprintf(stderr, "rubble-worker: bad job%s%s: %s\n", job->id[0] ? " " : "", job->id, msg ? msg : "");
   free(msg);
 }
@@ -62,13 +64,50 @@ static int run_exit_code(wrk_job_rc rc)
   return WRK_EXIT_INTERNAL;
 }
 
+/* Reads a job file: a regular file of at most WRK_MAX_JSON_BYTES (a device or a FIFO
+ * could be endless). NULL with a message in err. */
+static char *read_job_file(const char *path, size_t *len, char *err, size_t errlen)
+{
+  int fd = open(path, O_RDONLY | O_NOCTTY | O_NONBLOCK);
+  struct stat st;
+  if (fd < 0 || fstat(fd, &st) != 0) {
+    snprintf(err, errlen, "%s: %s", path, strerror(errno));
+    if (fd >= 0) close(fd);
+    return NULL;
+  }
+  char *text = NULL;
+  if (!S_ISREG(st.st_mode))
+    snprintf(err, errlen, "%s: not a regular file (a job file is a JSON file)", path);
+  else if (st.st_size > WRK_MAX_JSON_BYTES)
+    snprintf(err, errlen, "%s: %lld bytes, more than the %d bytes a job file may have", path,
+             (long long)st.st_size, WRK_MAX_JSON_BYTES);
+  else if (!(text = malloc((size_t)st.st_size + 1)))
+    snprintf(err, errlen, "%s: out of memory", path);
+  size_t n = 0;
+  while (text && n < (size_t)st.st_size) {
+    ssize_t r = read(fd, text + n, (size_t)st.st_size - n);
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) break;
+    n += (size_t)r;
+  }
+  if (text && n < (size_t)st.st_size) {
+    snprintf(err, errlen, "%s: %s", path, errno ? strerror(errno) : "shorter than its size");
+    free(text);
+    text = NULL;
+  }
+  close(fd);
+  if (text) text[n] = '\0';
+  *len = n;
+  return text;
+}
+
 static int run_file(const char *path, wrk_ctx *ctx)
 {
-  char *text = wrk_read_text(path);
+  char msg[4300];
+  size_t len = 0;
+  char *text = read_job_file(path, &len, msg, sizeof msg);
   if (!text) {
-    char msg[4300];
-    snprintf(msg, sizeof msg, "%s: %s", path, strerror(errno));
-    wrk_proto_error(NULL, "bad_input", msg, NULL);
+    wrk_proto_error(NULL, WRK_ERR_BAD_INPUT, msg, NULL);
     fprintf(stderr, "rubble-worker: %s\n", msg);
     return WRK_EXIT_NOINPUT;
   }
@@ -76,7 +115,7 @@ static int run_file(const char *path, wrk_ctx *ctx)
   wrk_errlist errs;
   wrk_errlist_init(&errs);
   int rc;
-  if (wrk_job_parse(text, &job, &errs) != 0) {
+  if (wrk_job_parse(text, len, &job, &errs) != 0) {
     report_bad(&job, &errs);
     rc = WRK_EXIT_BADINPUT;
   } else {
@@ -88,18 +127,21 @@ static int run_file(const char *path, wrk_ctx *ctx)
   return rc;
 }
 
-/* One request line; returns -1 to keep serving, else the exit code. */
-static int serve_line(const char *line, wrk_ctx *ctx)
+/* One request line of len bytes; returns -1 to keep serving, else the exit code. */
+static int serve_line(const char *line, size_t len, wrk_ctx *ctx)
 {
-  const char *end = NULL;
-  cJSON *j = cJSON_ParseWithOpts(line, &end, 0);
+  wrk_errlist perr;
+  wrk_errlist_init(&perr);
+  cJSON *j = wrk_json_parse_strict(line, len, &perr);
   const cJSON *type = j ? cJSON_GetObjectItemCaseSensitive(j, "type") : NULL;
   int rc = -1;
   if (!j || !cJSON_IsObject(j)) {
-    char msg[128];
-    snprintf(msg, sizeof msg, "not a JSON object (parse error at byte %zu)", end ? (size_t)(end - line) : 0);
-    wrk_proto_error(NULL, "bad_input", msg, NULL);
-  } else if (cJSON_IsString(type) && strcmp(type->valuestring, "shutdown") == 0) {
+    char *m = wrk_errlist_message(&perr);
+    char msg[700];
+    snprintf(msg, sizeof msg, "not a JSON object: %.600s", m && *m ? m : "another JSON value");
+    free(m);
+    wrk_proto_error(NULL, WRK_ERR_BAD_INPUT, msg, NULL);
+} else if (cJSON_IsString(type) && strcmp(type->valuestring, "shutdown") == 0) {
     rc = WRK_EXIT_OK;
   } else if (cJSON_IsString(type) && strcmp(type->valuestring, "job") == 0) {
     wrk_job job;
@@ -118,9 +160,10 @@ static int serve_line(const char *line, wrk_ctx *ctx)
     if (type) wrk_json_describe(type, got, sizeof got);
     char msg[200];
     snprintf(msg, sizeof msg, "type: must be one of \"job\", \"shutdown\", got %s", got);
-    wrk_proto_error(NULL, "bad_input", msg, NULL);
+    wrk_proto_error(NULL, WRK_ERR_BAD_INPUT, msg, NULL);
   }
   cJSON_Delete(j);
+  wrk_errlist_free(&perr);
   return rc;
 }
 
@@ -135,10 +178,16 @@ static int serve(wrk_ctx *ctx)
     char *line;
     int r = wrk_input_next(&in, &line);
     if (r == -2) continue;
+    if (r == -3) {
+      char msg[160];
+      snprintf(msg, sizeof msg, "a request line longer than %d bytes: dropped", WRK_MAX_JSON_BYTES);
+      wrk_proto_error(NULL, WRK_ERR_BAD_INPUT, msg, NULL);
+      continue;
+    }
     if (r == 0) break;
     if (r < 0) { fprintf(stderr, "rubble-worker: stdin: %s\n", strerror(errno)); rc = WRK_EXIT_IO; break; }
-    if (line[strspn(line, " \t\r")] == '\0') continue;
-    int lr = serve_line(line, ctx);
+    if (in.line_len == strspn(line, " \t\r")) continue;
+    int lr = serve_line(line, in.line_len, ctx);
     if (lr >= 0) { rc = lr; break; }
     if (ferror(stdout)) { fprintf(stderr, "rubble-worker: stdout closed\n"); rc = WRK_EXIT_IO; break; }
   }

@@ -25,13 +25,13 @@ void wrk_pile_engine_params(const wrk_job *job, eng_pile_params *pp)
 
 int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
                  wrk_pile_info *info, eng_pile_progress_fn cb, void *user,
-                 const char **kind, char *err, size_t errlen)
+                 wrk_err *kind, char *err, size_t errlen)
 {
   memset(info, 0, sizeof *info);
   info->energy_err = NAN;
   info->angmom_err = NAN;
   info->energy_dissipated_frac = NAN;
-  *kind = "internal";
+  *kind = WRK_ERR_INTERNAL;
   if (wrk_pile_key(job, info->key) != 0) { snprintf(err, errlen, "pile key: out of memory"); return -1; }
   snprintf(info->builder, sizeof info->builder, "eng_pile_build %s (pile v%s), from the cache",
            job->body.packing == WRK_PACK_HCP ? "hcp" : "rcp", ENG_PILE_VERSION);
@@ -56,8 +56,8 @@ int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
     snprintf(err, errlen, "%s", m);
   }
   if (st != ENG_OK) {
-    *kind = st == ENG_STOPPED ? "stopped" : st == ENG_ERR_NUMERICAL ? "numerical" :
-            st == ENG_ERR_NOMEM ? "internal" : "bad_input";
+    *kind = st == ENG_STOPPED ? WRK_ERR_STOPPED : st == ENG_ERR_NUMERICAL ? WRK_ERR_NUMERICAL :
+            st == ENG_ERR_NOMEM ? WRK_ERR_INTERNAL : WRK_ERR_BAD_INPUT;
     return -1;
   }
   snprintf(info->builder, sizeof info->builder, "eng_pile_build %s (pile v%s): N = %zu, settled %.0f s",
@@ -68,7 +68,7 @@ int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
   int r = wrk_pile_store(packings_dir, info->key, canon ? canon : "{}", p, err, errlen);
   free(canon);
   if (r != 0) {
-    *kind = "io";
+    *kind = WRK_ERR_IO;
     eng_particles_free(p);
     return -1;
   }

@@ -5,6 +5,7 @@
 
 #include "engine.h"
 #include "job.h"
+#include "protocol.h"
 
 typedef struct wrk_pile_info {
   char key[33];          /* cache key */
@@ -29,11 +30,10 @@ typedef struct wrk_pile_info {
 void wrk_pile_engine_params(const wrk_job *job, eng_pile_params *pp);
 /* Fetches the settled, spun-up pile for job from packings_dir (or builds it with
  * eng_pile_build, cb/user its progress callback, and stores it). p is allocated here.
- * Returns 0, or -1 with err and *kind one of "io", "bad_input", "numerical",
- * "internal", or "stopped" (the callback asked to stop). */
+ * Returns 0, or -1 with err and *kind a wrk_err (WRK_ERR_STOPPED: the callback asked to stop) (the callback asked to stop). */
 int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
                  wrk_pile_info *info, eng_pile_progress_fn cb, void *user,
-                 const char **kind, char *err, size_t errlen);
+                 wrk_err *kind, char *err, size_t errlen);
 
 /* Numerical health of the settled pile p under the job's own numerics cfg (h, material,
  * gravity, theta, K, skin; the tide, uniform field and central pull are switched off and

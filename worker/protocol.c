@@ -8,6 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 #include "protocol.h"
+#include "validate.h"
 
 int wrk_proto_emit(const cJSON *obj)
 {
@@ -32,14 +33,26 @@ int wrk_proto_progress(const char *job, double t, long step, double fraction, do
   return rc;
 }
 
-int wrk_proto_error(const char *job, const char *kind, const char *message,
-                    const cJSON *errors)
+const char *wrk_err_name(wrk_err e)
+{
+  switch (e) {
+  case WRK_ERR_BAD_INPUT: return "bad_input";
+  case WRK_ERR_NUMERICAL: return "numerical";
+  case WRK_ERR_IO: return "io";
+  case WRK_ERR_TIMEOUT: return "timeout";
+  case WRK_ERR_INTERNAL: return "internal";
+  case WRK_ERR_STOPPED: return "stopped";
+  }
+  return "unknown";
+}
+
+int wrk_proto_error(const char *job, wrk_err kind, const char *message, const cJSON *errors)
 {
   cJSON *o = cJSON_CreateObject();
   cJSON_AddStringToObject(o, "type", "error");
   if (job) cJSON_AddStringToObject(o, "job", job);
   else cJSON_AddNullToObject(o, "job");
-  cJSON_AddStringToObject(o, "kind", kind);
+  cJSON_AddStringToObject(o, "kind", wrk_err_name(kind));
   cJSON_AddStringToObject(o, "message", message);
   if (errors) cJSON_AddItemToObject(o, "errors", cJSON_Duplicate(errors, 1));
   int rc = wrk_proto_emit(o);
@@ -59,6 +72,28 @@ void wrk_input_free(wrk_input *in)
   memset(in, 0, sizeof *in);
 }
 
+/* A line longer than the cap is never held: its bytes are dropped as they come, up to
+ * its newline (in->skip_from: where its continuation lands in the buffer). */
+static void drop_overlong(wrk_input *in)
+{
+  size_t start = in->skipping ? in->skip_from : 0;
+  while (start < in->len) {
+    char *nl = memchr(in->buf + start, '\n', in->len - start);
+    size_t end = nl ? (size_t)(nl - in->buf) : in->len;
+    int skip = (in->skipping && start == in->skip_from) || end - start > WRK_MAX_JSON_BYTES;
+    if (!skip) {
+      if (!nl) return;
+      start = end + 1;
+      continue;
+    }
+    if (!nl) { in->len = in->skip_from = start; in->skipping = 1; return; }
+    memmove(in->buf + start, nl + 1, in->len - end - 1);
+    in->len -= end + 1 - start;
+    in->skipping = 0;
+    in->overlong++;
+  }
+}
+
 /* One read() into the buffer: 1 data, 0 EOF, -1 error, -2 EINTR. */
 static int fill(wrk_input *in)
 {
@@ -71,8 +106,13 @@ static int fill(wrk_input *in)
   }
   ssize_t r = read(in->fd, in->buf + in->len, in->cap - in->len - 1);
   if (r < 0) return errno == EINTR ? -2 : -1;
-  if (r == 0) { in->eof = 1; return 0; }
+  if (r == 0) {
+    in->eof = 1;
+    if (in->skipping) { in->skipping = 0; in->overlong++; }
+    return 0;
+  }
   in->len += (size_t)r;
+  drop_overlong(in);
   return 1;
 }
 
@@ -84,17 +124,20 @@ int wrk_input_next(wrk_input *in, char **line)
     in->consumed = 0;
   }
   for (;;) {
-    char *nl = in->buf ? memchr(in->buf, '\n', in->len) : NULL;
+    if (in->overlong) { in->overlong--; return -3; }
+    size_t held = in->skipping ? in->skip_from : in->len; /* complete bytes */
+    char *nl = in->buf ? memchr(in->buf, '\n', held) : NULL;
     if (nl) {
       *nl = '\0';
       in->consumed = (size_t)(nl - in->buf) + 1;
+      in->line_len = (size_t)(nl - in->buf);
       *line = in->buf;
       return 1;
     }
     if (in->eof) {
-      if (in->len == 0) return 0;
+      if (in->len == 0) return 0;  /* (skipping ends at EOF, in fill) */
       in->buf[in->len] = '\0';
-      in->consumed = in->len;
+      in->consumed = in->line_len = in->len;
       *line = in->buf;
       return 1;
     }

@@ -58,6 +58,20 @@ typedef struct run {
   double m0;               /* initial mass, kg */
 } run;
 
+/* What the worker does after an error line of this kind. */
+static wrk_job_rc job_rc(wrk_err kind)
+{
+  switch (kind) {
+  case WRK_ERR_IO: return WRK_JOB_IO;
+  case WRK_ERR_INTERNAL: return WRK_JOB_INTERNAL;
+  case WRK_ERR_TIMEOUT: return WRK_JOB_TIMEOUT;
+  case WRK_ERR_STOPPED: return WRK_JOB_STOPPED;
+  case WRK_ERR_BAD_INPUT:
+  case WRK_ERR_NUMERICAL: return WRK_JOB_FAILED;
+  }
+  return WRK_JOB_INTERNAL;
+}
+
 static double wall_used(const run *r) { return r->wall_before + wrk_now() - r->wall0; }
 
 static void beat(run *r, double now)
@@ -358,7 +372,7 @@ static wrk_job_rc finish(run *r)
   ap.p0 = r->job->body.period;
   eng_outcome o;
   if (eng_outcome_compute(p, &ap, &o, err, sizeof err) != ENG_OK) {
-    wrk_proto_error(r->job->id, "numerical", err, NULL);
+    wrk_proto_error(r->job->id, WRK_ERR_NUMERICAL, err, NULL);
     return WRK_JOB_FAILED;
   }
   int64_t *lab = clump_labels(p, &o.clumps);
@@ -367,7 +381,7 @@ static wrk_job_rc finish(run *r)
   if (rc == 0 && r->series_every > 0) rc = series_row(r, err, sizeof err);
   if (rc != 0) {
     eng_outcome_free(&o);
-    wrk_proto_error(r->job->id, "io", err, NULL);
+    wrk_proto_error(r->job->id, WRK_ERR_IO, err, NULL);
     return WRK_JOB_IO;
   }
   wrk_run_stats st = {.t_end = eng_sim_time(r->sim), .steps = eng_sim_step_count(r->sim),
@@ -397,14 +411,14 @@ static wrk_job_rc stopped(run *r)
 {
   char err[1024];
   if (write_checkpoint(r, err, sizeof err) != 0) {
-    wrk_proto_error(r->job->id, "io", err, NULL);
+    wrk_proto_error(r->job->id, WRK_ERR_IO, err, NULL);
     return WRK_JOB_IO;
   }
   if (r->stop == STOP_WALL) {
     char msg[512];
     snprintf(msg, sizeof msg, "run.max_wall = %g s spent in this attempt at step %ld (t = %.6g s); checkpointed, sending the job again resumes",
              r->job->run.max_wall, eng_sim_step_count(r->sim), eng_sim_time(r->sim));
-    wrk_proto_error(r->job->id, "timeout", msg, NULL);
+    wrk_proto_error(r->job->id, WRK_ERR_TIMEOUT, msg, NULL);
     return WRK_JOB_TIMEOUT;
   } else {
     fprintf(stderr, "rubble-worker: job %s: stopped by %s; checkpointed\n", r->job->id,
@@ -418,19 +432,19 @@ static wrk_job_rc engine_error(run *r, eng_status st, const char *err)
   char msg[1400];
   snprintf(msg, sizeof msg, "step %ld, t = %.9g s: %s: %s", eng_sim_step_count(r->sim),
            eng_sim_time(r->sim), eng_status_name(st), err);
-  const char *kind = st == ENG_ERR_NUMERICAL ? "numerical" :
-                     (st == ENG_ERR_CONFIG || st == ENG_ERR_TIMESTEP) ? "bad_input" : "internal";
+  wrk_err kind = st == ENG_ERR_NUMERICAL ? WRK_ERR_NUMERICAL :
+                 (st == ENG_ERR_CONFIG || st == ENG_ERR_TIMESTEP) ? WRK_ERR_BAD_INPUT : WRK_ERR_INTERNAL;
   /* the error line, plus where it happened as numbers (added fields "step", "t") */
   cJSON *o = cJSON_CreateObject();
   cJSON_AddStringToObject(o, "type", "error");
   cJSON_AddStringToObject(o, "job", r->job->id);
-  cJSON_AddStringToObject(o, "kind", kind);
+  cJSON_AddStringToObject(o, "kind", wrk_err_name(kind));
   cJSON_AddStringToObject(o, "message", msg);
   cJSON_AddNumberToObject(o, "step", (double)eng_sim_step_count(r->sim));
   cJSON_AddNumberToObject(o, "t", eng_sim_time(r->sim));
   wrk_proto_emit(o);
   cJSON_Delete(o);
-  return strcmp(kind, "internal") == 0 ? WRK_JOB_INTERNAL : WRK_JOB_FAILED;
+  return job_rc(kind);
 }
 
 /* After a skip: the snapshots and series rows that fell inside the skipped interval are
@@ -499,11 +513,11 @@ static wrk_job_rc advance(run *r)
     long step = eng_sim_step_count(r->sim);
     /* events due at the last step are left to finish(), which writes the final ones */
     if (r->snap_every > 0 && step == r->next_snap_step && step < r->total_steps) {
-      if (snapshot(r, NULL, err, sizeof err) != 0) { wrk_proto_error(r->job->id, "io", err, NULL); return WRK_JOB_IO; }
+      if (snapshot(r, NULL, err, sizeof err) != 0) { wrk_proto_error(r->job->id, WRK_ERR_IO, err, NULL); return WRK_JOB_IO; }
       r->next_snap_step += r->snap_every;
     }
     if (r->series_every > 0 && step == r->next_series_step && step < r->total_steps) {
-      if (series_row(r, err, sizeof err) != 0) { wrk_proto_error(r->job->id, "io", err, NULL); return WRK_JOB_IO; }
+      if (series_row(r, err, sizeof err) != 0) { wrk_proto_error(r->job->id, WRK_ERR_IO, err, NULL); return WRK_JOB_IO; }
       r->next_series_step += r->series_every;
     }
     if (step >= r->total_steps || r->settled) return finish(r);
@@ -521,7 +535,7 @@ static wrk_job_rc advance(run *r)
       if (r->stop != STOP_CHECKPOINT) return stopped(r);
       r->stop = STOP_NONE;
       if (write_checkpoint(r, err, sizeof err) != 0) {
-        wrk_proto_error(r->job->id, "io", err, NULL);
+        wrk_proto_error(r->job->id, WRK_ERR_IO, err, NULL);
         return WRK_JOB_IO;
       }
     } else if (st != ENG_OK) {
@@ -543,10 +557,10 @@ static eng_status new_sim(run *r, const eng_config *cfg, eng_particles *pile, ch
   return st;
 }
 
-static int setup_sim(run *r, eng_particles *pile, char *err, size_t errlen, const char **kind)
+static int setup_sim(run *r, eng_particles *pile, char *err, size_t errlen, wrk_err *kind)
 {
   const wrk_job *job = r->job;
-  *kind = "bad_input";
+  *kind = WRK_ERR_BAD_INPUT;
   if (eng_encounter_setup(&job->enc, &r->enc, err, errlen) != ENG_OK) return -1;
   eng_config cfg;
   eng_config_default(&cfg);
@@ -574,7 +588,7 @@ static int setup_sim(run *r, eng_particles *pile, char *err, size_t errlen, cons
     return -1;
   }
   st = new_sim(r, &cfg, pile, err, errlen);
-  if (st != ENG_OK) { *kind = st == ENG_ERR_NOMEM ? "internal" : "bad_input"; return -1; }
+  if (st != ENG_OK) { *kind = st == ENG_ERR_NOMEM ? WRK_ERR_INTERNAL : WRK_ERR_BAD_INPUT; return -1; }
   double t_end = r->t_end = r->enc.t_to_peri + job->run.end_after_periapse;
   r->total_steps = (long)ceil((t_end - cfg.t0) / cfg.h);
   r->snap_every = job->run.snapshot_every > 0 ? (long)fmax(1, round(job->run.snapshot_every / cfg.h)) : 0;
@@ -613,11 +627,11 @@ wrk_job_rc wrk_scene_run(const wrk_job *job, wrk_ctx *ctx)
   r.resumed_from = -1;
   r.wall0 = r.last_beat = r.last_poll = r.last_ckpt = wrk_now();
   char err[1024];
-  const char *kind = "io";
+  wrk_err kind = WRK_ERR_IO;
   snprintf(r.dir, sizeof r.dir, "%s/%s", job->out_dir, job->id);
   if (wrk_mkdirs(r.dir) != 0) {
     snprintf(err, sizeof err, "output.dir: cannot create %.900s", r.dir);
-    wrk_proto_error(job->id, "io", err, NULL);
+    wrk_proto_error(job->id, WRK_ERR_IO, err, NULL);
     return WRK_JOB_IO;
   }
   if (wrk_replay_result(job, r.dir)) return WRK_JOB_OK;
@@ -632,17 +646,16 @@ wrk_job_rc wrk_scene_run(const wrk_job *job, wrk_ctx *ctx)
   wrk_job_rc rc = WRK_JOB_OK;
   if (wrk_pile_get(job, ctx->packings, &pile, &r.pile, on_pile, &r, &kind, err, sizeof err) != 0) {
     free(r.resolved);
-    if (strcmp(kind, "stopped") == 0) {
+    if (kind == WRK_ERR_STOPPED) {
       fprintf(stderr, "rubble-worker: job %s: stopped while building the pile (nothing to checkpoint)\n", job->id);
       return WRK_JOB_STOPPED;
     }
     wrk_proto_error(job->id, kind, err, NULL);
-    if (strcmp(kind, "numerical") == 0) return WRK_JOB_FAILED;
-    return strcmp(kind, "io") == 0 ? WRK_JOB_IO : strcmp(kind, "internal") == 0 ? WRK_JOB_INTERNAL : WRK_JOB_FAILED;
+    return job_rc(kind);
   }
   if (setup_sim(&r, &pile, err, sizeof err, &kind) != 0) {
     wrk_proto_error(job->id, kind, err, NULL);
-    rc = strcmp(kind, "internal") == 0 ? WRK_JOB_INTERNAL : WRK_JOB_FAILED;
+    rc = job_rc(kind);
   } else {
     /* numerical health (DESIGN 3.6): the settled pile alone under this job's numerics,
      * cached beside the pile per numerics (a hit has the bits of a recomputation) */

@@ -292,3 +292,83 @@ int wrk_schema_validate(const cJSON *schema, const cJSON *doc, wrk_errlist *errs
 {
   return validate_at(schema, doc, "", errs);
 }
+
+/* A "\u0000" inside a string: cJSON would cut the string there. Returns its offset or -1. */
+static long nul_escape(const char *t, size_t len)
+{
+  int in_str = 0;
+  for (size_t i = 0; i < len; i++) {
+    if (!in_str) { in_str = t[i] == '"'; continue; }
+    if (t[i] == '"') { in_str = 0; continue; }
+    if (t[i] != '\\' || i + 1 >= len) continue;
+    if (t[i + 1] == 'u' && i + 5 < len && strncmp(t + i + 2, "0000", 4) == 0) return (long)i;
+    i++; /* the escaped character */
+  }
+  return -1;
+}
+
+static int name_cmp(const void *a, const void *b)
+{
+  return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* Adds an error for every key given twice in an object of v (sorted names, neighbours
+ * compared: hostile objects with many keys stay O(n log n)). */
+static void check_duplicates(const cJSON *v, const char *path, wrk_errlist *e)
+{
+  char cp[512];
+  if (!cJSON_IsObject(v) && !cJSON_IsArray(v)) return;
+  size_t n = 0, k = 0;
+  const cJSON *c;
+  cJSON_ArrayForEach(c, v) n++;
+  if (cJSON_IsObject(v) && n > 1) {
+    const char **names = malloc(n * sizeof *names);
+    if (!names) { wrk_errlist_add(e, path, "out of memory checking for duplicate keys"); return; }
+    cJSON_ArrayForEach(c, v) names[k++] = c->string;
+    qsort(names, n, sizeof *names, name_cmp);
+    for (size_t i = 1; i < n; i++)
+      if (strcmp(names[i], names[i - 1]) == 0 && (i < 2 || strcmp(names[i], names[i - 2]) != 0)) {
+        child_path(cp, sizeof cp, path, names[i]);
+        wrk_errlist_add(e, cp, "key given more than once");
+      }
+    free(names);
+  }
+  int i = 0;
+  cJSON_ArrayForEach(c, v) {
+    if (cJSON_IsObject(v)) child_path(cp, sizeof cp, path, c->string);
+    else snprintf(cp, sizeof cp, "%s[%d]", path, i++);
+    check_duplicates(c, cp, e);
+  }
+}
+
+cJSON *wrk_json_parse_strict(const char *text, size_t len, wrk_errlist *errs)
+{
+  const char *nul = memchr(text, '\0', len);
+  if (nul) {
+    wrk_errlist_add(errs, "", "not valid JSON: a NUL byte at byte %zu", (size_t)(nul - text));
+    return NULL;
+  }
+  long esc = nul_escape(text, len);
+  if (esc >= 0) {
+    wrk_errlist_add(errs, "", "a string holds a NUL character (\\u0000) at byte %ld: refused, it would cut the string short", esc);
+    return NULL;
+  }
+  const char *end = NULL;
+  cJSON *j = cJSON_ParseWithLengthOpts(text, len, &end, 0);
+  if (!j) {
+    size_t off = end ? (size_t)(end - text) : 0;
+    wrk_errlist_add(errs, "", "not valid JSON (parse error at byte %zu)", off);
+    return NULL;
+  }
+  size_t off = (size_t)(end - text);
+  while (off < len && strchr(" \t\r\n", text[off])) off++;
+  if (off < len) {
+    wrk_errlist_add(errs, "", "not valid JSON: more after the value at byte %zu (one JSON object per job)", off);
+    cJSON_Delete(j);
+    return NULL;
+  }
+  int before = errs->count;
+  check_duplicates(j, "", errs);
+  if (errs->count > before) { cJSON_Delete(j); return NULL; }
+  return j;
+}

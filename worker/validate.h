@@ -31,6 +31,15 @@ int wrk_errlist_has(const wrk_errlist *e, const char *path);
  * of errors added. */
 int wrk_schema_validate(const cJSON *schema, const cJSON *doc, wrk_errlist *errs);
 
+/* The cap on one JSON text the worker reads: a job file or one protocol line (a job is
+ * ~2 KB; README "Bounds"). */
+#define WRK_MAX_JSON_BYTES (1 << 20)
+
+/* Parses text[0..len) as exactly one JSON value: a NUL byte, a "\u0000" escape (a string
+ * cut short), anything but white space after the value, or a key given twice in one
+ * object is an error added to errs (path "" or the object's path). NULL on error. */
+cJSON *wrk_json_parse_strict(const char *text, size_t len, wrk_errlist *errs);
+
 /* Short human description of a JSON value for messages: 0, 2.5, "abc", an object... */
 void wrk_json_describe(const cJSON *v, char *buf, size_t len);
 

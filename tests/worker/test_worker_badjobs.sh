@@ -51,7 +51,7 @@ check "diagnostics on stderr" grep -q "bad job b1" "$T/err"
 echo '{"encounter":{"q":-1}}' > "$T/bad.json"
 "$W" run "$T/bad.json" > "$T/out2" 2>/dev/null
 check "run bad.json: exit 65" [ $? -eq 65 ]
-check "run bad.json: the error line names encounter.q" grep -qF 'encounter.q: must be > 0, got -1' "$T/out2"
+check "run bad.json: the error line names encounter.q" grep -qF 'encounter.q: must be > 1, got -1' "$T/out2"
 "$W" run "$T/missing.json" > /dev/null 2>&1
 check "run missing.json: exit 66" [ $? -eq 66 ]
 done_tests

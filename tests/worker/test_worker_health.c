@@ -93,11 +93,11 @@ int main(void)
   wrk_job job;
   wrk_errlist e;
   wrk_errlist_init(&e);
-  if (wrk_job_parse(text, &job, &e) != 0) { printf("Bail out! job does not parse\n"); return 1; }
+  if (wrk_job_parse(text, strlen(text), &job, &e) != 0) { printf("Bail out! job does not parse\n"); return 1; }
   wrk_errlist_free(&e);
   eng_particles p;
   wrk_pile_info info;
-  const char *kind;
+  wrk_err kind;
   char err[1024];
   if (wrk_pile_get(&job, dir, &p, &info, NULL, NULL, &kind, err, sizeof err) != 0) {
     printf("Bail out! pile: %s\n", err);

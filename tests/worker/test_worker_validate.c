@@ -23,7 +23,7 @@ static char *errors_of(const char *text, int *n, wrk_job *job_out)
   wrk_job job;
   wrk_errlist e;
   wrk_errlist_init(&e);
-  wrk_job_parse(text, &job, &e);
+  wrk_job_parse(text, strlen(text), &job, &e);
   *n = e.count;
   char *m = wrk_errlist_message(&e);
   wrk_errlist_free(&e);
@@ -98,7 +98,7 @@ int main(int argc, char **argv)
   expect_one("{" MIN_ENC ",\"body\":{\"radius\":\"big\"}}", "body.radius: must be a number, got string \"big\"");
   expect_one("{" MIN_ENC ",\"body\":{\"N\":2.5}}", "body.N: must be an integer, got 2.5");
   expect_one("{" MIN_ENC ",\"material\":{\"eps_n\":1.5}}", "material.eps_n: must be <= 1, got 1.5");
-  expect_one("{" MIN_ENC ",\"body\":{\"particle_radius\":-40}}", "body.particle_radius: must be > 0, got -40");
+  expect_one("{" MIN_ENC ",\"body\":{\"particle_radius\":-40}}", "body.particle_radius: must be >= 0.001, got -40");
   expect_one("{" MIN_ENC ",\"body\":{\"colour\":\"grey\"}}", "body.colour: unknown field");
   expect_one("{" MIN_ENC ",\"foo\":1}", "foo: unknown field");
   expect_one("{" MIN_ENC ",\"body\":{\"packing\":\"fcc\"}}", "body.packing: must be one of \"rcp\", \"hcp\", got string \"fcc\"");
@@ -126,7 +126,7 @@ int main(int argc, char **argv)
   {
     int n;
     char *m = errors_of("{\"encounter\":{\"q\":-1},\"body\":{\"N\":0,\"seed\":\"x\"},\"material\":{\"mu_s\":-0.1,\"zz\":1},\"numerics\":{\"gravity\":\"fmm\"}}", &n, NULL);
-    const char *want[] = {"encounter.q: must be > 0, got -1", "body.N: must be >= 2, got 0",
+    const char *want[] = {"encounter.q: must be > 1, got -1", "body.N: must be >= 2, got 0",
                           "body.seed: must be an integer, got string \"x\"", "material.mu_s: must be >= 0, got -0.1",
                           "material.zz: unknown field", "numerics.gravity: must be one of"};
     int all = 1;
