@@ -207,10 +207,18 @@ void eng_rigid_advance(eng_rigid *rb, double dt)
   double wmax = sqrt(nf) * sqrt(rb->L[0] * rb->L[0] + rb->L[1] * rb->L[1] + rb->L[2] * rb->L[2]);
   double ma = rb->max_angle > 0 ? rb->max_angle : 1e-3;
   double ns = ceil(wmax * dt / ma);
-  long n = ns < 1 ? 1 : ns > 1e9 ? 1000000000L : (long)ns;
+  if (!(ns <= ENG_RIGID_MAX_SUBSTEPS)) {
+    rb->stopped = 2;
+    return;
+  }
+  long n = ns < 1 ? 1 : (long)ns;
   double hs = dt / (double)n;
   double *q = rb->q;
   for (long s = 0; s < n; s++) {
+    if (rb->poll && s % ENG_POLL_EVERY == 0 && s > 0 && rb->poll((double)s / (double)n, rb->poll_user)) {
+      rb->stopped = 1;
+      return;
+    }
     double k1[4], k2[4], k3[4], k4[4], y[4];
     qdot(rb, q, k1);
     for (int a = 0; a < 4; a++) y[a] = q[a] + 0.5 * hs * k1[a];
@@ -292,10 +300,31 @@ void eng_rigid_apply_records(const eng_rigid *rb, eng_contact_rec *recs, size_t 
   }
 }
 
+eng_status eng_rigid_status(const eng_rigid *rb, const char *what, double dt, char *err,
+                            size_t errlen)
+{
+  if (rb->stopped == 1) {
+    if (err) snprintf(err, errlen, "%s: stopped on request", what);
+    return ENG_STOPPED;
+  }
+  if (rb->stopped) {
+    if (err) snprintf(err, errlen, "%s: rotating the body rigidly over %.4g s would take more than %.0e RK4 sub-steps of %g rad",
+                      what, dt, ENG_RIGID_MAX_SUBSTEPS, rb->max_angle > 0 ? rb->max_angle : 1e-3);
+    return ENG_ERR_CONFIG;
+  }
+  return ENG_OK;
+}
+
 /* ---- the one call for a scene ------------------------------------------------------ */
 
 eng_status eng_approach_skip(eng_sim *sim, double t_switch, long *skipped, char *err,
                              size_t errlen)
+{
+  return eng_approach_skip_poll(sim, t_switch, NULL, NULL, skipped, err, errlen);
+}
+
+eng_status eng_approach_skip_poll(eng_sim *sim, double t_switch, eng_poll_fn poll, void *user,
+                                  long *skipped, char *err, size_t errlen)
 {
   *skipped = 0;
   if (!eng_sim_at_sync(sim)) {
@@ -321,7 +350,12 @@ eng_status eng_approach_skip(eng_sim *sim, double t_switch, long *skipped, char 
   eng_rigid rb;
   st = eng_rigid_init(&rb, &q, NULL, 0, err, errlen);
   if (st == ENG_OK) {
+    rb.poll = poll;
+    rb.poll_user = user;
     eng_rigid_advance(&rb, (double)k * h);
+    st = eng_rigid_status(&rb, "approach skip", (double)k * h, err, errlen);
+  }
+  if (st == ENG_OK) {
     eng_rigid_apply(&rb, &q, &q, NULL, 0);
     eng_rigid_apply_records(&rb, recs, nrec);
     st = eng_sim_restore(sim, &q, t + (double)k * h, eng_sim_step_count(sim) + k, recs, nrec,

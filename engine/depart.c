@@ -155,7 +155,7 @@ static void com_motion(const eng_particles *q, const eng_clumps *cl, size_t c,
  * goes to rot. A single particle only moves (a sphere's spin needs no orientation). */
 static eng_status carry(eng_particles *q, const eng_clumps *cl, size_t c,
                         const eng_clump_body *lr, double G, double t, double dt,
-                        double rot[3][3], char *err, size_t errlen)
+                        eng_poll_fn poll, void *user, double rot[3][3], char *err, size_t errlen)
 {
   size_t n = cl->start[c + 1] - cl->start[c];
   const size_t *mem = cl->member + cl->start[c];
@@ -170,7 +170,10 @@ static eng_status carry(eng_particles *q, const eng_clumps *cl, size_t c,
     eng_rigid rb;
     eng_status st = eng_rigid_init(&rb, q, mem, n, err, errlen);
     if (st) return st;
+    rb.poll = poll;
+    rb.poll_user = user;
     eng_rigid_advance(&rb, dt);
+    if ((st = eng_rigid_status(&rb, "departure skip", dt, err, errlen)) != ENG_OK) return st;
     eng_rigid_apply(&rb, q, q, mem, n);
     eng_rigid_matrix(&rb, rot);
     /* eng_rigid_apply drifted the centre of mass by v_c dt: the conic's motion instead */
@@ -216,6 +219,12 @@ static eng_status nomem(char *err, size_t errlen, const char *what)
 
 eng_status eng_depart_skip(eng_sim *sim, double t_end, long *skipped, char *err, size_t errlen)
 {
+  return eng_depart_skip_poll(sim, t_end, NULL, NULL, skipped, err, errlen);
+}
+
+eng_status eng_depart_skip_poll(eng_sim *sim, double t_end, eng_poll_fn poll, void *user,
+                                long *skipped, char *err, size_t errlen)
+{
   *skipped = 0;
   if (!eng_sim_at_sync(sim)) {
     if (err) snprintf(err, errlen, "departure skip: the sim is not at a sync point (step %ld)",
@@ -243,8 +252,14 @@ eng_status eng_depart_skip(eng_sim *sim, double t_end, long *skipped, char *err,
   if (!recs || !rot || !tab) st = nomem(err, errlen, "the clumps' rigid bodies");
   eng_clump_body lr;
   eng_clump_state(&q, &cl, 0, &lr);
-  for (size_t c = 0; st == ENG_OK && c < cl.nclumps; c++)
-    st = carry(&q, &cl, c, &lr, eng_sim_config(sim)->G, t, dt, rot[c], err, errlen);
+  for (size_t c = 0; st == ENG_OK && c < cl.nclumps; c++) {
+    if (poll && poll((double)c / (double)cl.nclumps, user)) {
+      if (err) snprintf(err, errlen, "departure skip: stopped on request");
+      st = ENG_STOPPED;
+      break;
+    }
+    st = carry(&q, &cl, c, &lr, eng_sim_config(sim)->G, t, dt, poll, user, rot[c], err, errlen);
+  }
   if (st == ENG_OK) {
     if (nrec) memcpy(recs, rc, nrec * sizeof *recs);
     size_t kept = turn_records(&q, &cl, (const double(*)[3][3])rot, recs, nrec, tab);

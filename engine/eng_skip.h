@@ -66,6 +66,14 @@ double eng_approach_switch_distance(double m_planet, double m_body, double r_bod
 eng_status eng_approach_switch_time(const eng_orbit *o, double d_switch, double *t_switch,
                                     char *err, size_t errlen);
 
+/* Polled by the skips' long loops (the rigid rotation's RK4 sub-steps, every
+ * ENG_POLL_EVERY of them, a few ms; the departure's clumps) with the share of the work
+ * done: a nonzero return stops the skip, which then leaves the sim as it was and returns
+ * ENG_STOPPED. The engine does no I/O: heartbeats and stop requests are the caller's. */
+typedef int (*eng_poll_fn)(double fraction, void *user);
+#define ENG_POLL_EVERY 16384
+#define ENG_RIGID_MAX_SUBSTEPS 1e9
+
 /* A torque-free rigid body made from particles (engine/approach.c). */
 typedef struct eng_rigid {
   double mass;          /* kg */
@@ -78,6 +86,11 @@ typedef struct eng_rigid {
   double w[3];          /* current angular velocity, rad/s */
   double t;             /* time advanced so far, s */
   double max_angle;     /* RK4 sub-step: at most this rotation angle, rad (1e-3) */
+  eng_poll_fn poll;     /* NULL (eng_rigid_init), or polled during eng_rigid_advance */
+  void *poll_user;
+  int stopped;          /* the advance is incomplete: 1 the poll asked to stop, 2 it would
+                         * need more than ENG_RIGID_MAX_SUBSTEPS sub-steps (refused rather
+                         * than taken with sub-steps above max_angle) */
 } eng_rigid;
 
 /* Mass, centre of mass, L, I0 and w0 of the free particles among idx[0..n-1] (idx NULL:
@@ -88,8 +101,15 @@ eng_status eng_rigid_init(eng_rigid *rb, const eng_particles *p, const size_t *i
                           char *err, size_t errlen);
 /* Advances the orientation by dt >= 0 (torque-free: L fixed, w = R I0^-1 R^T L, the
  * quaternion integrated by RK4 with sub-steps of at most max_angle: error per unit
- * rotation ~ max_angle^4; L is conserved exactly because I w = L by construction). */
+ * rotation ~ max_angle^4; L is conserved exactly because I w = L by construction). With
+ * rb->poll set, it is polled every ENG_POLL_EVERY sub-steps; when it asks to stop,
+ * rb->stopped is set and the body is left part-way (discard it). */
+/* (see eng_rigid.stopped for the sub-step bound) */
 void eng_rigid_advance(eng_rigid *rb, double dt);
+/* After eng_rigid_advance over dt: ENG_OK, ENG_STOPPED (the poll) or ENG_ERR_CONFIG (the
+ * sub-step bound), with a sentence naming `what` in err. */
+eng_status eng_rigid_status(const eng_rigid *rb, const char *what, double dt, char *err,
+                            size_t errlen);
 /* Rotation matrix R(t) of the current orientation. */
 void eng_rigid_matrix(const eng_rigid *rb, double r[3][3]);
 /* Writes into out the rigid state at the current time of the particles idx[0..n-1] (idx
@@ -110,6 +130,10 @@ void eng_rigid_apply_records(const eng_rigid *rb, eng_contact_rec *recs, size_t 
  * done). ENG_ERR_STATE when the sim is not at a sync point; ENG_ERR_NOMEM. */
 eng_status eng_approach_skip(eng_sim *sim, double t_switch, long *skipped, char *err,
                              size_t errlen);
+/* The same, polling poll (may be NULL) during the rotation: ENG_STOPPED when it asked to
+ * stop, the sim untouched. */
+eng_status eng_approach_skip_poll(eng_sim *sim, double t_switch, eng_poll_fn poll, void *user,
+                                  long *skipped, char *err, size_t errlen);
 
 /* ---- departure (engine/depart.c) ---- */
 
@@ -137,6 +161,10 @@ int eng_depart_clear(const eng_particles *p, const eng_clumps *cl, double G, dou
  * restored there (step += k). *skipped gets k (0: nothing done, t_end less than a sync interval ahead).
  * ENG_ERR_STATE when the sim is not at a sync point; ENG_ERR_NOMEM. */
 eng_status eng_depart_skip(eng_sim *sim, double t_end, long *skipped, char *err, size_t errlen);
+/* The same, polling poll (may be NULL) per clump and during each rotation: ENG_STOPPED
+ * when it asked to stop, the sim untouched. */
+eng_status eng_depart_skip_poll(eng_sim *sim, double t_end, eng_poll_fn poll, void *user,
+                                long *skipped, char *err, size_t errlen);
 
 /* ---- settled end of run (engine/settle.c) ---- */
 

@@ -80,11 +80,16 @@ int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
 typedef struct health_acc {
   double e0, emin, rise;   /* J */
   double e_end;            /* J */
+  long k;                  /* sampled every k steps */
+  wrk_poll_fn poll;        /* polled every step (heartbeats, stop requests); may be NULL */
+  void *user;
 } health_acc;
 
 static int health_sample(const eng_sim *sim, void *user)
 {
   health_acc *a = user;
+  if (a->poll && a->poll(a->user)) return 1;
+  if (eng_sim_step_count(sim) % a->k != 0) return 0;
   eng_energy e;
   eng_sim_energy(sim, &e);
   if (e.total < a->emin) a->emin = e.total;
@@ -95,6 +100,13 @@ static int health_sample(const eng_sim *sim, void *user)
 
 int wrk_pile_health(const eng_config *cfg, const eng_particles *p, long nsteps,
                     wrk_pile_info *info, char *err, size_t errlen)
+{
+  return wrk_pile_health_poll(cfg, p, nsteps, NULL, NULL, info, err, errlen);
+}
+
+int wrk_pile_health_poll(const eng_config *cfg, const eng_particles *p, long nsteps,
+                         wrk_poll_fn poll, void *user, wrk_pile_info *info, char *err,
+                         size_t errlen)
 {
   eng_config c = *cfg;
   c.tide = 0; /* isolated: the body alone, no planet, no drag, no external field */
@@ -109,8 +121,9 @@ int wrk_pile_health(const eng_config *cfg, const eng_particles *p, long nsteps,
   if (st != ENG_OK) return -1;
   eng_energy e0;
   eng_sim_energy(sim, &e0);
-  health_acc a = {e0.total, e0.total, 0, e0.total};
-  st = eng_sim_run(sim, n, health_sample, k, &a, err, errlen);
+  health_acc a = {e0.total, e0.total, 0, e0.total, k, poll, user};
+  st = eng_sim_run(sim, n, health_sample, 1, &a, err, errlen);
+  if (st == ENG_STOPPED) snprintf(err, errlen, "stopped on request");
   eng_energy e1;
   eng_sim_energy(sim, &e1);
   eng_sim_free(sim);
@@ -128,7 +141,7 @@ int wrk_pile_health(const eng_config *cfg, const eng_particles *p, long nsteps,
 
 int wrk_pile_health_cached(const eng_config *cfg, const eng_particles *p, long nsteps,
                            const char *packings_dir, wrk_pile_info *info, int *hit,
-                           char *err, size_t errlen)
+                           wrk_poll_fn poll, void *user, char *err, size_t errlen)
 {
   char key[33];
   *hit = 0;
@@ -137,7 +150,7 @@ int wrk_pile_health_cached(const eng_config *cfg, const eng_particles *p, long n
     *hit = 1;
     return 0;
   }
-  if (wrk_pile_health(cfg, p, nsteps, info, err, errlen) != 0) return -1;
+  if (wrk_pile_health_poll(cfg, p, nsteps, poll, user, info, err, errlen) != 0) return -1;
   char why[600];
   if (wrk_health_store(packings_dir, info->key, key, info, why, sizeof why) != 0)
     fprintf(stderr, "rubble-worker: %s\n", why);

@@ -45,11 +45,17 @@ int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
  * (same bits for the same pile and numerics). Returns 0, or -1 with err (info unchanged). */
 int wrk_pile_health(const eng_config *cfg, const eng_particles *p, long nsteps,
                     wrk_pile_info *info, char *err, size_t errlen);
+/* Polled every step: heartbeats and stop requests; nonzero stops (-1, "stopped on request"). */
+typedef int (*wrk_poll_fn)(void *user);
+/* The same, polling poll (may be NULL) after every step. */
+int wrk_pile_health_poll(const eng_config *cfg, const eng_particles *p, long nsteps,
+                         wrk_poll_fn poll, void *user, wrk_pile_info *info, char *err,
+                         size_t errlen);
 /* The same, through the health cache of packings_dir (pilecache.h) under info->key:
  * computed and stored on a miss, read back on a hit (same bits). Sets *hit. A store that
  * fails only costs a recomputation next time (said on stderr). 0 or -1 with err. */
 int wrk_pile_health_cached(const eng_config *cfg, const eng_particles *p, long nsteps,
                            const char *packings_dir, wrk_pile_info *info, int *hit,
-                           char *err, size_t errlen);
+                           wrk_poll_fn poll, void *user, char *err, size_t errlen);
 
 #endif

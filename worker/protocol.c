@@ -19,7 +19,8 @@ int wrk_proto_emit(const cJSON *obj)
   return rc;
 }
 
-int wrk_proto_progress(const char *job, double t, long step, double fraction, double eta_s)
+int wrk_proto_progress(const char *job, double t, long step, double fraction, double eta_s,
+                       const char *eta_kind)
 {
   cJSON *o = cJSON_CreateObject();
   cJSON_AddStringToObject(o, "type", "progress");
@@ -28,6 +29,7 @@ int wrk_proto_progress(const char *job, double t, long step, double fraction, do
   cJSON_AddNumberToObject(o, "step", (double)step);
   cJSON_AddNumberToObject(o, "fraction", fraction < 0 ? 0 : fraction > 1 ? 1 : fraction);
   cJSON_AddNumberToObject(o, "eta_s", isfinite(eta_s) && eta_s > 0 ? eta_s : 0);
+  cJSON_AddStringToObject(o, "eta_kind", eta_kind);
   int rc = wrk_proto_emit(o);
   cJSON_Delete(o);
   return rc;

@@ -18,8 +18,10 @@ enum {
 
 /* Writes obj as one line on stdout and flushes. Returns 0, -1 on a write error. */
 int wrk_proto_emit(const cJSON *obj);
-/* {"type":"progress","job":id,"t":s,"step":n,"fraction":f,"eta_s":s} */
-int wrk_proto_progress(const char *job, double t, long step, double fraction, double eta_s);
+/* {"type":"progress","job":id,"t":s,"step":n,"fraction":f,"eta_s":s,"eta_kind":k}, k one
+ * of "end", "cap" (an upper bound) and "unknown" (schemas/protocol.md). */
+int wrk_proto_progress(const char *job, double t, long step, double fraction, double eta_s,
+                       const char *eta_kind);
 /* The kinds of error a job can end in (schemas/protocol.md), paired with their protocol
  * names by wrk_err_name. WRK_ERR_STOPPED is internal: the job was stopped (SIGTERM, EOF)
  * and is never reported as an error line. */

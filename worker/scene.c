@@ -44,6 +44,9 @@ typedef struct run {
   double wall0, wall_before; /* this attempt's start; wall spent in earlier attempts */
   double last_beat, last_poll, last_ckpt;
   long step0;
+  double skipped_here;     /* steps jumped by skips in this attempt (not integrated) */
+  double last_frac;        /* the last fraction reported: never decreases */
+  struct { char name[32]; int index; double fraction; } stage; /* pile build, reported */
   int stop;                /* STOP_* requested by the callback */
   long resumed_from;       /* step, or -1 */
   /* skips (DESIGN 3.7, eng_skip.h); their state travels in the checkpoint */
@@ -74,14 +77,39 @@ static wrk_job_rc job_rc(wrk_err kind)
 
 static double wall_used(const run *r) { return r->wall_before + wrk_now() - r->wall0; }
 
+/* A heartbeat. fraction: steps of the clock (skipped ones too) over the run's total,
+ * never decreasing. eta_s: the steps still to the cap at the measured rate of integrated
+ * steps (skipped ones excluded); eta_kind says what it is worth: "cap" when the settled
+ * end or the departure skip may end the run sooner (an upper bound: which phases lie
+ * ahead is not known), "end" when the run ends there, "unknown" before a rate exists. */
 static void beat(run *r, double now)
 {
   long step = eng_sim_step_count(r->sim);
   double frac = r->total_steps > 0 ? (double)step / (double)r->total_steps : 1;
-  double rate = (double)(step - r->step0) / (now - r->wall0);
+  if (frac < r->last_frac) frac = r->last_frac;
+  r->last_frac = frac;
+  double done = (double)(step - r->step0) - r->skipped_here;
+  double rate = now > r->wall0 ? done / (now - r->wall0) : 0;
   double eta = rate > 0 ? (double)(r->total_steps - step) / rate : 0;
-  wrk_proto_progress(r->job->id, eng_sim_time(r->sim), step, frac, eta);
+  int may_cut = (r->settle_on || r->depart_on) && !r->depart.done;
+  wrk_proto_progress(r->job->id, eng_sim_time(r->sim), step, frac, eta,
+                     !(rate > 0) ? "unknown" : may_cut ? "cap" : "end");
   r->last_beat = now;
+}
+
+/* Samples the stop requests every 50 ms: SIGTERM, EOF on stdin, max_wall, a due
+ * checkpoint (the strongest wins). */
+static void poll_stop(run *r, double now)
+{
+  if (now - r->last_poll < 0.05) return;
+  r->last_poll = now;
+  int want = STOP_NONE;
+  if (*r->ctx->term) want = STOP_TERM;
+  else if (r->ctx->in && wrk_input_poll(r->ctx->in)) want = STOP_EOF;
+  else if (r->job->run.max_wall > 0 && now - r->wall0 >= r->job->run.max_wall) want = STOP_WALL;
+  else if (r->job->run.checkpoint_every > 0 && now - r->last_ckpt >= r->job->run.checkpoint_every)
+    want = STOP_CHECKPOINT;
+  if (want > r->stop) r->stop = want;
 }
 
 /* Called after every step: heartbeats, and stops at a sync point when a checkpoint is
@@ -92,24 +120,36 @@ static int on_step(const eng_sim *sim, void *user)
   run *r = user;
   double now = wrk_now();
   if (now - r->last_beat >= r->ctx->heartbeat) beat(r, now);
-  if (now - r->last_poll >= 0.05) {
-    r->last_poll = now;
-    int want = STOP_NONE;
-    if (*r->ctx->term) want = STOP_TERM;
-    else if (r->ctx->in && wrk_input_poll(r->ctx->in)) want = STOP_EOF;
-    else if (r->job->run.max_wall > 0 && now - r->wall0 >= r->job->run.max_wall) want = STOP_WALL;
-    else if (r->job->run.checkpoint_every > 0 && now - r->last_ckpt >= r->job->run.checkpoint_every)
-      want = STOP_CHECKPOINT;
-    if (want > r->stop) r->stop = want;
-  }
+  poll_stop(r, now);
   return r->stop != STOP_NONE && eng_sim_at_sync(r->sim);
 }
+
+/* Polled inside the skips and the health check (eng_poll_fn, wrk_poll_fn): heartbeats,
+ * and a stop for SIGTERM, EOF or max_wall; a due checkpoint waits for the end. */
+static int on_skip(double fraction, void *user)
+{
+  (void)fraction;
+  run *r = user;
+  double now = wrk_now();
+  if (now - r->last_beat >= r->ctx->heartbeat) beat(r, now);
+  poll_stop(r, now);
+  return r->stop > STOP_CHECKPOINT;
+}
+
+static int on_health(void *user) { return on_skip(0, user); }
 
 /* Heartbeats and stop requests while the pile is being built (before the sim exists). */
 static int on_pile(const char *stage, double fraction, void *user)
 {
   run *r = user;
   double now = wrk_now();
+  /* (stage_index, stage_fraction) never decreases: each stage has its own fraction */
+  if (strcmp(stage, r->stage.name) != 0) {
+    snprintf(r->stage.name, sizeof r->stage.name, "%s", stage);
+    r->stage.index++;
+    r->stage.fraction = 0;
+  }
+  if (fraction > r->stage.fraction) r->stage.fraction = fraction;
   if (now - r->last_beat >= r->ctx->heartbeat) {
     cJSON *o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "type", "progress");
@@ -118,9 +158,11 @@ static int on_pile(const char *stage, double fraction, void *user)
     cJSON_AddNumberToObject(o, "step", 0);
     cJSON_AddNumberToObject(o, "fraction", 0);
     cJSON_AddNumberToObject(o, "eta_s", 0);
+    cJSON_AddStringToObject(o, "eta_kind", "unknown");
     cJSON_AddStringToObject(o, "phase", "pile");
     cJSON_AddStringToObject(o, "stage", stage);
-    cJSON_AddNumberToObject(o, "stage_fraction", fraction);
+    cJSON_AddNumberToObject(o, "stage_index", r->stage.index);
+    cJSON_AddNumberToObject(o, "stage_fraction", r->stage.fraction);
     wrk_proto_emit(o);
     cJSON_Delete(o);
     r->last_beat = now;
@@ -366,6 +408,11 @@ static int write_text(const char *path, const char *text)
 static wrk_job_rc finish(run *r)
 {
   char err[1024];
+  if (eng_sim_step_count(r->sim) <= 0 && r->total_steps > 0) {
+    snprintf(err, sizeof err, "the run ended after 0 of %ld steps: no result (a run is never empty)", r->total_steps);
+    wrk_proto_error(r->job->id, WRK_ERR_INTERNAL, err, NULL);
+    return WRK_JOB_INTERNAL;
+  }
   const eng_particles *p = eng_sim_particles(r->sim);
   eng_analysis_params ap;
   eng_analysis_default(&ap);
@@ -427,6 +474,23 @@ static wrk_job_rc stopped(run *r)
   return WRK_JOB_STOPPED;
 }
 
+/* A stop request before anything was integrated (the health check, the rigid approach):
+ * no checkpoint, since none is needed: the job starts over when sent again (for
+ * max_wall, an error line of kind timeout says so). */
+static wrk_job_rc stopped_early(run *r, const char *during)
+{
+  if (r->stop == STOP_WALL) {
+    char msg[512];
+    snprintf(msg, sizeof msg, "run.max_wall = %g s spent during %s, before the first step: nothing to checkpoint, sending the job again starts it over",
+             r->job->run.max_wall, during);
+    wrk_proto_error(r->job->id, WRK_ERR_TIMEOUT, msg, NULL);
+    return WRK_JOB_TIMEOUT;
+  }
+  fprintf(stderr, "rubble-worker: job %s: stopped by %s during %s (nothing to checkpoint)\n", r->job->id,
+          r->stop == STOP_TERM ? "a signal" : "EOF on stdin", during);
+  return WRK_JOB_STOPPED;
+}
+
 static wrk_job_rc engine_error(run *r, eng_status st, const char *err)
 {
   char msg[1400];
@@ -456,32 +520,38 @@ static void skip_events(run *r)
   while (r->series_every > 0 && r->next_series_step < step) r->next_series_step += r->series_every;
 }
 
-/* Rigid approach (eng_approach_skip) from the start to the switch distance. */
-static int approach(run *r, char *err, size_t errlen)
+/* Rigid approach (eng_approach_skip_poll) from the start to the switch distance;
+ * ENG_STOPPED when a stop request came during the rotation (the sim untouched). */
+static eng_status approach(run *r, char *err, size_t errlen)
 {
   const wrk_job *job = r->job;
   double mb, rb, t_sw;
   eng_body_size(eng_sim_particles(r->sim), &mb, &rb);
   double d_sw = eng_approach_switch_distance(job->enc.planet.mass, mb, rb, job->num.approach_f,
                                              job->num.approach_dlimit, job->enc.d_limit);
-  if (!(d_sw > r->enc.orbit.q) || d_sw >= r->enc.d0) return 0; /* switch at once, or never */
-  if (eng_approach_switch_time(&r->enc.orbit, d_sw, &t_sw, err, errlen) != ENG_OK) return -1;
+  if (!(d_sw > r->enc.orbit.q) || d_sw >= r->enc.d0) return ENG_OK; /* switch at once, or never */
+  eng_status st = eng_approach_switch_time(&r->enc.orbit, d_sw, &t_sw, err, errlen);
   long k = 0;
-  if (eng_approach_skip(r->sim, t_sw, &k, err, errlen) != ENG_OK) return -1;
+  if (st == ENG_OK) st = eng_approach_skip_poll(r->sim, t_sw, on_skip, r, &k, err, errlen);
+  if (st != ENG_OK) return st;
   r->approach.skipped = (double)k;
+  r->skipped_here += (double)k;
   r->approach.t_switch = t_sw;
   skip_events(r);
   fprintf(stderr, "rubble-worker: job %s: approach as a rigid rotator to d = %.4g m (t = %.6g s): %ld steps skipped\n",
           job->id, d_sw, t_sw, k);
-  return 0;
+  return ENG_OK;
 }
 
-/* Rigid departure (eng_depart_skip) from this sync point to the end. */
-static int departure(run *r, char *err, size_t errlen)
+/* Rigid departure (eng_depart_skip_poll) from this sync point to the end; ENG_STOPPED
+ * when a stop request came first (the sim untouched, the departure still pending). */
+static eng_status departure(run *r, char *err, size_t errlen)
 {
   double t_sw = eng_sim_time(r->sim);
   long k = 0;
-  if (eng_depart_skip(r->sim, r->t_end, &k, err, errlen) != ENG_OK) return -1;
+  eng_status st = eng_depart_skip_poll(r->sim, r->t_end, on_skip, r, &k, err, errlen);
+  if (st != ENG_OK) return st;
+  r->skipped_here += (double)k;
   r->depart.pending = 0;
   r->depart.done = 1;
   r->depart.skipped = (double)k;
@@ -489,7 +559,7 @@ static int departure(run *r, char *err, size_t errlen)
   skip_events(r);
   fprintf(stderr, "rubble-worker: job %s: departure as rigid bodies from t = %.6g s: %ld steps skipped\n",
           r->job->id, t_sw, k);
-  return 0;
+  return ENG_OK;
 }
 
 static long next_event(const run *r, long step)
@@ -523,11 +593,15 @@ static wrk_job_rc advance(run *r)
     if (step >= r->total_steps || r->settled) return finish(r);
     if (r->approach_pending) {
       r->approach_pending = 0;
-      if (approach(r, err, sizeof err) != 0) return engine_error(r, ENG_ERR_STATE, err);
+      eng_status st = approach(r, err, sizeof err);
+      if (st == ENG_STOPPED) return stopped_early(r, "the rigid approach");
+      if (st != ENG_OK) return engine_error(r, st, err);
       continue;
     }
     if (r->depart.pending && eng_sim_at_sync(r->sim)) {
-      if (departure(r, err, sizeof err) != 0) return engine_error(r, ENG_ERR_STATE, err);
+      eng_status st = departure(r, err, sizeof err);
+      if (st == ENG_STOPPED) return stopped(r);
+      if (st != ENG_OK) return engine_error(r, st, err);
       continue;
     }
     eng_status st = eng_sim_run(r->sim, next_event(r, step) - step, on_step, 1, r, err, sizeof err);
@@ -555,6 +629,43 @@ static eng_status new_sim(run *r, const eng_config *cfg, eng_particles *pile, ch
   eng_status st = eng_sim_new(&r->sim, cfg, pile, err, errlen);
   if (k < pile->n) pile->x[k] = x0;
   return st;
+}
+
+/* A run that cannot be what it claims is refused before it starts (README "Bounds"):
+ * more than WRK_MAX_STEPS steps from the start to the end (skipped steps count: they are
+ * steps of the clock), a periapse passage q / v_q of fewer than WRK_MIN_PASSAGE_STEPS
+ * steps (the encounter would be over inside a few steps), more than WRK_MAX_SNAPSHOTS
+ * snapshots or WRK_MAX_SERIES_ROWS series rows. Computed in doubles: no cast overflows. */
+static int check_bounds(const run *r, double t0, double h, char *err, size_t errlen)
+{
+  const wrk_job *job = r->job;
+  const eng_orbit *o = &r->enc.orbit;
+  double steps = ceil((r->t_end - t0) / h);
+  if (!(steps <= WRK_MAX_STEPS)) {
+    snprintf(err, errlen, "the run would take %.3g steps (%.4g s from the start at %.4g R_p to %g h after periapse, at h = %.3g s), more than the bound %.0e: check numerics.h, numerics.steps_per_contact, run.end_after_periapse and encounter.start_distance",
+             steps, r->t_end - t0, r->enc.d0 / job->enc.planet.radius, job->run.end_after_periapse / 3600.0, h, WRK_MAX_STEPS);
+    return -1;
+  }
+  double vq = sqrt(o->gm * (1.0 + o->e) / o->q), pass = o->q / vq / h;
+  if (!(pass >= WRK_MIN_PASSAGE_STEPS)) {
+    snprintf(err, errlen, "%s: the periapse passage q / v_q = %.3g s (v_q = %.4g km/s) would last %.3g steps of h = %.3g s, fewer than %d: the encounter would be over within a few steps",
+             job->enc.use_e ? "encounter.e" : "encounter.v_inf", o->q / vq, vq / 1e3, pass, h, WRK_MIN_PASSAGE_STEPS);
+    return -1;
+  }
+  double se = job->run.series_every > 0 ? job->run.series_every : job->run.snapshot_every;
+  double snaps = job->run.snapshot_every > 0 ? floor(steps / fmax(1, round(job->run.snapshot_every / h))) + 2 : 2;
+  double rows = se > 0 ? floor(steps / fmax(1, round(se / h))) + 1 : 0;
+  if (snaps > WRK_MAX_SNAPSHOTS) {
+    snprintf(err, errlen, "run.snapshot_every: %g s would write about %.3g snapshots over %.3g steps, more than the bound %.0e",
+             job->run.snapshot_every, snaps, steps, WRK_MAX_SNAPSHOTS);
+    return -1;
+  }
+  if (rows > WRK_MAX_SERIES_ROWS) {
+    snprintf(err, errlen, "%s: %g s would write about %.3g series rows over %.3g steps, more than the bound %.0e",
+             job->run.series_every > 0 ? "run.series_every" : "run.snapshot_every", se, rows, steps, WRK_MAX_SERIES_ROWS);
+    return -1;
+  }
+  return 0;
 }
 
 static int setup_sim(run *r, eng_particles *pile, char *err, size_t errlen, wrk_err *kind)
@@ -590,6 +701,7 @@ static int setup_sim(run *r, eng_particles *pile, char *err, size_t errlen, wrk_
   st = new_sim(r, &cfg, pile, err, errlen);
   if (st != ENG_OK) { *kind = st == ENG_ERR_NOMEM ? WRK_ERR_INTERNAL : WRK_ERR_BAD_INPUT; return -1; }
   double t_end = r->t_end = r->enc.t_to_peri + job->run.end_after_periapse;
+  if (check_bounds(r, cfg.t0, cfg.h, err, errlen) != 0) return -1;
   r->total_steps = (long)ceil((t_end - cfg.t0) / cfg.h);
   r->snap_every = job->run.snapshot_every > 0 ? (long)fmax(1, round(job->run.snapshot_every / cfg.h)) : 0;
   double se = job->run.series_every > 0 ? job->run.series_every : job->run.snapshot_every;
@@ -641,7 +753,7 @@ wrk_job_rc wrk_scene_run(const wrk_job *job, wrk_ctx *ctx)
   char path[4200];
   snprintf(path, sizeof path, "%s/job.json", r.dir);
   if (write_text(path, job->canonical) != 0) fprintf(stderr, "rubble-worker: %s: cannot write\n", path);
-  wrk_proto_progress(job->id, 0, 0, 0, 0); /* heartbeat before the pile, which may take a while */
+  wrk_proto_progress(job->id, 0, 0, 0, 0, "unknown"); /* heartbeat before the pile, which may take a while */
   eng_particles pile;
   wrk_job_rc rc = WRK_JOB_OK;
   if (wrk_pile_get(job, ctx->packings, &pile, &r.pile, on_pile, &r, &kind, err, sizeof err) != 0) {
@@ -660,13 +772,19 @@ wrk_job_rc wrk_scene_run(const wrk_job *job, wrk_ctx *ctx)
     /* numerical health (DESIGN 3.6): the settled pile alone under this job's numerics,
      * cached beside the pile per numerics (a hit has the bits of a recomputation) */
     if (wrk_pile_health_cached(eng_sim_config(r.sim), &pile, WRK_HEALTH_STEPS, ctx->packings,
-                               &r.pile, &r.health_hit, err, sizeof err) != 0)
+                               &r.pile, &r.health_hit, on_health, &r, err, sizeof err) != 0 &&
+        r.stop <= STOP_CHECKPOINT)
       fprintf(stderr, "rubble-worker: job %s: health check of the pile failed (%s); energy_err and angmom_err are null\n",
               job->id, err);
-    try_resume(&r);
-    r.step0 = eng_sim_step_count(r.sim);
-    r.wall0 = wrk_now();
-    rc = advance(&r);
+    if (r.stop > STOP_CHECKPOINT) {
+      rc = stopped_early(&r, "the health check");
+    } else {
+      r.stop = STOP_NONE;
+      try_resume(&r);
+      r.step0 = eng_sim_step_count(r.sim);
+      r.wall0 = wrk_now();
+      rc = advance(&r);
+    }
   }
   eng_sim_free(r.sim);
   eng_particles_free(&pile);

@@ -8,6 +8,12 @@
 #include "job.h"
 #include "protocol.h"
 
+/* The bounds on a run (README "Bounds"): refused with the estimate before it starts. */
+#define WRK_MAX_STEPS 1e10          /* steps from the start to the end, skipped ones too */
+#define WRK_MIN_PASSAGE_STEPS 100   /* steps in the periapse passage q / v_q */
+#define WRK_MAX_SNAPSHOTS 1e5
+#define WRK_MAX_SERIES_ROWS 1e7
+
 typedef struct wrk_ctx {
   wrk_input *in;                 /* serve mode: stdin, polled for EOF; NULL by hand */
   const char *packings;          /* pile cache directory */

@@ -150,8 +150,8 @@ int main(void)
    * same bits (cJSON prints doubles so that they round-trip) */
   int hit1 = -1, hit2 = -1;
   wrk_pile_info c1 = info, c2 = info;
-  int rc1 = wrk_pile_health_cached(&cfg, &p, WRK_HEALTH_STEPS, dir, &c1, &hit1, err, sizeof err);
-  int rc2 = wrk_pile_health_cached(&cfg, &p, WRK_HEALTH_STEPS, dir, &c2, &hit2, err, sizeof err);
+  int rc1 = wrk_pile_health_cached(&cfg, &p, WRK_HEALTH_STEPS, dir, &c1, &hit1, NULL, NULL, err, sizeof err);
+  int rc2 = wrk_pile_health_cached(&cfg, &p, WRK_HEALTH_STEPS, dir, &c2, &hit2, NULL, NULL, err, sizeof err);
   CHECK(rc1 == 0 && rc2 == 0 && hit1 == 0 && hit2 == 1, "health cache: miss, then hit");
   CHECK(memcmp(&c1.energy_err, &info.energy_err, sizeof(double)) == 0 &&
         memcmp(&c2.energy_err, &info.energy_err, sizeof(double)) == 0 &&
