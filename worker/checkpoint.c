@@ -147,6 +147,7 @@ void wrk_ckpt_free(wrk_ckpt *c)
   eng_particles_free(&c->p);
   free(c->job);
   free(c->pile_key);
+  free(c->build_id);
   for (size_t b = 0; b < c->nblobs; b++) free(c->blob[b].data);
   memset(c, 0, sizeof *c);
 }
@@ -196,6 +197,8 @@ static int read_file(hid_t f, wrk_ckpt *c, char *err, size_t errlen)
           wrk_h5_attr_read_double(f, "wall_used", &c->wall_used);
   c->job = wrk_h5_attr_read_str(f, "job");
   c->pile_key = wrk_h5_attr_read_str(f, "pile_key");
+  c->build_id = wrk_h5_attr_read_str(f, "build_id");
+  if (!c->build_id) c->build_id = strdup("");
   if (r || !c->job || !c->pile_key ||
       eng_particles_alloc(&c->p, (size_t)n, err, errlen) != ENG_OK) {
     free(cs);

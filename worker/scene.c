@@ -204,7 +204,47 @@ static int write_checkpoint(run *r, char *err, size_t errlen)
   return rc;
 }
 
-/* Restores the sim from dir/checkpoint.h5 (or .prev) when it belongs to this job. */
+/* The checkpoint's blocks are those this build writes, each of this build's size: a
+ * resume never mixes fresh state into restored state. Sets why otherwise. */
+static void ckpt_layout_check(const run *r, const wrk_ckpt *c, char *why, size_t len)
+{
+  static const char *const names[] = {"approach", "contacts", "departure", "settle"};
+  const size_t sizes[] = {sizeof r->approach, 0, sizeof r->depart, sizeof r->settle};
+  if (c->nblobs != sizeof names / sizeof names[0]) {
+    snprintf(why, len, "checkpoint of another layout (%zu engine blocks, this build writes %zu)",
+             c->nblobs, sizeof names / sizeof names[0]);
+    return;
+  }
+  for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+    const wrk_blob *b = wrk_ckpt_blob(c, names[k]);
+    size_t want = sizes[k];
+    int ok = b && (want ? b->size == want : b->size % sizeof(eng_contact_rec) == 0);
+    if (!ok) {
+      if (!b) snprintf(why, len, "checkpoint of another layout (no block %s)", names[k]);
+      else snprintf(why, len, "checkpoint of another layout (block %s is %zu bytes, this build's %s %zu)",
+                    names[k], b->size, want ? "is" : "is a multiple of", want ? want : sizeof(eng_contact_rec));
+      return;
+    }
+  }
+}
+
+/* A fresh start in a directory that may hold an earlier attempt's files: its series rows
+ * and snapshots go, so that nothing of it mixes into this run. */
+static void start_over(run *r)
+{
+  char path[4200];
+  snprintf(path, sizeof path, "%s/series.h5", r->dir);
+  remove(path);
+  for (int k = 0;; k++) {
+    snprintf(path, sizeof path, "%s/snap_%04d.h5", r->dir, k);
+    if (remove(path) != 0) break;
+    snprintf(path, sizeof path, "%s/snap_%04d.xmf", r->dir, k);
+    remove(path);
+  }
+}
+
+/* Restores the sim from dir/checkpoint.h5 (or .prev) when it belongs to this job and
+ * this build; otherwise the job starts over (start_over). */
 static void try_resume(run *r)
 {
   char path[4200], note[1600];
@@ -213,31 +253,32 @@ static void try_resume(run *r)
   int which = wrk_ckpt_load(path, &c, note, sizeof note);
   if (which < 0) {
     if (strstr(note, "no checkpoint") == NULL) fprintf(stderr, "rubble-worker: job %s: %s\n", r->job->id, note);
+    start_over(r);
     return;
   }
-  if (strcmp(c.job, r->job->canonical) != 0 || strcmp(c.pile_key, r->pile.key) != 0) {
-    fprintf(stderr, "rubble-worker: job %s: the checkpoint in %s belongs to another job; starting from the beginning\n",
-            r->job->id, r->dir);
-    wrk_ckpt_free(&c);
-    return;
-  }
+  char why[600] = "";
+  if (strcmp(c.job, r->job->canonical) != 0 || strcmp(c.pile_key, r->pile.key) != 0)
+    snprintf(why, sizeof why, "the checkpoint in %.300s belongs to another job", r->dir);
+  else if (strcmp(c.build_id, RUBBLE_BUILD_ID) != 0)
+    snprintf(why, sizeof why, "checkpoint of build %.100s, this is build %s", c.build_id[0] ? c.build_id : "(unknown)",
+             RUBBLE_BUILD_ID);
+  else
+    ckpt_layout_check(r, &c, why, sizeof why);
   const wrk_blob *b = wrk_ckpt_blob(&c, "contacts");
   char err[512];
-  eng_status st = b ? eng_sim_restore(r->sim, &c.p, c.time, c.step, b->data,
-                                      b->size / sizeof(eng_contact_rec), err, sizeof err)
-                    : ENG_ERR_STATE;
-  if (st != ENG_OK) {
-    fprintf(stderr, "rubble-worker: job %s: cannot restore the checkpoint (%s); starting from the beginning\n",
-            r->job->id, b ? err : "no contact records");
+  eng_status st = why[0] ? ENG_ERR_STATE : eng_sim_restore(r->sim, &c.p, c.time, c.step, b->data,
+                                                           b->size / sizeof(eng_contact_rec), err, sizeof err);
+  if (!why[0] && st != ENG_OK) snprintf(why, sizeof why, "cannot restore the checkpoint (%.500s)", err);
+  if (why[0]) {
+    fprintf(stderr, "rubble-worker: job %s: %s: starting the job over\n", r->job->id, why);
     wrk_ckpt_free(&c);
+    start_over(r);
     return;
   }
   fprintf(stderr, "rubble-worker: job %s: %s\n", r->job->id, note);
-  const wrk_blob *ba = wrk_ckpt_blob(&c, "approach"), *bs = wrk_ckpt_blob(&c, "settle");
-  const wrk_blob *bd = wrk_ckpt_blob(&c, "departure");
-  if (ba && ba->size == sizeof r->approach) memcpy(&r->approach, ba->data, sizeof r->approach);
-  if (bs && bs->size == sizeof r->settle) memcpy(&r->settle, bs->data, sizeof r->settle);
-  if (bd && bd->size == sizeof r->depart) memcpy(&r->depart, bd->data, sizeof r->depart);
+  memcpy(&r->approach, wrk_ckpt_blob(&c, "approach")->data, sizeof r->approach);
+  memcpy(&r->settle, wrk_ckpt_blob(&c, "settle")->data, sizeof r->settle);
+  memcpy(&r->depart, wrk_ckpt_blob(&c, "departure")->data, sizeof r->depart);
   r->approach_pending = 0; /* the skip happens before the first step, never after a checkpoint */
   r->next_snap = c.next_snap;
   r->next_snap_step = c.next_snap_step;

@@ -16,6 +16,12 @@ foreach t : ['roundtrip', 'badjobs', 'checkpoint', 'snapshots', 'corrupt', 'skip
     depends: [rubble_worker, wrk_jtool], suite: 'integration', timeout: 60)
 endforeach
 
+# Strict resume: a checkpoint of another build or layout is refused (ckpt_tool forges one).
+wrk_ckpt_tool = executable('ckpt_tool', 'ckpt_tool.c', dependencies: [wrk_dep])
+test('worker_strict_resume', find_program('test_worker_strict_resume.sh'),
+  args: wrk_test_args + [wrk_ckpt_tool.full_path()],
+  depends: [rubble_worker, wrk_jtool, wrk_ckpt_tool], suite: 'integration', timeout: 60)
+
 # Numerical health of the progenitor (DESIGN 3.6; engineer H).
 test_worker_health = executable('test_worker_health', 'test_worker_health.c',
   dependencies: [wrk_dep])
