@@ -1,6 +1,8 @@
-/* The job fields the scheduler knows, with their units and outcomes columns: the one
- * table behind spec validation, unit normalisation and the query names
- * (notes/jobjson.md, schemas/job.schema.json). */
+/* The job fields the scheduler knows, with the units a spec may write them in and their
+ * outcomes columns: the table behind spec parsing, unit normalisation and the query
+ * names. Types, ranges and enums are not here: they are the job schema's
+ * (schemas/job.schema.json, embedded in libwrkjob), checked by its validator, so that a
+ * field has one definition. */
 #define _GNU_SOURCE
 #include <ctype.h>
 #include <math.h>
@@ -10,6 +12,8 @@
 #include <string.h>
 
 #include "sch.h"
+#include "job.h"
+#include "validate.h"
 
 static const sch_unit u_m[] = {{"m", 1}, {"km", 1e3}, {"cm", 1e-2}, {NULL, 0}};
 static const sch_unit u_km[] = {{"km", 1}, {"m", 1e-3}, {NULL, 0}};
@@ -21,64 +25,57 @@ static const sch_unit u_s[] = {{"s", 1}, {"ms", 1e-3}, {"min", 60}, {"h", 3600},
 static const sch_unit u_gcc[] = {{"g/cm^3", 1}, {"g/cm3", 1}, {"kg/m^3", 1e-3}, {"kg/m3", 1e-3}, {NULL, 0}};
 static const sch_unit u_npm[] = {{"N/m", 1}, {"kN/m", 1e3}, {"MN/m", 1e6}, {NULL, 0}};
 
-static const char *const e_planet[] = {"earth", "jupiter", "custom", NULL};
-static const char *const e_packing[] = {"rcp", "hcp", NULL};
-static const char *const e_preset[] = {"phi18", "phi27", "phi32", NULL};
-static const char *const e_gravity[] = {"tree", "direct", NULL};
-static const char *const e_accuracy[] = {"default", "reference", NULL};
-static const char *const e_end[] = {"fixed", "settled", NULL};
 
-#define INF HUGE_VAL
 static const sch_field fields[] = {
-  {"planet.name", SCH_ENUM, "", NULL, e_planet, 0, 0, 0, 1, "planet"},
-  {"planet.mass", SCH_NUM, "kg", u_kg, NULL, 0, INF, 1, 1, "planet_mass"},
-  {"planet.radius", SCH_NUM, "km", u_km, NULL, 0, INF, 1, 1, "planet_radius"},
-  {"encounter.q", SCH_NUM, "R_p", u_rp, NULL, 0, INF, 1, 1, "q"},
-  {"encounter.v_inf", SCH_NUM, "km/s", u_kms, NULL, 0, INF, 0, 1, "v_inf"},
-  {"encounter.e", SCH_NUM, "", NULL, NULL, 0, INF, 0, 1, "e"},
-  {"encounter.d_limit", SCH_NUM, "R_p", u_rp, NULL, 0, INF, 1, 1, "d_limit"},
-  {"encounter.start_factor", SCH_NUM, "", NULL, NULL, 0, INF, 1, 1, "start_factor"},
-  {"encounter.start_distance", SCH_NUM, "R_p", u_rp, NULL, 0, INF, 1, 1, "start_distance"},
-  {"body.packing", SCH_ENUM, "", NULL, e_packing, 0, 0, 0, 1, "packing"},
-  {"body.N", SCH_INT, "", NULL, NULL, 1, INF, 0, 1, "n_particles"},
-  {"body.particle_radius", SCH_NUM, "m", u_m, NULL, 0, INF, 1, 1, "particle_radius"},
-  {"body.radius", SCH_NUM, "m", u_m, NULL, 0, INF, 1, 1, "body_radius"},
-  {"body.particle_density", SCH_NUM, "g/cm^3", u_gcc, NULL, 0, INF, 1, 1, "particle_density"},
-  {"body.bulk_density", SCH_NUM, "g/cm^3", u_gcc, NULL, 0, INF, 1, 1, "bulk_density"},
-  {"body.period", SCH_NUM, "h", u_h, NULL, 0, INF, 0, 1, "period"},
-  {"body.spin_axis", SCH_SPIN, "", NULL, NULL, 0, 0, 0, 1, NULL},
-  {"body.seed", SCH_INT, "", NULL, NULL, 0, 9007199254740992.0, 0, 1, "seed"},
-  {"body.perturb_m", SCH_NUM, "m", u_m, NULL, -1, 1, 0, 1, "perturb_m"},
-  {"material.preset", SCH_ENUM, "", NULL, e_preset, 0, 0, 0, 1, "preset"},
-  {"material.k_n", SCH_NUM, "N/m", u_npm, NULL, 0, INF, 1, 1, "k_n"},
-  {"material.k_s", SCH_NUM, "N/m", u_npm, NULL, 0, INF, 1, 1, "k_s"},
-  {"material.eps_n", SCH_NUM, "", NULL, NULL, 0, 1, 1, 1, "eps_n"},
-  {"material.eps_s", SCH_NUM, "", NULL, NULL, 0, 1, 1, 1, "eps_s"},
-  {"material.mu_s", SCH_NUM, "", NULL, NULL, 0, INF, 0, 1, "mu_s"},
-  {"material.mu_r", SCH_NUM, "", NULL, NULL, 0, INF, 0, 1, "mu_r"},
-  {"material.mu_t", SCH_NUM, "", NULL, NULL, 0, INF, 0, 1, "mu_t"},
-  {"material.beta", SCH_NUM, "", NULL, NULL, 0, INF, 0, 1, "beta"},
-  {"numerics.h", SCH_NUM, "s", u_s, NULL, 0, INF, 1, 1, "h"},
-  {"numerics.steps_per_contact", SCH_NUM, "", NULL, NULL, 0, INF, 1, 1, "steps_per_contact"},
-  {"numerics.theta", SCH_NUM, "", NULL, NULL, 0, INF, 0, 1, "theta"},
-  {"numerics.gravity", SCH_ENUM, "", NULL, e_gravity, 0, 0, 0, 1, "gravity"},
-  {"numerics.gravity_every", SCH_INT, "", NULL, NULL, 1, INF, 0, 1, "gravity_every"},
-  {"numerics.skin", SCH_NUM, "m", u_m, NULL, 0, INF, 1, 1, "skin"},
-  {"numerics.accuracy", SCH_ENUM, "", NULL, e_accuracy, 0, 0, 0, 1, "accuracy"},
-  {"numerics.approach_f", SCH_NUM, "", NULL, NULL, 0, 1, 0, 1, "approach_f"},
-  {"numerics.approach_dlimit", SCH_NUM, "", NULL, NULL, 0, INF, 0, 1, "approach_dlimit"},
-  {"numerics.departure_f", SCH_NUM, "", NULL, NULL, 0, 1, 0, 1, "departure_f"},
-  {"run.end_after_periapse", SCH_NUM, "h", u_h, NULL, 0, INF, 0, 1, "end_after_periapse"},
-  {"run.snapshot_every", SCH_NUM, "s", u_s, NULL, 0, INF, 0, 1, "snapshot_every"},
-  {"run.series_every", SCH_NUM, "s", u_s, NULL, 0, INF, 0, 1, NULL},
-  {"run.end", SCH_ENUM, "", NULL, e_end, 0, 0, 0, 1, "run_end"},
-  {"run.settle_tol", SCH_NUM, "", NULL, NULL, 0, INF, 1, 1, NULL},
-  {"run.settle_window", SCH_NUM, "s", u_s, NULL, 0, INF, 1, 1, NULL},
-  {"run.settle_min_after_periapse", SCH_NUM, "h", u_h, NULL, 0, INF, 0, 1, NULL},
+  {"planet.name", SCH_ENUM, "", NULL, 1, "planet"},
+  {"planet.mass", SCH_NUM, "kg", u_kg, 1, "planet_mass"},
+  {"planet.radius", SCH_NUM, "km", u_km, 1, "planet_radius"},
+  {"encounter.q", SCH_NUM, "R_p", u_rp, 1, "q"},
+  {"encounter.v_inf", SCH_NUM, "km/s", u_kms, 1, "v_inf"},
+  {"encounter.e", SCH_NUM, "", NULL, 1, "e"},
+  {"encounter.d_limit", SCH_NUM, "R_p", u_rp, 1, "d_limit"},
+  {"encounter.start_factor", SCH_NUM, "", NULL, 1, "start_factor"},
+  {"encounter.start_distance", SCH_NUM, "R_p", u_rp, 1, "start_distance"},
+  {"body.packing", SCH_ENUM, "", NULL, 1, "packing"},
+  {"body.N", SCH_INT, "", NULL, 1, "n_particles"},
+  {"body.particle_radius", SCH_NUM, "m", u_m, 1, "particle_radius"},
+  {"body.radius", SCH_NUM, "m", u_m, 1, "body_radius"},
+  {"body.particle_density", SCH_NUM, "g/cm^3", u_gcc, 1, "particle_density"},
+  {"body.bulk_density", SCH_NUM, "g/cm^3", u_gcc, 1, "bulk_density"},
+  {"body.period", SCH_NUM, "h", u_h, 1, "period"},
+  {"body.spin_axis", SCH_SPIN, "", NULL, 1, NULL},
+  {"body.seed", SCH_INT, "", NULL, 1, "seed"},
+  {"body.perturb_m", SCH_NUM, "m", u_m, 1, "perturb_m"},
+  {"material.preset", SCH_ENUM, "", NULL, 1, "preset"},
+  {"material.k_n", SCH_NUM, "N/m", u_npm, 1, "k_n"},
+  {"material.k_s", SCH_NUM, "N/m", u_npm, 1, "k_s"},
+  {"material.eps_n", SCH_NUM, "", NULL, 1, "eps_n"},
+  {"material.eps_s", SCH_NUM, "", NULL, 1, "eps_s"},
+  {"material.mu_s", SCH_NUM, "", NULL, 1, "mu_s"},
+  {"material.mu_r", SCH_NUM, "", NULL, 1, "mu_r"},
+  {"material.mu_t", SCH_NUM, "", NULL, 1, "mu_t"},
+  {"material.beta", SCH_NUM, "", NULL, 1, "beta"},
+  {"numerics.h", SCH_NUM, "s", u_s, 1, "h"},
+  {"numerics.steps_per_contact", SCH_NUM, "", NULL, 1, "steps_per_contact"},
+  {"numerics.theta", SCH_NUM, "", NULL, 1, "theta"},
+  {"numerics.gravity", SCH_ENUM, "", NULL, 1, "gravity"},
+  {"numerics.gravity_every", SCH_INT, "", NULL, 1, "gravity_every"},
+  {"numerics.skin", SCH_NUM, "m", u_m, 1, "skin"},
+  {"numerics.accuracy", SCH_ENUM, "", NULL, 1, "accuracy"},
+  {"numerics.approach_f", SCH_NUM, "", NULL, 1, "approach_f"},
+  {"numerics.approach_dlimit", SCH_NUM, "", NULL, 1, "approach_dlimit"},
+  {"numerics.departure_f", SCH_NUM, "", NULL, 1, "departure_f"},
+  {"run.end_after_periapse", SCH_NUM, "h", u_h, 1, "end_after_periapse"},
+  {"run.snapshot_every", SCH_NUM, "s", u_s, 1, "snapshot_every"},
+  {"run.series_every", SCH_NUM, "s", u_s, 1, NULL},
+  {"run.end", SCH_ENUM, "", NULL, 1, "run_end"},
+  {"run.settle_tol", SCH_NUM, "", NULL, 1, NULL},
+  {"run.settle_window", SCH_NUM, "s", u_s, 1, NULL},
+  {"run.settle_min_after_periapse", SCH_NUM, "h", u_h, 1, NULL},
   /* wall-clock knobs and the output place change no result: not part of the job id */
-  {"run.checkpoint_every", SCH_NUM, "s", u_s, NULL, 0, INF, 0, 0, NULL},
-  {"run.max_wall", SCH_NUM, "s", u_s, NULL, 0, INF, 0, 0, NULL},
-  {"output.dir", SCH_STR, "", NULL, NULL, 0, 0, 0, 0, NULL},
+  {"run.checkpoint_every", SCH_NUM, "s", u_s, 0, NULL},
+  {"run.max_wall", SCH_NUM, "s", u_s, 0, NULL},
+  {"output.dir", SCH_STR, "", NULL, 0, NULL},
 };
 #define N_FIELDS (sizeof fields / sizeof fields[0])
 
@@ -193,16 +190,39 @@ int sch_field_number(const sch_field *f, const cJSON *v, const char *axis_unit,
   return err_set(err, errlen, "%s: expected a number%s%s", where, *f->unit ? " in " : "", f->unit);
 }
 
-int sch_field_check(const sch_field *f, double x, const char *where, char *err, size_t errlen) {
-  if (f->kind == SCH_INT && x != floor(x))
-    return err_set(err, errlen, "%s: %s must be an integer, got %.17g", where, f->path, x);
-  if (x < f->lo || (f->lo_open && x == f->lo) || x > f->hi) {
-    char hi[40] = "";
-    if (isfinite(f->hi)) snprintf(hi, sizeof hi, " and <= %g", f->hi);
-    return err_set(err, errlen, "%s: %s must be %s %g%s%s%s, got %.17g", where, f->path,
-                   f->lo_open ? ">" : ">=", f->lo, hi, *f->unit ? " " : "", f->unit, x);
+const cJSON *sch_field_schema(const char *path) {
+  const char *dot = strchr(path, '.');
+  if (!dot) return NULL;
+  char group[64];
+  snprintf(group, sizeof group, "%.*s", (int)(dot - path), path);
+  const cJSON *props = cJSON_GetObjectItemCaseSensitive(wrk_job_schema(), "properties");
+  const cJSON *g = cJSON_GetObjectItemCaseSensitive(props, group);
+  return cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(g, "properties"), dot + 1);
+}
+
+/* v against the field's schema: "where: path reason (in unit)". */
+static int schema_check(const sch_field *f, const cJSON *v, const char *where, char *err,
+                        size_t errlen) {
+  const cJSON *fs = sch_field_schema(f->path);
+  if (!fs) return err_set(err, errlen, "%s: %s is not in the job schema", where, f->path);
+  wrk_errlist e;
+  wrk_errlist_init(&e);
+  int rc = 0;
+  if (wrk_schema_validate(fs, v, &e) > 0) {
+    char *m = wrk_errlist_message(&e);
+    rc = err_set(err, errlen, "%s: %s %s%s%s%s", where, f->path, m ? m : "is invalid",
+                 *f->unit ? " (in " : "", f->unit, *f->unit ? ")" : "");
+    free(m);
   }
-  return 0;
+  wrk_errlist_free(&e);
+  return rc;
+}
+
+int sch_field_check(const sch_field *f, double x, const char *where, char *err, size_t errlen) {
+  cJSON *v = cJSON_CreateNumber(x);
+  int rc = v ? schema_check(f, v, where, err, errlen) : err_set(err, errlen, "out of memory");
+  cJSON_Delete(v);
+  return rc;
 }
 
 cJSON *sch_field_value(const sch_field *f, const cJSON *v, const char *axis_unit,
@@ -220,23 +240,11 @@ cJSON *sch_field_value(const sch_field *f, const cJSON *v, const char *axis_unit
       err_set(err, errlen, "%s: %s takes no unit, got '%s'", where, f->path, axis_unit);
       return NULL;
     }
-    if (cJSON_IsString(v))
-      for (const char *const *e = f->enums; *e; e++)
-        if (!strcmp(*e, v->valuestring)) return cJSON_CreateString(*e);
-    {
-      char list[160] = "";
-      size_t o = 0;
-      for (const char *const *e = f->enums; *e; e++)
-        o += (size_t)snprintf(list + o, sizeof list - o, "%s\"%s\"", o ? ", " : "", *e);
-      char *got = cJSON_PrintUnformatted(v);
-      err_set(err, errlen, "%s: expected one of %s, got %s", where, list, got ? got : "?");
-      free(got);
-    }
-    return NULL;
+    if (schema_check(f, v, where, err, errlen)) return NULL;
+    return cJSON_Duplicate(v, 1);
   case SCH_STR:
-    if (cJSON_IsString(v)) return cJSON_CreateString(v->valuestring);
-    err_set(err, errlen, "%s: expected a string", where);
-    return NULL;
+    if (schema_check(f, v, where, err, errlen)) return NULL;
+    return cJSON_CreateString(v->valuestring);
   case SCH_SPIN:
     if (cJSON_IsString(v) && !strcmp(v->valuestring, "prograde")) return cJSON_CreateString("prograde");
     if (cJSON_IsArray(v) && cJSON_GetArraySize(v) == 3) {

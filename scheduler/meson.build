@@ -7,8 +7,8 @@ sch_demo_h = custom_target('sch_demo_spec.h',
   input: '../examples/campaign-demo.json', output: 'sch_demo_spec.h',
   command: [db_embed, 'sch_demo_spec', '@INPUT@', '@OUTPUT@'])
 sch_c_args = []
-sch_deps = [db_dep, uv_dep, cjson_dep, xxhash_dep, m_dep, engine_dep, wrk_canon_dep]
-sch_src = ['fields.c', 'canon.c', 'spec.c', 'reference.c', 'grid.c', 'table.c', 'where.c', 'cli_common.c', 'cli_init.c',
+sch_deps = [db_dep, uv_dep, cjson_dep, xxhash_dep, m_dep, engine_dep, wrk_canon_dep, wrk_job_dep]
+sch_src = ['fields.c', 'jobcheck.c', 'canon.c', 'spec.c', 'reference.c', 'grid.c', 'table.c', 'where.c', 'cli_common.c', 'cli_init.c',
            'cli_run.c', 'cli_status.c', 'cli_query.c', 'cli_export.c', 'cli_show.c',
            'cli_map.c', 'cli_theory.c', 'pool.c', 'progress.c']
 if cairo_dep.found()

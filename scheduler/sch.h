@@ -15,7 +15,7 @@
 /* snprintf that may cut: paths and messages are bounded for display, not for truth. */
 int sch_snprintf(char *dst, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
-/* ---- fields.c: every job JSON field the scheduler knows (notes/jobjson.md) ---- */
+/* ---- fields.c: every job JSON field the scheduler knows (schemas/job.schema.json) ---- */
 typedef enum sch_kind {
   SCH_NUM,   /* finite number in the field's unit */
   SCH_INT,   /* integer */
@@ -34,9 +34,6 @@ typedef struct sch_field {
   sch_kind kind;
   const char *unit;        /* the field's unit as written in the schema, "" = none */
   const sch_unit *units;   /* accepted units (NULL-name terminated), NULL = none */
-  const char *const *enums;/* SCH_ENUM: NULL-terminated */
-  double lo, hi;           /* allowed range */
-  int lo_open;             /* 1: value must be > lo (else >= lo) */
   int identity;            /* 0: does not change results (not part of the job id) */
   const char *column;      /* outcomes view column, NULL = none */
 } sch_field;
@@ -53,8 +50,15 @@ cJSON *sch_field_value(const sch_field *f, const cJSON *v, const char *axis_unit
 /* A number, or "<number> <unit>", converted to the field's unit; no range check. */
 int sch_field_number(const sch_field *f, const cJSON *v, const char *axis_unit,
                      const char *where, double *x, char *err, size_t errlen);
-/* Integer and range check of a value in the field's unit. */
+/* Integer and range check of a value in the field's unit, by the job schema's validator
+ * (the field's range is the schema's, nowhere else). */
 int sch_field_check(const sch_field *f, double x, const char *where, char *err, size_t errlen);
+/* The job schema's subschema of a field path ("encounter.q"), or NULL. */
+const cJSON *sch_field_schema(const char *path);
+/* Every enumerated job checked by the worker's own validator (wrk_job_from_json), so that
+ * `rubble init` refuses what the worker would refuse; also an absolute output.dir (a
+ * campaign's files stay in the run tree beside its database). 0, or -1 with err. */
+int sch_job_check(const cJSON *job, char *err, size_t errlen);
 /* Rounds to 12 significant digits: grid arithmetic (1.1 + 2 * 0.2) and unit conversion
  * give the value a person would write. */
 double sch_round12(double x);

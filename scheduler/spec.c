@@ -416,21 +416,15 @@ static void set_field(cJSON *job, const sch_field *f, const cJSON *v) {
   cJSON_AddItemToObject(g, dot + 1, cJSON_Duplicate(v, 1));
 }
 
-/* Pairs the worker refuses together (notes/jobjson-changes.md): caught before any job
- * reaches the database. */
-static int exclusive_pairs(const cJSON *job, char *err, size_t errlen) {
-  static const char *const pairs[][3] = {{"body", "N", "particle_radius"},
-                                         {"body", "particle_density", "bulk_density"},
-                                         {"numerics", "h", "steps_per_contact"},
-                                         {"encounter", "v_inf", "e"}};
-  for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; i++) {
-    const cJSON *g = cJSON_GetObjectItemCaseSensitive(job, pairs[i][0]);
-    if (g && cJSON_GetObjectItemCaseSensitive(g, pairs[i][1]) &&
-        cJSON_GetObjectItemCaseSensitive(g, pairs[i][2]))
-      return fail(err, errlen, "base/axes: %s.%s and %s.%s exclude each other; give one of them",
-                  pairs[i][0], pairs[i][1], pairs[i][0], pairs[i][2]);
-  }
-  return 0;
+/* The worker's validator on job k of n (sch_job_check): its message, with the job's
+ * fields so that the axis point can be found. */
+static int job_error(const cJSON *job, size_t k, size_t n, char *err, size_t errlen) {
+  char why[1024];
+  if (sch_job_check(job, why, sizeof why) == 0) return 0;
+  char *text = sch_canon_json(job);
+  fail(err, errlen, "job %zu of %zu: %s (the job: %.400s)", k + 1, n, why, text ? text : "?");
+  free(text);
+  return -1;
 }
 
 static int enumerate(const cJSON *base, axis *ax, size_t na, int interleaved, sch_campaign *c,
@@ -465,7 +459,7 @@ static int enumerate(const cJSON *base, axis *ax, size_t na, int interleaved, sc
       const apoint *pt = &ax[a].pts[idx[p * na + a]];
       for (size_t m = 0; m < pt->n; m++) set_field(job, pt->as[m].f, pt->as[m].v);
     }
-    if (exclusive_pairs(job, err, errlen)) {
+    if (job_error(job, k, n, err, errlen)) {
       cJSON_Delete(job);
       free(dims);
       free(idx);

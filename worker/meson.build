@@ -11,12 +11,20 @@ libwrkcanon = static_library('wrkcanon', 'canon.c', dependencies: [cjson_dep, xx
 wrk_canon_dep = declare_dependency(link_with: libwrkcanon, dependencies: [cjson_dep, xxhash_dep, m_dep],
   include_directories: include_directories('.'))
 
-wrk_src = ['validate.c', 'job.c', 'protocol.c', 'h5util.c', 'snapshot.c',
+# the job's parser and validator with the embedded schema: shared with the scheduler, so
+# that `rubble init` checks every job as the worker does (one definition of the fields)
+libwrkjob = static_library('wrkjob', 'validate.c', 'job.c', wrk_job_schema_c,
+  dependencies: [engine_dep, cjson_dep, m_dep, wrk_canon_dep])
+wrk_job_dep = declare_dependency(link_with: libwrkjob,
+  dependencies: [engine_dep, cjson_dep, m_dep, wrk_canon_dep],
+  include_directories: include_directories('.'))
+
+wrk_src = ['protocol.c', 'h5util.c', 'snapshot.c',
            'xdmf.c', 'series.c', 'checkpoint.c', 'pilecache.c', 'result.c', 'scene.c',
            'pile.c', 'replay.c']
-wrk_deps = [engine_dep, cjson_dep, hdf5_dep, xxhash_dep, m_dep, wrk_canon_dep]
+wrk_deps = [wrk_job_dep, engine_dep, cjson_dep, hdf5_dep, xxhash_dep, m_dep, wrk_canon_dep]
 
-libwrk = static_library('wrk', wrk_src, wrk_job_schema_c,
+libwrk = static_library('wrk', wrk_src,
   dependencies: wrk_deps,
   include_directories: include_directories('.'))
 wrk_dep = declare_dependency(link_with: libwrk, dependencies: wrk_deps,

@@ -3,6 +3,11 @@
 if not is_variable('rubble_exe')
   subdir_done()
 endif
+# One definition of the job fields: init refuses what the schema and the worker refuse.
+sch_schema_cases = executable('schema_cases', 'schema_cases.c', dependencies: [wrk_job_dep])
+test('scheduler_init_fields', find_program('test_init_fields.sh'), args: [sch_schema_cases.full_path()],
+  env: {'RUBBLE': rubble_exe.full_path(), 'FAKE_WORKER': '/bin/false', 'NO_COLOR': '1'},
+  depends: [rubble_exe, sch_schema_cases], suite: 'integration', timeout: 120)
 fake_worker = executable('fake_worker', 'fake_worker.c', dependencies: [cjson_dep, m_dep])
 if not cairo_dep.found()
   subdir_done() # the map test needs cairo to decode the PNG; libcairo2-dev is a dependency
