@@ -143,8 +143,9 @@ static int on_pile(const char *stage, double fraction, void *user)
 {
   run *r = user;
   double now = wrk_now();
-  /* (stage_index, stage_fraction) never decreases: each stage has its own fraction */
-  if (strcmp(stage, r->stage.name) != 0) {
+  /* (stage_index, stage_fraction) never decreases: a new stage, or a new pass of one
+   * (a fraction that falls back), is counted and starts its own fraction */
+  if (strcmp(stage, r->stage.name) != 0 || fraction < r->stage.fraction) {
     snprintf(r->stage.name, sizeof r->stage.name, "%s", stage);
     r->stage.index++;
     r->stage.fraction = 0;
