@@ -4,6 +4,9 @@ test_worker_validate = executable('test_worker_validate', 'test_worker_validate.
   dependencies: [wrk_dep])
 test('worker_validate', test_worker_validate, args: [meson.project_source_root()],
   suite: 'unit', protocol: 'tap')
+test_worker_input = executable('test_worker_input', 'test_worker_input.c',
+  dependencies: [wrk_dep])
+test('worker_input', test_worker_input, suite: 'unit', protocol: 'tap')
 test_worker_files = executable('test_worker_files', 'test_worker_files.c',
   dependencies: [wrk_dep])
 test('worker_files', test_worker_files, suite: 'unit', protocol: 'tap')
