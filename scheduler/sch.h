@@ -55,7 +55,7 @@ int sch_field_number(const sch_field *f, const cJSON *v, const char *axis_unit,
 int sch_field_check(const sch_field *f, double x, const char *where, char *err, size_t errlen);
 /* The job schema's subschema of a field path ("encounter.q"), or NULL. */
 const cJSON *sch_field_schema(const char *path);
-/* Every enumerated job checked by the worker's own validator (wrk_job_from_json), so that
+/* Every enumerated job checked by the worker's own validator (wrk_job_check), so that
  * `rubble init` refuses what the worker would refuse; also an absolute output.dir (a
  * campaign's files stay in the run tree beside its database). 0, or -1 with err. */
 int sch_job_check(const cJSON *job, char *err, size_t errlen);

@@ -278,7 +278,9 @@ static void set_identity(const cJSON *j, wrk_job *job)
   }
 }
 
-int wrk_job_from_json(const cJSON *j, wrk_job *job, wrk_errlist *errs)
+/* Parse and validate; identity: also the canonical JSON, the id and the given copy (the
+ * costly part, which a check alone does not need). */
+static int from_json(const cJSON *j, wrk_job *job, wrk_errlist *errs, int identity)
 {
   memset(job, 0, sizeof *job);
   eng_encounter_spec_default(&job->enc);
@@ -290,7 +292,7 @@ int wrk_job_from_json(const cJSON *j, wrk_job *job, wrk_errlist *errs)
   int before = errs->count;
   wrk_schema_validate(schema, j, errs);
   if (!cJSON_IsObject(j)) return -1;
-  set_identity(j, job);
+  if (identity) set_identity(j, job);
   const cJSON *id = member(j, "id");
   if (cJSON_IsString(id) && !id_ok(id->valuestring))
     wrk_errlist_add(errs, "id", "must use letters, digits, '.', '_' and '-' only and not start with '.', got \"%.40s\"",
@@ -304,9 +306,21 @@ int wrk_job_from_json(const cJSON *j, wrk_job *job, wrk_errlist *errs)
   parse_numerics(j, job, errs);
   parse_run(j, job, errs);
   if (!wrk_errlist_has(errs, "encounter.q")) check_clearance(j, job, errs);
-  job->given = cJSON_Duplicate(j, 1);
-  cJSON_DeleteItemFromObjectCaseSensitive(job->given, "type");
+  if (identity) {
+    job->given = cJSON_Duplicate(j, 1);
+    cJSON_DeleteItemFromObjectCaseSensitive(job->given, "type");
+  }
   return errs->count > before ? -1 : 0;
+}
+
+int wrk_job_from_json(const cJSON *j, wrk_job *job, wrk_errlist *errs)
+{
+  return from_json(j, job, errs, 1);
+}
+
+int wrk_job_check(const cJSON *j, wrk_job *job, wrk_errlist *errs)
+{
+  return from_json(j, job, errs, 0);
 }
 
 int wrk_job_parse(const char *text, size_t len, wrk_job *job, wrk_errlist *errs)

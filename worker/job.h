@@ -82,6 +82,9 @@ typedef struct wrk_job {
  * read, so that the error line names the job). The caller frees with wrk_job_free. */
 int wrk_job_parse(const char *text, size_t len, wrk_job *job, wrk_errlist *errs);
 int wrk_job_from_json(const cJSON *j, wrk_job *job, wrk_errlist *errs);
+/* The same checks without the job's identity (id, canonical JSON, the given copy): for
+ * `rubble init`, which checks every job of a grid. */
+int wrk_job_check(const cJSON *j, wrk_job *job, wrk_errlist *errs);
 void wrk_job_free(wrk_job *job);
 
 /* The job with every default filled in, in the schema's units (for /Parameters, the
