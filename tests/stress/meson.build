@@ -1,6 +1,6 @@
 # Skips (rigid approach, settled end, rigid departure) and numerical stability stress (issue 7). Each
 # program is one concern; the expected values are derived in each file's comment.
-stress_unit = ['skip_rotator', 'skip_threshold', 'skip_depart', 'settle', 'stress_guard', 'stress_timestep',
+stress_unit = ['skip_rotator', 'skip_poll', 'skip_threshold', 'skip_depart', 'settle', 'stress_guard', 'stress_timestep',
                'stress_isolated']
 foreach t : stress_unit
   src = 'test_' + t + '.c'
