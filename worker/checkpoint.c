@@ -80,7 +80,8 @@ static int write_file(const char *path, const wrk_ckpt *c)
        wrk_h5_attr_double(f, "wall_used", c->wall_used) |
        wrk_h5_attr_str(f, "job", c->job ? c->job : "") |
        wrk_h5_attr_str(f, "pile_key", c->pile_key ? c->pile_key : "") |
-       wrk_h5_attr_str(f, "version", RUBBLE_VERSION) | wrk_h5_attr_str(f, "build_id", RUBBLE_BUILD_ID);
+       wrk_h5_attr_str(f, "version", RUBBLE_VERSION) | wrk_h5_attr_str(f, "build_id", RUBBLE_BUILD_ID) |
+       wrk_h5_attr_str(f, "physics_version", ENG_PHYSICS_VERSION);
   /* The checksum is the end marker: written last, so a file cut short lacks it. */
   char cs[33];
   checksum(c, cs);
@@ -148,6 +149,7 @@ void wrk_ckpt_free(wrk_ckpt *c)
   free(c->job);
   free(c->pile_key);
   free(c->build_id);
+  free(c->physics);
   for (size_t b = 0; b < c->nblobs; b++) free(c->blob[b].data);
   memset(c, 0, sizeof *c);
 }
@@ -199,6 +201,8 @@ static int read_file(hid_t f, wrk_ckpt *c, char *err, size_t errlen)
   c->pile_key = wrk_h5_attr_read_str(f, "pile_key");
   c->build_id = wrk_h5_attr_read_str(f, "build_id");
   if (!c->build_id) c->build_id = strdup("");
+  c->physics = wrk_h5_attr_read_str(f, "physics_version");
+  if (!c->physics) c->physics = strdup("");
   if (r || !c->job || !c->pile_key ||
       eng_particles_alloc(&c->p, (size_t)n, err, errlen) != ENG_OK) {
     free(cs);

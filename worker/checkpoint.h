@@ -24,6 +24,7 @@ typedef struct wrk_ckpt {
   char *job;              /* canonical job JSON (the resume must be the same job) */
   char *pile_key;         /* pile-cache key of the progenitor */
   char *build_id;         /* RUBBLE_BUILD_ID of the writer (read back; "" when absent) */
+  char *physics;          /* ENG_PHYSICS_VERSION of the writer (read back; "" when absent) */
   int64_t next_snap;      /* index of the next snapshot */
   int64_t next_snap_step;   /* step of the next periodic snapshot */
   int64_t next_series_step; /* step of the next series row */

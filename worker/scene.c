@@ -189,10 +189,12 @@ static int write_checkpoint(run *r, char *err, size_t errlen)
   c.wall_used = wall_used(r);
   const eng_contact_rec *recs;
   size_t nrec = eng_sim_contacts(r->sim, &recs);
+  uint64_t rec_size = sizeof *recs; /* so that a resume can tell another record layout */
   int rc = wrk_ckpt_add_blob(&c, "contacts", recs, nrec * sizeof *recs) |
            wrk_ckpt_add_blob(&c, "approach", &r->approach, sizeof r->approach) |
            wrk_ckpt_add_blob(&c, "settle", &r->settle, sizeof r->settle) |
-           wrk_ckpt_add_blob(&c, "departure", &r->depart, sizeof r->depart);
+           wrk_ckpt_add_blob(&c, "departure", &r->depart, sizeof r->depart) |
+           wrk_ckpt_add_blob(&c, "contact_rec_size", &rec_size, sizeof rec_size);
   char path[4200];
   snprintf(path, sizeof path, "%s/checkpoint.h5", r->dir);
   if (rc == 0) rc = wrk_ckpt_write(path, &c, err, errlen);
@@ -209,8 +211,8 @@ static int write_checkpoint(run *r, char *err, size_t errlen)
  * resume never mixes fresh state into restored state. Sets why otherwise. */
 static void ckpt_layout_check(const run *r, const wrk_ckpt *c, char *why, size_t len)
 {
-  static const char *const names[] = {"approach", "contacts", "departure", "settle"};
-  const size_t sizes[] = {sizeof r->approach, 0, sizeof r->depart, sizeof r->settle};
+  static const char *const names[] = {"approach", "contact_rec_size", "contacts", "departure", "settle"};
+  const size_t sizes[] = {sizeof r->approach, sizeof(uint64_t), 0, sizeof r->depart, sizeof r->settle};
   if (c->nblobs != sizeof names / sizeof names[0]) {
     snprintf(why, len, "checkpoint of another layout (%zu engine blocks, this build writes %zu)",
              c->nblobs, sizeof names / sizeof names[0]);
@@ -227,6 +229,11 @@ static void ckpt_layout_check(const run *r, const wrk_ckpt *c, char *why, size_t
       return;
     }
   }
+  uint64_t rec;
+  memcpy(&rec, wrk_ckpt_blob(c, "contact_rec_size")->data, sizeof rec);
+  if (rec != sizeof(eng_contact_rec))
+    snprintf(why, len, "checkpoint of another layout (contact records of %llu bytes, this build's are %zu)",
+             (unsigned long long)rec, sizeof(eng_contact_rec));
 }
 
 /* A fresh start in a directory that may hold an earlier attempt's files: its series rows
@@ -263,6 +270,9 @@ static void try_resume(run *r)
   else if (strcmp(c.build_id, RUBBLE_BUILD_ID) != 0)
     snprintf(why, sizeof why, "checkpoint of build %.100s, this is build %s", c.build_id[0] ? c.build_id : "(unknown)",
              RUBBLE_BUILD_ID);
+  else if (strcmp(c.physics, ENG_PHYSICS_VERSION) != 0)
+    snprintf(why, sizeof why, "checkpoint of physics version %.40s, this is physics version %s",
+             c.physics[0] ? c.physics : "(unknown)", ENG_PHYSICS_VERSION);
   else
     ckpt_layout_check(r, &c, why, sizeof why);
   const wrk_blob *b = wrk_ckpt_blob(&c, "contacts");

@@ -1,6 +1,7 @@
 /* Test helper: alters a checkpoint.h5 the way another build would have written it.
- *   ckpt_tool build PATH ID    the build_id attribute becomes ID (the checksum, which
- *                              covers the state, stays valid)
+ *   ckpt_tool attr PATH NAME VALUE  the string attribute NAME (build_id,
+ *                              physics_version) becomes VALUE (the checksum, which covers
+ *                              the state, stays valid)
  *   ckpt_tool shrink PATH BLOB the engine block BLOB loses 8 bytes, written back with a
  *                              valid checksum (another layout of the same format)
  * Exit 0 on success, 1 otherwise. */
@@ -11,12 +12,12 @@
 #include "checkpoint.h"
 #include "h5util.h"
 
-static int set_build(const char *path, const char *id)
+static int set_attr(const char *path, const char *name, const char *value)
 {
   wrk_h5_quiet();
   hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
   if (f < 0) return 1;
-  int bad = H5Adelete(f, "build_id") < 0 || wrk_h5_attr_str(f, "build_id", id) != 0;
+  int bad = H5Adelete(f, name) < 0 || wrk_h5_attr_str(f, name, value) != 0;
   return (H5Fclose(f) < 0 || bad) ? 1 : 0;
 }
 
@@ -38,8 +39,8 @@ static int shrink(const char *path, const char *blob)
 
 int main(int argc, char **argv)
 {
-  if (argc == 4 && strcmp(argv[1], "build") == 0) return set_build(argv[2], argv[3]);
+  if (argc == 5 && strcmp(argv[1], "attr") == 0) return set_attr(argv[2], argv[3], argv[4]);
   if (argc == 4 && strcmp(argv[1], "shrink") == 0) return shrink(argv[2], argv[3]);
-  fprintf(stderr, "usage: ckpt_tool build PATH ID | shrink PATH BLOB\n");
+  fprintf(stderr, "usage: ckpt_tool attr PATH NAME VALUE | shrink PATH BLOB\n");
   return 1;
 }
