@@ -127,8 +127,9 @@ static eng_status collapse_stage(const eng_pile_params *pp, eng_particles *p, do
   long chunk = 10L * pp->grav_every;
   long nfree = (long)ceil(t_free / cfg.h / (double)chunk);
   for (long c = 0; c < nfree && st == ENG_OK; c++) { /* free fall: no drag */
-    if (cb && cb("collapse", (double)c / (double)nfree, user)) st = ENG_STOPPED;
-    else st = eng_sim_run(sim, chunk, NULL, 0, NULL, err, errlen);
+    double frac = (double)c / (double)nfree;
+    if (cb && cb("collapse", frac, user)) st = ENG_STOPPED;
+    else st = eng_pile_run(sim, chunk, "collapse", frac, cb, user, err, errlen);
   }
   if (st == ENG_OK) {
     eng_pile_settle_opts o = {"settle", 20.0 * tc, fmax(20.0 * tc, t_free), ke_stop,

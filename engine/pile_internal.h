@@ -34,6 +34,11 @@ typedef struct eng_pile_settle_opts {
 eng_status eng_pile_settle(eng_sim *sim, const eng_pile_settle_opts *o,
                            eng_pile_progress_fn cb, void *user, double *t_used,
                            double *ke_end, char *err, size_t errlen);
+/* eng_sim_run for nsteps with cb(stage, fraction, user) polled after every step (a chunk
+ * of a large pile takes seconds: heartbeats and stop requests must not wait for its end);
+ * cb nonzero: ENG_STOPPED. cb may be NULL. The callback changes no state. */
+eng_status eng_pile_run(eng_sim *sim, long nsteps, const char *stage, double fraction,
+                        eng_pile_progress_fn cb, void *user, char *err, size_t errlen);
 /* Copies the sim's particles into dst (allocated here), ordered by id. */
 eng_status eng_pile_copy_by_id(const eng_particles *src, eng_particles *dst, char *err,
                                size_t errlen);

@@ -57,6 +57,27 @@ static void damp(eng_particles *p, const eng_shape *s, double f)
   }
 }
 
+typedef struct pile_poll {
+  eng_pile_progress_fn cb;
+  const char *stage;
+  double fraction;
+  void *user;
+} pile_poll;
+
+static int pile_step(const eng_sim *sim, void *user)
+{
+  (void)sim;
+  const pile_poll *p = user;
+  return p->cb(p->stage, p->fraction, p->user);
+}
+
+eng_status eng_pile_run(eng_sim *sim, long nsteps, const char *stage, double fraction,
+                        eng_pile_progress_fn cb, void *user, char *err, size_t errlen)
+{
+  pile_poll p = {cb, stage, fraction, user};
+  return eng_sim_run(sim, nsteps, cb ? pile_step : NULL, cb ? 1 : 0, &p, err, errlen);
+}
+
 eng_status eng_pile_settle(eng_sim *sim, const eng_pile_settle_opts *o,
                            eng_pile_progress_fn cb, void *user, double *t_used,
                            double *ke_end, char *err, size_t errlen)
@@ -80,9 +101,10 @@ eng_status eng_pile_settle(eng_sim *sim, const eng_pile_settle_opts *o,
                         o->stage, t, ke, o->ke_stop);
       return ENG_ERR_NUMERICAL;
     }
-    if (cb && cb(o->stage, fmin(1.0, t / o->t_max), user)) return ENG_STOPPED;
+    double frac = fmin(1.0, t / o->t_max);
+    if (cb && cb(o->stage, frac, user)) return ENG_STOPPED;
     if (f < 1.0) damp(eng_sim_particles_mut(sim), &s, f);
-    eng_status st = eng_sim_run(sim, o->chunk, NULL, 0, NULL, err, errlen);
+    eng_status st = eng_pile_run(sim, o->chunk, o->stage, frac, cb, user, err, errlen);
     if (st != ENG_OK) return st;
   }
   if (t_used) *t_used = eng_sim_time(sim) - t_start;

@@ -168,6 +168,8 @@ static int on_pile(const char *stage, double fraction, void *user)
     cJSON_Delete(o);
     r->last_beat = now;
   }
+  if (now - r->last_poll < 0.05) return *r->ctx->term; /* called every step: poll stdin at 20 Hz */
+  r->last_poll = now;
   return *r->ctx->term || (r->ctx->in && wrk_input_poll(r->ctx->in));
 }
 

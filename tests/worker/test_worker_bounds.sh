@@ -10,7 +10,9 @@
 # - a protocol line over 1 MiB is dropped with an error line and the next job is served;
 # - output.dir with a ".." component or a control character is refused;
 # - the rigid approach from 9000 R_p heartbeats at least every 2 s and stops on SIGTERM
-#   within 2 s (it used to hang in eng_rigid_advance, deaf to SIGTERM).
+#   within 2 s (it used to hang in eng_rigid_advance, deaf to SIGTERM);
+# - the pile build's (stage_index, stage_fraction) never decreases, and it stops on
+#   SIGTERM within 2 s.
 . "$(dirname "$0")/common.sh"
 B='"body":{"packing":"hcp","particle_radius":200,"radius":1000}'
 E='"encounter":{"q":1.6,"v_inf":6,"start_distance":2.0}'
@@ -76,4 +78,20 @@ check "approach: the worker left within 2 s of SIGTERM" awk -v a="$t0" -v b="$t1
 check "approach: stderr says it stopped during the rigid approach" grep -q "stopped by a signal during the rigid approach" "$T/far.err"
 gap=$(awk 'NR > 1 { g = $1 - p; if (g > m) m = g } { p = $1 } END { printf "%.2f", m }' "$T/far.ts")
 check "approach: $(wc -l < "$T/far.ts") heartbeats, largest gap ${gap} s <= 2 s" awk -v g="$gap" -v n="$(wc -l < "$T/far.ts")" 'BEGIN { exit !(g <= 2.0 && n >= 3) }'
+# the pile build: its progress (stage_index, stage_fraction) never decreases, and SIGTERM
+# in the middle of it is obeyed within 2 s (the builder polls after every step)
+echo "{\"id\":\"pile\",\"encounter\":{\"q\":1.6,\"v_inf\":6,\"start_distance\":2},\"body\":{\"packing\":\"rcp\",\"particle_radius\":90,\"radius\":1000},\"run\":{\"end_after_periapse\":0.02},$O}" > "$T/pile.json"
+"$W" run "$T/pile.json" > "$T/pile.out" 2> "$T/pile.err" &
+wpid=$!
+sleep 6
+t0=$(date +%s.%N)
+kill -TERM $wpid
+wait $wpid
+rc=$?
+t1=$(date +%s.%N)
+check "pile: SIGTERM mid-build obeyed within 2 s, exit 75" bash -c "[ $rc -eq 75 ] && awk -v a=$t0 -v b=$t1 'BEGIN { exit !(b - a <= 2.0) }'"
+check "pile: stderr says it stopped while building the pile" grep -q "stopped while building the pile" "$T/pile.err"
+grep '"phase":"pile"' "$T/pile.out" | sed -E 's/.*"stage_index":([0-9]+),"stage_fraction":([-0-9.e]+).*/\1 \2/' > "$T/stages"
+check "pile: $(wc -l < "$T/stages") progress lines, (stage_index, stage_fraction) never decreases" \
+  awk 'NR > 1 && ($1 < i || ($1 == i && $2 < f)) { bad = 1 } { i = $1; f = $2 } END { exit bad || NR < 3 }' "$T/stages"
 done_tests
