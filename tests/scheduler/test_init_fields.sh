@@ -7,7 +7,8 @@
 # - for every field of the schema, a value just outside its range (schema_cases) is
 #   refused at init time with an error naming the field, and nothing is written;
 # - rules across fields are the worker's too: N with particle_radius, a settled end
-#   without series rows, a periapse that touches the planet, an absolute output.dir.
+#   without series rows, a periapse that touches the planet, a spin period below 0.1 h,
+#   a ".." or absolute output.dir, a reference run with another theta.
 # Argument: SCHEMA_CASES (the helper). RUBBLE comes from the environment.
 . "$(dirname "$0")/lib.sh"
 C=$1
@@ -73,5 +74,6 @@ refused "settled end without series rows" "run.series_every: must be > 0" '{"enc
 refused "periapse touching the planet" "the body must pass the planet without touching it" '{"encounter": {"q": 1.0001}, "body": {"radius": 1000}}'
 refused "output.dir with .." 'output.dir: must not contain a ".." component' '{"encounter": {"q": 1.6}, "output": {"dir": "../../../../tmp/x"}}'
 refused "absolute output.dir" "output.dir: must be relative" '{"encounter": {"q": 1.6}, "output": {"dir": "/tmp/x"}}'
+refused "spin period of 0.05 h" "body.period: must be 0 (not spinning) or at least 0.1 h, got 0.05 h" '{"encounter": {"q": 1.6}, "body": {"period": 0.05}}'
 refused "reference with theta" "numerics.theta: must be 0.3 with accuracy" '{"encounter": {"q": 1.6}, "numerics": {"accuracy": "reference", "theta": 0.5}, "run": {"end": "fixed"}}'
 finish
