@@ -5,6 +5,7 @@
 
 #include "engine.h"
 #include "job.h"
+#include "protocol.h"
 
 typedef struct wrk_pile_info {
   char key[33];          /* cache key */
@@ -29,11 +30,11 @@ typedef struct wrk_pile_info {
 void wrk_pile_engine_params(const wrk_job *job, eng_pile_params *pp);
 /* Fetches the settled, spun-up pile for job from packings_dir (or builds it with
  * eng_pile_build, cb/user its progress callback, and stores it). p is allocated here.
- * Returns 0, or -1 with err and *kind one of "io", "bad_input", "numerical",
- * "physical" (the body does not hold P0), "internal", or "stopped" (the callback asked to stop). */
+ * Returns 0, or -1 with err and *kind a wrk_err (WRK_ERR_PHYSICAL: the body does not hold
+ * P0; WRK_ERR_STOPPED: the callback asked to stop). */
 int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
                  wrk_pile_info *info, eng_pile_progress_fn cb, void *user,
-                 const char **kind, char *err, size_t errlen);
+                 wrk_err *kind, char *err, size_t errlen);
 
 /* Numerical health of the settled pile p under the job's own numerics cfg (h, material,
  * gravity, theta, K, skin; the tide, uniform field and central pull are switched off and
@@ -45,11 +46,17 @@ int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
  * (same bits for the same pile and numerics). Returns 0, or -1 with err (info unchanged). */
 int wrk_pile_health(const eng_config *cfg, const eng_particles *p, long nsteps,
                     wrk_pile_info *info, char *err, size_t errlen);
+/* Polled every step: heartbeats and stop requests; nonzero stops (-1, "stopped on request"). */
+typedef int (*wrk_poll_fn)(void *user);
+/* The same, polling poll (may be NULL) after every step. */
+int wrk_pile_health_poll(const eng_config *cfg, const eng_particles *p, long nsteps,
+                         wrk_poll_fn poll, void *user, wrk_pile_info *info, char *err,
+                         size_t errlen);
 /* The same, through the health cache of packings_dir (pilecache.h) under info->key:
  * computed and stored on a miss, read back on a hit (same bits). Sets *hit. A store that
  * fails only costs a recomputation next time (said on stderr). 0 or -1 with err. */
 int wrk_pile_health_cached(const eng_config *cfg, const eng_particles *p, long nsteps,
                            const char *packings_dir, wrk_pile_info *info, int *hit,
-                           char *err, size_t errlen);
+                           wrk_poll_fn poll, void *user, char *err, size_t errlen);
 
 #endif
