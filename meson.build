@@ -4,7 +4,6 @@ project('rubble', 'c',
   default_options: ['c_std=gnu11', 'warning_level=3', 'buildtype=release',
                     'b_ndebug=if-release'])
 
-fs = import('fs')
 cc = meson.get_compiler('c')
 m_dep = cc.find_library('m', required: true)
 
@@ -22,18 +21,20 @@ uv_dep = dependency('libuv')
 hdf5_dep = dependency('hdf5', language: 'c')
 cjson_dep = dependency('libcjson')
 cairo_dep = dependency('cairo', required: false)
-xxhash_dep = dependency('libxxhash', required: false)
+xxhash_dep = dependency('libxxhash') # job ids (XXH3-128)
 
 build_id = '@0@-@1@-@2@'.format(meson.project_version(), get_option('buildtype'),
                                   get_option('b_sanitize'))
 add_project_arguments('-DRUBBLE_VERSION="@0@"'.format(meson.project_version()),
                       '-DRUBBLE_BUILD_ID="@0@"'.format(build_id), language: 'c')
 
-# Each room is its own folder; a folder that has no meson.build yet is skipped.
+# One build-time helper embeds text files (schemas, the demo spec) as C strings, so the
+# installed binaries need no data files: embed SYMBOL INPUT OUTPUT.
+embed = executable('rubble-embed', 'tools/embed.c', native: true, install: false)
+
+# Each room is its own folder.
 foreach d : ['engine', 'db', 'worker', 'scheduler', 'schemas', 'tools', 'tests']
-  if fs.exists(d / 'meson.build')
-    subdir(d)
-  endif
+  subdir(d)
 endforeach
 
 # `meson test` runs the default suites (unit, integration); 'slow' only on request.

@@ -1,8 +1,7 @@
 # libdb: the only code with SQL text. schemas/schema.sql is embedded at build time.
-db_embed = executable('rubble-embed', 'embed.c', native: true, install: false)
 db_schema_h = custom_target('db_schema_sql.h',
   input: '../schemas/schema.sql', output: 'db_schema_sql.h',
-  command: [db_embed, 'db_schema_sql', '@INPUT@', '@OUTPUT@'])
+  command: [embed, 'db_schema_sql', '@INPUT@', '@OUTPUT@'])
 libdb = static_library('db',
   ['db_open.c', 'db_util.c', 'db_campaign.c', 'db_queue.c', 'db_query.c', db_schema_h],
   dependencies: [sqlite_dep])

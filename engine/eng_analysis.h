@@ -5,6 +5,8 @@
  * the particles in memory (the integrator re-sorts them): every sum runs over the clump's
  * members in increasing id, and clumps are numbered by decreasing mass, ties broken by the
  * smallest member id. */
+/* engine.h includes every eng_*.h in the order of their types: start from it */
+#include "engine.h"
 #ifndef RUBBLE_ENG_ANALYSIS_H
 #define RUBBLE_ENG_ANALYSIS_H
 

@@ -8,6 +8,8 @@
  * The pair force is exactly Newtonian for r >= s_i + s_j, so touching or separated
  * spheres feel G m_i m_j / r^2 exactly; only overlapping pairs feel softened gravity
  * (at r -> 0 the potential is -1.4 G m_i m_j / eps_ij and the force goes to zero). */
+/* engine.h includes every eng_*.h in the order of their types: start from it */
+#include "engine.h"
 #ifndef RUBBLE_ENG_GRAVITY_H
 #define RUBBLE_ENG_GRAVITY_H
 

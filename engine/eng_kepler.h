@@ -1,4 +1,6 @@
 /* Kepler orbits and the encounter frame (DESIGN section 3.4). Included by engine.h. */
+/* engine.h includes every eng_*.h in the order of their types: start from it */
+#include "engine.h"
 #ifndef RUBBLE_ENG_KEPLER_H
 #define RUBBLE_ENG_KEPLER_H
 

@@ -5,6 +5,8 @@
  * ENG_PILE_VERSION): same parameters, same bits, on any machine with IEEE doubles and the
  * same libm. eng_pile_key() writes the parameters as one canonical line of text that the
  * worker hashes into its cache key; any field that can change the result is in it. */
+/* engine.h includes every eng_*.h in the order of their types: start from it */
+#include "engine.h"
 #ifndef RUBBLE_ENG_PACK_H
 #define RUBBLE_ENG_PACK_H
 

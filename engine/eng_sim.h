@@ -1,6 +1,8 @@
 /* The simulation: integrator, contacts, neighbour search, slow forces (owned by the
  * contact/integrator work; gravity and tide plug in through eng_slow_* in eng_gravity.h
  * and eng_kepler.h). Included by engine.h. */
+/* engine.h includes every eng_*.h in the order of their types: start from it */
+#include "engine.h"
 #ifndef RUBBLE_ENG_SIM_H
 #define RUBBLE_ENG_SIM_H
 

@@ -43,6 +43,8 @@
  *    is not exact; the LR's outcome is); (c) the residual internal motion
  *    of each clump, frozen in its body frame as in the approach.
  */
+/* engine.h includes every eng_*.h in the order of their types: start from it */
+#include "engine.h"
 #ifndef RUBBLE_ENG_SKIP_H
 #define RUBBLE_ENG_SKIP_H
 

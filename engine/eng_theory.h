@@ -13,6 +13,8 @@
  * sphere 2/3 each). The body survives while sqrt(J2) <= -3 s p (Drucker-Prager, no
  * cohesion), p the mean stress, s = 2 sin(phi) / (sqrt(3) (3 - sin(phi))).
  * Scaled spin: Omega_hat = w / sqrt(4 pi rho G / 3). */
+/* engine.h includes every eng_*.h in the order of their types: start from it */
+#include "engine.h"
 #ifndef RUBBLE_ENG_THEORY_H
 #define RUBBLE_ENG_THEORY_H
 

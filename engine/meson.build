@@ -1,33 +1,35 @@
-# libengine: the physics. libc and libm only, no I/O (DESIGN section 2).
-# Each file is one concern; files listed here that do not exist yet are skipped so
-# that parallel work can land file by file.
-eng_candidates = [
-  # core state, contacts, neighbours, integrator (issue 2)
+# libengine: the physics. libc and libm only, no I/O (docs/design.md section 2). Every
+# file listed must exist: a renamed file breaks the build instead of dropping out of it.
+eng_src = files(
+  # core state, contacts, neighbours, integrator
   'status.c', 'particles.c', 'material.c', 'contact.c', 'neighbors.c', 'sfc.c',
   'integrate.c', 'sim.c', 'history.c',
-  # gravity (issue 3)
-  'gravity_direct.c', 'tree.c', 'tree_walk.c', 'gravity.c', 'slow.c',
-  # planet and orbit (issue 3)
+  # gravity and the slow forces of the r-RESPA split
+  'gravity_direct.c', 'tree.c', 'tree_walk.c', 'gravity.c', 'slow_forces.c',
+  # planet and orbit
   'kepler.c', 'tide.c', 'encounter.c',
-  # rubble piles and analysis (issue 4)
+  # rubble piles and analysis
   'pack_hcp.c', 'pack_rcp.c', 'spinup.c', 'pile_key.c', 'rng.c', 'pile_settle.c',
   'clumps.c', 'shape.c', 'outcome.c', 'track.c',
-  # theory (issue 4)
+  # theory
   'ellipsoid.c', 'theory.c',
-  # guards (issue 7)
-  'guard.c',
-  # skips: rigid approach, settled end, rigid departure (issue 7)
-  'approach.c', 'settle.c', 'depart.c',
-]
-eng_src = []
-foreach f : eng_candidates
-  if fs.exists(f)
-    eng_src += f
-  endif
-endforeach
+  # skips: rigid approach, settled end, rigid departure
+  'skip_approach.c', 'skip_settle.c', 'skip_depart.c',
+)
+# The public headers: engine.h and the eng_*.h it includes, installed as <rubble/engine.h>.
+eng_headers = files('engine.h', 'eng_kepler.h', 'eng_sim.h', 'eng_gravity.h',
+                    'eng_analysis.h', 'eng_pack.h', 'eng_theory.h', 'eng_skip.h')
 
-libengine = static_library('engine', eng_src,
+libengine = static_library('rubble-engine', eng_src,
   dependencies: [m_dep],
-  include_directories: include_directories('.'))
+  include_directories: include_directories('.'),
+  install: true)
 engine_dep = declare_dependency(link_with: libengine, dependencies: [m_dep],
   include_directories: include_directories('.'))
+
+install_headers(eng_headers, subdir: 'rubble')
+import('pkgconfig').generate(libengine,
+  name: 'rubble-engine',
+  filebase: 'rubble-engine',
+  description: 'rubble soft-sphere DEM engine: contacts, self-gravity, tides, rubble piles',
+  libraries: [m_dep]) # a static library: -lm goes with it in Libs

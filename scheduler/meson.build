@@ -1,11 +1,7 @@
-# rubble: the campaign manager and CLI (DESIGN section 5). Needs libxxhash (job ids).
-if not xxhash_dep.found()
-  warning('libxxhash not found (Debian libxxhash-dev): rubble is not built')
-  subdir_done()
-endif
+# rubble: the campaign manager and CLI (docs/design.md section 5).
 sch_demo_h = custom_target('sch_demo_spec.h',
   input: '../examples/campaign-demo.json', output: 'sch_demo_spec.h',
-  command: [db_embed, 'sch_demo_spec', '@INPUT@', '@OUTPUT@'])
+  command: [embed, 'sch_demo_spec', '@INPUT@', '@OUTPUT@'])
 sch_c_args = []
 sch_deps = [db_dep, uv_dep, cjson_dep, xxhash_dep, m_dep, engine_dep, wrk_canon_dep]
 sch_src = ['fields.c', 'canon.c', 'spec.c', 'reference.c', 'grid.c', 'table.c', 'where.c', 'cli_common.c', 'cli_init.c',

@@ -1,8 +1,4 @@
-# Tools: the engine demo scene (tools/demo.sh runs it until the scheduler exists) and the
-# benchmarks (tools/bench.sh NAME).
-if fs.exists('demo_settle.c')
-  executable('demo_settle', 'demo_settle.c', dependencies: [engine_dep, m_dep])
-endif
-if fs.exists('bench/meson.build')
-  subdir('bench')
-endif
+# Tools: an engine demo scene (a pile settling under its own gravity) and the benchmarks
+# (tools/bench.sh NAME).
+executable('demo_settle', 'demo_settle.c', dependencies: [engine_dep, m_dep])
+subdir('bench')

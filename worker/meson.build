@@ -1,10 +1,9 @@
-# rubble-worker: the job daemon (DESIGN section 4, issue 5). Everything but main.c goes
+# rubble-worker: the job daemon (docs/design.md section 4). Everything but main.c goes
 # into libwrk so that tests/worker can call the parts directly.
-wrk_embed = executable('wrk_embed', 'embed.c', native: true)
 wrk_job_schema_c = custom_target('wrk_job_schema_c',
   input: files('../schemas/job.schema.json'),
   output: 'job_schema.c',
-  command: [wrk_embed, '@INPUT@', '@OUTPUT@', 'wrk_job_schema_text'])
+  command: [embed, 'wrk_job_schema_text', '@INPUT@', '@OUTPUT@'])
 
 # canonical JSON and content hashes: shared with the scheduler (job ids)
 libwrkcanon = static_library('wrkcanon', 'canon.c', dependencies: [cjson_dep, xxhash_dep, m_dep])
@@ -22,7 +21,7 @@ libwrk = static_library('wrk', wrk_src, wrk_job_schema_c,
 wrk_dep = declare_dependency(link_with: libwrk, dependencies: wrk_deps,
   include_directories: include_directories('.'))
 
-rubble_worker = executable('rubble-worker', 'main.c', dependencies: [wrk_dep])
+rubble_worker = executable('rubble-worker', 'main.c', dependencies: [wrk_dep], install: true)
 
 # Benchmark helper (tools/bench/bench_worker.sh), never a test.
 executable('bench_worker_snapshot', 'bench_snapshot.c', dependencies: [wrk_dep])

@@ -1,12 +1,8 @@
-# Rubble piles (issue 4 test 4): packings, spin-up, determinism. Reduced N by default,
-# the paper's N in suite 'slow'.
+# Rubble piles: packings, spin-up, determinism. Reduced N by default, the paper's N in
+# suite 'slow'.
 foreach t : ['test_piles_hcp', 'test_piles_rcp', 'test_piles_spin']
-  if fs.exists(t + '.c')
-    test(t, executable(t, t + '.c', dependencies: [engine_dep, m_dep]), suite: 'unit',
-         timeout: 120)
-  endif
+  test(t, executable(t, t + '.c', dependencies: [engine_dep, m_dep]), suite: 'unit',
+       timeout: 120)
 endforeach
-if fs.exists('test_piles_paper.c')
-  test('test_piles_paper', executable('test_piles_paper', 'test_piles_paper.c',
-       dependencies: [engine_dep, m_dep]), suite: 'slow', timeout: 3600)
-endif
+test('test_piles_paper', executable('test_piles_paper', 'test_piles_paper.c',
+     dependencies: [engine_dep, m_dep]), suite: 'slow', timeout: 3600)

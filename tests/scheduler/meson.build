@@ -1,8 +1,5 @@
-# Scheduler tests (issue 6): the CLI end to end against a fake worker that injects
-# faults (crash, hang, slow, trivial) and, where it runs physics, the real worker.
-if not is_variable('rubble_exe')
-  subdir_done()
-endif
+# Scheduler tests: the CLI end to end against a fake worker that injects faults (crash,
+# hang, slow, trivial) and, where it runs physics, the real worker.
 fake_worker = executable('fake_worker', 'fake_worker.c', dependencies: [cjson_dep, m_dep])
 if not cairo_dep.found()
   subdir_done() # the map test needs cairo to decode the PNG; libcairo2-dev is a dependency
@@ -13,13 +10,8 @@ sch_test_env.set('RUBBLE', rubble_exe.full_path())
 sch_test_env.set('FAKE_WORKER', fake_worker.full_path())
 sch_test_env.set('PNG_CHECK', png_check.full_path())
 sch_test_env.set('NO_COLOR', '1')
-if is_variable('rubble_worker')
-  sch_test_env.set('REAL_WORKER', rubble_worker.full_path())
-endif
-sch_test_deps = [rubble_exe, fake_worker, png_check]
-if is_variable('rubble_worker')
-  sch_test_deps += rubble_worker
-endif
+sch_test_env.set('REAL_WORKER', rubble_worker.full_path())
+sch_test_deps = [rubble_exe, fake_worker, png_check, rubble_worker]
 foreach t : ['campaign_2x3', 'kill_resume', 'faults', 'bad_specs', 'init_idempotent', 'reference', 'migrate']
   test('scheduler_' + t, find_program('test_' + t + '.sh'),
     env: sch_test_env, depends: sch_test_deps, suite: 'integration', timeout: 60,

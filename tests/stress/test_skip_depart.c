@@ -1,4 +1,4 @@
-/* The departure skip (engine/depart.c, eng_skip.h 3).
+/* The departure skip (engine/skip_depart.c, eng_skip.h 3).
  *
  * 1. Against the sim, two-body. A sphere of m1 = 1e12 kg and a companion of m2 = 1e9 kg
  *    (two clumps, never touching; a soft material lets h be long) on a relative ellipse: started at apoapse r0 = 2000 m

@@ -1,4 +1,4 @@
-/* The approach skip's rigid rotator (engine/approach.c).
+/* The approach skip's rigid rotator (engine/skip_approach.c).
  *
  * 1. Symmetric top, analytic. For principal moments A = A < C and L fixed, the
  *    torque-free motion is R(t) = Rot(L^, |L| t / A) Rot(e3, (A - C) w3 t / A), e3 the

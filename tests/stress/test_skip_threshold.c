@@ -1,4 +1,4 @@
-/* The approach skip's switch point (engine/approach.c).
+/* The approach skip's switch point (engine/skip_approach.c).
  *
  * The tidal acceleration at the sub-planet point of a body of radius r at distance d is
  * G M_p (1/(d - r)^2 - 1/d^2) = (2 G M_p r/d^3)(1 + 3r/(2d) + ...), the surface gravity

@@ -1,4 +1,4 @@
-/* The settled end criterion (engine/settle.c) on synthetic sequences, one sample every
+/* The settled end criterion (engine/skip_settle.c) on synthetic sequences, one sample every
  * dt = 600 s, window W = 7200 s, tolerances 0.002, ke_frac 0.1.
  * - Constant values, ke dropping from its peak 1 to 0.05 at once: the first verdict
  *   SETTLED comes exactly when the samples first reach back a whole window, t = W.
