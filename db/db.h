@@ -1,4 +1,4 @@
-/* libdb: the only code that speaks SQL (DESIGN section 5). The campaign database:
+/* libdb: the only code that speaks SQL (docs/design.md section 5). The campaign database:
  * schema and migrations, the job queue, results and fragments, and read-only queries
  * of the `outcomes` view. Only the scheduler process opens a database for writing.
  *

@@ -115,7 +115,7 @@ int db_open(db **out, const char *path, int create, char *err, size_t errlen) {
   }
   /* WAL: readers (sqlite3, pandas) never block the one writer; busy_timeout waits out
    * a reader's checkpoint instead of failing; FULL makes every commit durable, which
-   * is what "done" needs (DESIGN section 5). */
+   * is what "done" needs (docs/design.md section 5). */
   sqlite3_busy_timeout(d->h, 10000);
   int rc = db_exec(d, "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; "
                       "PRAGMA foreign_keys = ON;", err, errlen);

@@ -1,4 +1,4 @@
-/* Clumps by friends-of-friends (DESIGN section 7): i and j are friends when
+/* Clumps by friends-of-friends (docs/design.md section 7): i and j are friends when
  * |r_i - r_j| <= L (s_i + s_j). A cell grid of side 2 L max(s) guarantees that friends lie
  * in the same or adjacent cells; the grid is "hashed" by sorting the occupied cells' keys,
  * so memory is O(N) however far the fragments have spread. Union-find joins friends. */

@@ -1,4 +1,4 @@
-/* Encounter set-up (DESIGN section 3.4): planet presets, the orbit from the job's
+/* Encounter set-up (docs/design.md section 3.4): planet presets, the orbit from the job's
  * encounter fields, the start point on the incoming branch, and the spin axis.
  *
  * Time convention: the run starts at t0 = 0 at distance d0 and reaches periapse at

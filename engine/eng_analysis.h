@@ -1,4 +1,4 @@
-/* Outcome analysis: clumps, shapes, spins, the whole-run outcome (DESIGN section 3.6,
+/* Outcome analysis: clumps, shapes, spins, the whole-run outcome (docs/design.md section 3.6,
  * conventions of section 7). Included by engine.h.
  *
  * Everything here depends only on eng_particles. Results do not depend on the order of
@@ -10,7 +10,7 @@
 #ifndef RUBBLE_ENG_ANALYSIS_H
 #define RUBBLE_ENG_ANALYSIS_H
 
-#define ENG_FOF_LINK 1.1 /* DESIGN section 7: i, j linked when d_ij <= 1.1 (s_i + s_j) */
+#define ENG_FOF_LINK 1.1 /* docs/design.md section 7: i, j linked when d_ij <= 1.1 (s_i + s_j) */
 
 /* ---- Clumps: friends-of-friends (engine/clumps.c) ---- */
 
@@ -57,7 +57,7 @@ typedef struct eng_shape {
   double period;         /* 2 pi/|w|, s; +INFINITY when |w| = 0 */
   double bulk_density;   /* mass / ((4 pi/3) a b c), kg/m^3 */
   double omega_hat;      /* |w| / sqrt(4 pi bulk_density G/3) */
-  double rot_index;      /* DESIGN section 7; +1 short-axis, -1 long-axis principal rotation
+  double rot_index;      /* docs/design.md section 7; +1 short-axis, -1 long-axis principal rotation
                           * (moments within spin_degenerate merged, see the params) */
   double spin_angle;     /* angle between w and L, rad (0 when not spinning) */
   int tumbling;          /* 1 when |rot_index| < 1 - tumble_tol and spin_angle > tumble_angle */
@@ -84,7 +84,7 @@ typedef struct eng_analysis_params {
                          * between the merged pair and the third moment; all three within
                          * it: index +1. 0.03 < 2 tumble_angle: in such a plane w is never
                          * more than tumble_angle from L, so merging agrees with the angle
-                         * test. (The raw DESIGN 7 index is ill-conditioned there.) */
+                         * test. (The raw docs/design.md 7 index is ill-conditioned there.) */
   double m0;            /* initial mass, kg (0: total mass of the particles analysed) */
   size_t n0;            /* initial number of particles (0: p->n) */
   double p0;            /* initial spin period, s (0: not spinning; p_lr_over_p0 = 0) */
@@ -97,7 +97,7 @@ void eng_analysis_default(eng_analysis_params *ap);
 eng_status eng_analysis_check(const eng_analysis_params *ap, char *err, size_t errlen);
 
 /* Shape and spin of the particles idx[0..n-1] (n >= 1; idx NULL: particles 0..n-1) by
- * DESIGN section 7. The result
+ * docs/design.md section 7. The result
  * depends on the order of idx only through rounding; eng_clumps members are id-sorted. */
 eng_status eng_shape_compute(const eng_particles *p, const size_t *idx, size_t n,
                              const eng_analysis_params *ap, eng_shape *out,

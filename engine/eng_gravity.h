@@ -1,8 +1,8 @@
-/* Self-gravity: Barnes-Hut tree and direct summation (DESIGN section 3.3), and the
+/* Self-gravity: Barnes-Hut tree and direct summation (docs/design.md section 3.3), and the
  * slow-force interface the integrator calls every K steps (r-RESPA outer force).
  * Included by engine.h after eng_sim.h.
  *
- * Softening (DESIGN section 7, as pkdgrav): the cubic-spline kernel of Monaghan &
+ * Softening (docs/design.md section 7, as pkdgrav): the cubic-spline kernel of Monaghan &
  * Lattanzio (1985) in the force/potential form of Hernquist & Katz (1989) / GADGET-2,
  * with softening length eps_ij = (s_i + s_j)/2 and support h_ij = 2 eps_ij = s_i + s_j.
  * The pair force is exactly Newtonian for r >= s_i + s_j, so touching or separated

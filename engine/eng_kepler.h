@@ -1,4 +1,4 @@
-/* Kepler orbits and the encounter frame (DESIGN section 3.4). Included by engine.h. */
+/* Kepler orbits and the encounter frame (docs/design.md section 3.4). Included by engine.h. */
 /* engine.h includes every eng_*.h in the order of their types: start from it */
 #include "engine.h"
 #ifndef RUBBLE_ENG_KEPLER_H
@@ -15,7 +15,7 @@ typedef struct eng_orbit {
 } eng_orbit;
 
 /* Adds (+=) to ax, ay, az (length p->n) the planet's tide in the frame riding the orbit
- * at time t: a_i = -GM (R + r_i)/|R + r_i|^3 + GM R/|R|^3 (DESIGN section 3.4), computed
+ * at time t: a_i = -GM (R + r_i)/|R + r_i|^3 + GM R/|R|^3 (docs/design.md section 3.4), computed
  * without cancellation. */
 struct eng_particles;
 void eng_tide_accel(const eng_orbit *o, double t, const struct eng_particles *p,
@@ -46,7 +46,7 @@ double eng_orbit_angmom(const eng_orbit *o);
 
 /* ---- Encounter set-up (engine/encounter.c) ---- */
 
-/* Planet presets (DESIGN section 8). GM = ENG_G * mass. */
+/* Planet presets (docs/design.md section 8). GM = ENG_G * mass. */
 #define ENG_EARTH_MASS 5.97e24      /* kg */
 #define ENG_EARTH_RADIUS 6.378e6    /* m */
 #define ENG_JUPITER_MASS 1.898e27   /* kg */

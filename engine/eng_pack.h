@@ -1,4 +1,4 @@
-/* Rubble piles: HCP and RCP packings, spin-up and settling (DESIGN sections 3.5 and 7).
+/* Rubble piles: HCP and RCP packings, spin-up and settling (docs/design.md sections 3.5 and 7).
  * Included by engine.h.
  *
  * A settled progenitor is a deterministic function of eng_pile_params (and
@@ -25,7 +25,7 @@ double eng_rng_uniform(eng_rng *r); /* [0, 1), 53 random bits */
 /* ---- parameters ---- */
 typedef enum eng_packing { ENG_PACK_HCP = 0, ENG_PACK_RCP } eng_packing;
 
-/* Carving: DESIGN section 7 keeps HCP spheres wholly inside the body radius; the paper's
+/* Carving: docs/design.md section 7 keeps HCP spheres wholly inside the body radius; the paper's
  * HCP N = 11,577 at r = 40 m (and its bulk density 2.47 g/cm^3), and its RCP packing
  * fraction 0.641 = N (r/R)^3, match keeping every sphere whose centre lies inside it. */
 typedef enum eng_carve { ENG_CARVE_WHOLLY = 0, ENG_CARVE_CENTRE } eng_carve;
@@ -36,7 +36,7 @@ typedef struct eng_pile_params {
   double particle_radius;  /* m (40) */
   double particle_density; /* kg/m^3; 0 = derived as bulk_density / packing fraction */
   double bulk_density;     /* kg/m^3, used when particle_density = 0 */
-  eng_carve carve;         /* HCP: ENG_CARVE_WHOLLY (DESIGN); RCP: ENG_CARVE_CENTRE */
+  eng_carve carve;         /* HCP: ENG_CARVE_WHOLLY (docs/design.md); RCP: ENG_CARVE_CENTRE */
   uint64_t seed;           /* RCP placement (1) */
   /* spin-up and the settling that follows (both packings) */
   eng_material mat;        /* material switched on for the spin-up (paper default) */
@@ -53,7 +53,7 @@ typedef struct eng_pile_params {
                             * rotation while settling, s (100; 0 = none): it stops the few
                             * loose surface grains that otherwise roll for hours, and
                             * leaves L and the rigid spin untouched */
-  /* RCP numerics (DESIGN section 7: random sequential placement, dissipative collapse
+  /* RCP numerics (docs/design.md section 7: random sequential placement, dissipative collapse
    * under self-gravity with friction off, settle, carve) */
   double rcp_cloud;        /* placement sphere radius / collapsed radius (1.4) */
   double rcp_margin;       /* collapsed pile radius = body radius + margin particle radii,
@@ -70,7 +70,7 @@ typedef struct eng_pile_params {
   double theta;            /* tree opening angle (0.5) */
 } eng_pile_params;
 
-/* The paper's reference progenitor (DESIGN section 8) for the given packing: R = 1 km,
+/* The paper's reference progenitor (docs/design.md section 8) for the given packing: R = 1 km,
  * r = 40 m, particle density 3.34 (HCP) or 3.85 g/cm^3 (RCP), P0 = 4.3 h about +z, the
  * default material, seed 1, and the builder numerics above. */
 void eng_pile_default(eng_pile_params *pp, eng_packing packing);
@@ -97,13 +97,13 @@ typedef struct eng_pile_report {
   double settle_time;      /* simulated spin-up settling time, s */
   double ke_rel;           /* final kinetic energy in the co-rotating frame / (G M^2/R) */
   long steps;              /* integrator steps, all stages */
-  eng_shape shape;         /* the settled body (DESIGN section 7 analysis): P, eps, ... */
+  eng_shape shape;         /* the settled body (docs/design.md section 7 analysis): P, eps, ... */
 } eng_pile_report;
 
 /* ---- builders: each overwrites *out (allocated with eng_particles_alloc; the caller
  * frees it with eng_particles_free), positions about the centre of mass, at rest ---- */
 
-/* HCP lattice of DESIGN section 7 with lattice site (i, j, k) = (0, 0, 0) at the body's
+/* HCP lattice of docs/design.md section 7 with lattice site (i, j, k) = (0, 0, 0) at the body's
  * centre, carved by pp->carve; ids 0..N-1 in lattice order; masses from the density. */
 eng_status eng_pack_hcp(const eng_pile_params *pp, eng_particles *out, char *err,
                         size_t errlen);

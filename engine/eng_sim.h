@@ -21,7 +21,7 @@ typedef struct eng_config {
   int sort_every;        /* re-sort along the space-filling curve every this many steps
                             (0 = chosen by the integrator); rounded up to a multiple of
                             grav_every, this is the sync interval */
-  /* slow forces, evaluated every grav_every steps in an r-RESPA split (DESIGN 3.3) */
+  /* slow forces, evaluated every grav_every steps in an r-RESPA split (docs/design.md 3.3) */
   eng_gravity_kind gravity;
   double G;              /* gravitational constant, m^3 kg^-1 s^-2 */
   double theta;          /* tree opening angle */
@@ -55,7 +55,7 @@ typedef int (*eng_progress_fn)(const eng_sim *sim, void *user);
 eng_status eng_sim_new(eng_sim **out, const eng_config *cfg, const eng_particles *p,
                        char *err, size_t errlen);
 void eng_sim_free(eng_sim *sim);
-/* Advances nsteps steps. Step order (DESIGN section 7, r-RESPA of DESIGN 3.3 with
+/* Advances nsteps steps. Step order (docs/design.md section 7, r-RESPA of docs/design.md 3.3 with
  * K = grav_every): kick v += (h/2)(a_fast + K a_slow) when a K-block opens, else
  * (h/2) a_fast; drift x += h v; at a sync point re-sort and rebuild; contacts, g and
  * central pull (a_fast); every K steps the slow accelerations; the closing kick alike.

@@ -1,4 +1,4 @@
-/* Skips: what a scene does not need to integrate in full (DESIGN section 3.7).
+/* Skips: what a scene does not need to integrate in full (docs/design.md section 3.7).
  * Included by engine.h (last).
  *
  * 1. Approach as a rigid rotator (engine/approach.c). Far from the planet the tidal
@@ -8,7 +8,7 @@
  *    settled body is advanced as a torque-free rigid body: in the frame riding R(t)
  *    (exact Kepler motion, eng_kepler.h) its centre of mass drifts with its own (tiny)
  *    velocity and the particles rotate rigidly with w = I^-1 L, I the particles' inertia
- *    tensor (each sphere's 0.4 m s^2 included, DESIGN section 7). Positions, velocities,
+ *    tensor (each sphere's 0.4 m s^2 included, docs/design.md section 7). Positions, velocities,
  *    spins, forces, torques and the contact springs are all turned by the same rotation,
  *    so the contact network comes out exactly as it went in.
  *    What is neglected: (a) the tidal torque, ~ (3/2)(G M_p/d^3)(B - A) for principal

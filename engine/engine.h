@@ -1,4 +1,4 @@
-/* rubble engine: soft-sphere DEM, self-gravity and planetary tides (DESIGN section 3).
+/* rubble engine: soft-sphere DEM, self-gravity and planetary tides (docs/design.md section 3).
  *
  * Pure computation: this library never opens a file, never prints and never exits.
  * Functions return an eng_status and, on failure, write one sentence naming the field
@@ -28,7 +28,7 @@ typedef enum eng_status {
 
 const char *eng_status_name(eng_status s);
 
-/* Particle state, structure of arrays, double precision (DESIGN section 3.1).
+/* Particle state, structure of arrays, double precision (docs/design.md section 3.1).
  * Spheres: moment of inertia 0.4 m s^2. Order changes when particles are re-sorted
  * along a space-filling curve; id[] follows each particle. */
 typedef struct eng_particles {
@@ -60,7 +60,7 @@ long eng_id_lookup(const eng_id_index *t, size_t n, uint64_t id);
 /* Checks masses, radii and finiteness of every value; names the particle and field. */
 eng_status eng_particles_check(const eng_particles *p, char *err, size_t errlen);
 
-/* Contact material (DESIGN section 7). */
+/* Contact material (docs/design.md section 7). */
 typedef struct eng_material {
   double k_n;    /* normal stiffness, N/m */
   double k_s;    /* tangential stiffness, N/m (default 2/7 k_n) */
@@ -73,7 +73,7 @@ typedef struct eng_material {
 } eng_material;
 
 /* The paper's reference material: k_N = 3.9e9, k_S = 2/7 k_N, eps = 0.55, (mu_S, beta) =
- * (0.2, 0.3), mu_R = 1.05, mu_T = 1.3 (DESIGN section 8). */
+ * (0.2, 0.3), mu_R = 1.05, mu_T = 1.3 (docs/design.md section 8). */
 void eng_material_default(eng_material *mat);
 eng_status eng_material_check(const eng_material *mat, char *err, size_t errlen);
 

@@ -1,4 +1,4 @@
-/* Kick-drift-kick leapfrog with an r-RESPA split for the slow forces (DESIGN sections
+/* Kick-drift-kick leapfrog with an r-RESPA split for the slow forces (docs/design.md sections
  * 3.3 and 7), the neighbour-list upkeep and the numerical guard. */
 #include <math.h>
 #include <stdio.h>
@@ -100,7 +100,7 @@ static double drift(eng_sim *sim)
 
 /* The contact kernel's particle records: position, radius, 1/m and the predicted
  * velocities for the dashpots and spring increments, v + (h/2) a on the half-kicked v,
- * i.e. v_n + h a_n (DESIGN section 7). a includes the slow (gravity, tide) acceleration
+ * i.e. v_n + h a_n (docs/design.md section 7). a includes the slow (gravity, tide) acceleration
  * held from its last evaluation: without it the contact-point velocity of two resting
  * neighbours was off by (h/2) times the difference of their gravity, a steady bias that
  * charged the tangential, rolling and twisting springs of a settled pile without end
@@ -137,7 +137,7 @@ void eng_sim_fast_forces(eng_sim *sim, int first)
   sim->t_ct += eng_now() - t0;
 }
 
-/* The guard (DESIGN section 7): only a final check per step in the hot path; the scan
+/* The guard (docs/design.md section 7): only a final check per step in the hot path; the scan
  * that names the particle runs once, on failure. */
 static eng_status guard(eng_sim *sim, char *err, size_t errlen)
 {

@@ -1,4 +1,4 @@
-/* Kepler conics about a point-mass planet (DESIGN section 3.4): ellipse, parabola and
+/* Kepler conics about a point-mass planet (docs/design.md section 3.4): ellipse, parabola and
  * hyperbola in the x-y plane, periapse on +x, angular momentum along +z.
  *
  * Near e = 1 the textbook forms lose digits: E - e sin E and e sinh H - H cancel for

@@ -1,4 +1,4 @@
-/* Contact material: defaults, validation, contact duration (DESIGN section 7). */
+/* Contact material: defaults, validation, contact duration (docs/design.md section 7). */
 #include <math.h>
 #include <stdio.h>
 #include "engine.h"
@@ -59,7 +59,7 @@ double eng_min_reduced_mass(const eng_particles *p)
 }
 
 /* t_c = sqrt(mu (pi^2 + ln^2 eps_N) / k_N): the half period of the damped normal
- * oscillator, the duration of a head-on contact (DESIGN section 7). */
+ * oscillator, the duration of a head-on contact (docs/design.md section 7). */
 double eng_contact_time(const eng_material *mat, const eng_particles *p)
 {
   double mu = eng_min_reduced_mass(p);

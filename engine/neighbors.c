@@ -1,5 +1,5 @@
 /* Neighbour search: a uniform cell grid hashed by integer cell coordinates (memory grows
- * with N, never with the bounding box: DESIGN section 3.2) and a Verlet list with skin,
+ * with N, never with the bounding box: docs/design.md section 3.2) and a Verlet list with skin,
  * sorted by (i, j) so that the contact sum has one canonical order. */
 #include <math.h>
 #include <stdlib.h>

@@ -1,4 +1,4 @@
-/* The whole-run outcome (DESIGN section 3.6): clumps and their shapes, the mass bound to
+/* The whole-run outcome (docs/design.md section 3.6): clumps and their shapes, the mass bound to
  * the largest remnant, fragments, their speeds, and the outcome class. */
 #include <math.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* HCP progenitor (DESIGN section 7): hexagonal close-packed lattice of touching spheres,
+/* HCP progenitor (docs/design.md section 7): hexagonal close-packed lattice of touching spheres,
  * dx = 2r, dy = sqrt(3) r, dz = (2/3) sqrt(6) r,
  * x = i dx + ((j + k) mod 2) dx/2, y = j dy + (k mod 2) dy/3, z = k dz,
  * site (0, 0, 0) at the body's centre, carved to a sphere of the body radius. */

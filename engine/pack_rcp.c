@@ -1,4 +1,4 @@
-/* RCP progenitor (DESIGN sections 3.5 and 7): random sequential placement without overlap
+/* RCP progenitor (docs/design.md sections 3.5 and 7): random sequential placement without overlap
  * in a sphere larger than the body, dissipative collapse under self-gravity with friction
  * off, settling, carving to the body radius.
  *

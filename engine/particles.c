@@ -1,4 +1,4 @@
-/* Particle state: allocation and validation (DESIGN section 3.1). */
+/* Particle state: allocation and validation (docs/design.md section 3.1). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -13,7 +13,7 @@ void eng_pile_default(eng_pile_params *pp, eng_packing packing)
   pp->packing = packing;
   pp->body_radius = 1000.0;
   pp->particle_radius = 40.0;
-  pp->particle_density = packing == ENG_PACK_HCP ? 3340.0 : 3850.0; /* DESIGN section 8 */
+  pp->particle_density = packing == ENG_PACK_HCP ? 3340.0 : 3850.0; /* docs/design.md section 8 */
   pp->bulk_density = 0.0;
   pp->carve = packing == ENG_PACK_HCP ? ENG_CARVE_WHOLLY : ENG_CARVE_CENTRE;
   pp->seed = 1;

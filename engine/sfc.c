@@ -1,5 +1,5 @@
 /* Space-filling-curve order (Morton, 21 bits per axis over the bounding box) so that
- * neighbours in space are neighbours in memory (DESIGN section 3.1). Ties are broken by
+ * neighbours in space are neighbours in memory (docs/design.md section 3.1). Ties are broken by
  * particle id, so the order depends only on the particle set, not on the previous order. */
 #include <math.h>
 #include <stdlib.h>

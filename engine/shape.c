@@ -1,4 +1,4 @@
-/* Shape and spin of a set of particles (DESIGN section 7, pkdgrav's analysis conventions):
+/* Shape and spin of a set of particles (docs/design.md section 7, pkdgrav's analysis conventions):
  * inertia tensor with each sphere's own 0.4 m s^2, principal axes, extent and
  * equivalent-ellipsoid semi-axes, w = I^-1 L, rotation index and tumbling. */
 #include <math.h>
@@ -131,7 +131,7 @@ static void solve3(double m[3][3], const double b[3], double x[3])
   }
 }
 
-/* DESIGN section 7: I_d = |L|^2/(2T), T = w.L/2; with I1 <= I2 <= I3 the index is
+/* docs/design.md section 7: I_d = |L|^2/(2T), T = w.L/2; with I1 <= I2 <= I3 the index is
  * (I_d - I2)/(I3 - I2) above I2 and (I_d - I2)/(I2 - I1) below. Moments that agree to
  * `degenerate` I3 are merged: the body is then a symmetric top, rotation in the degenerate
  * plane is principal (+1 for I2 ~ I3, -1 for I1 ~ I2) and the index runs linearly in I_d

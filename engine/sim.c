@@ -1,5 +1,5 @@
 /* The simulation object: configuration checks, set-up, accessors, diagnostics and the
- * checkpoint export/restore (DESIGN sections 3.2, 4 and 7). */
+ * checkpoint export/restore (docs/design.md sections 3.2, 4 and 7). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -5,7 +5,7 @@
 
 #include "engine.h"
 
-/* Contact history per listed pair (DESIGN section 7), one array per component so that
+/* Contact history per listed pair (docs/design.md section 7), one array per component so that
  * the contact kernel streams them. n_old = 0 marks a pair not touching at the last
  * evaluation (a live contact has |n_old| = 1). */
 enum { ENG_KR_X, ENG_KR_Y, ENG_KR_Z, ENG_KR_S, ENG_KR_VX, ENG_KR_VY, ENG_KR_VZ, ENG_KR_IM,

@@ -1,4 +1,4 @@
-/* Approach as a rigid rotator (DESIGN section 3.7; the estimates are in eng_skip.h):
+/* Approach as a rigid rotator (docs/design.md section 3.7; the estimates are in eng_skip.h):
  * the switch distance and time, and the torque-free rigid motion of a settled body. */
 #include <math.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* Departure as free rigid bodies (DESIGN section 3.7; the estimates are in eng_skip.h):
+/* Departure as free rigid bodies (docs/design.md section 3.7; the estimates are in eng_skip.h):
  * when the largest remnant has gone quiet far from the planet and every other clump is
  * leaving it, each clump is carried to the end of the run as a torque-free rigid body. */
 #define _GNU_SOURCE /* M_PI */

@@ -1,4 +1,4 @@
-/* Settled end of run (DESIGN section 3.7): a sliding-window test on the LR's mass,
+/* Settled end of run (docs/design.md section 3.7): a sliding-window test on the LR's mass,
  * elongation and spin plus the decay of its internal kinetic energy. */
 #include <math.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/* The slow force of the r-RESPA split (DESIGN section 3.3): self-gravity (tree or
+/* The slow force of the r-RESPA split (docs/design.md section 3.3): self-gravity (tree or
  * direct) plus the planet's tide (eng_kepler.h), evaluated by the integrator every K
  * steps.
  *

@@ -1,4 +1,4 @@
-/* Spin-up (DESIGN section 3.5): the packed pile is set in rigid rotation with period P0
+/* Spin-up (docs/design.md section 3.5): the packed pile is set in rigid rotation with period P0
  * about the spin axis through its centre of mass, the material is switched on, and it
  * settles under self-gravity until the kinetic energy in the co-rotating frame falls below
  * settle_frac G M^2/R. Step h = t_c/30 (the integrator's default), gravity by the tree

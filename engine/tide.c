@@ -1,4 +1,4 @@
-/* The planet's tide in the frame that rides the Kepler orbit (DESIGN section 3.4).
+/* The planet's tide in the frame that rides the Kepler orbit (docs/design.md section 3.4).
  *
  * a_i = -GM (R + r)/s^3 + GM R/R^3 with s = |R + r| is exact, but for |r| << |R| the two
  * terms agree to ~|r|/|R| ~ 1e-5 and the difference would lose five digits. Rewrite:

@@ -1,4 +1,4 @@
-/* Bound-particle tracking (DESIGN section 3.6): the particles that end in the LR, followed
+/* Bound-particle tracking (docs/design.md section 3.6): the particles that end in the LR, followed
  * by id through the run's earlier states (the paper's time series of elongation and spin). */
 #include <stdio.h>
 #include <stdlib.h>

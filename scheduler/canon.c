@@ -1,4 +1,4 @@
-/* Content-hash job ids (DESIGN section 2: job identity is content): the identity fields
+/* Content-hash job ids (docs/design.md section 2: job identity is content): the identity fields
  * of a job in canonical JSON (worker/canon.c) plus the physics version, XXH3-128. */
 #define _GNU_SOURCE
 #include <stdio.h>

@@ -31,7 +31,7 @@ typedef struct planet {
   double radius; /* m */
 } planet;
 
-/* DESIGN section 8 (Earth); Jupiter: IAU nominal equatorial radius, GM / G */
+/* docs/design.md section 8 (Earth); Jupiter: IAU nominal equatorial radius, GM / G */
 static const planet planets[] = {{"earth", 5.97e24, 6.378e6}, {"jupiter", 1.898e27, 7.1492e7}};
 
 static int num_arg(const char *opt, const char *v, double *x) {

@@ -1,6 +1,6 @@
 /* The job fields the scheduler knows, with their units and outcomes columns: the one
  * table behind spec validation, unit normalisation and the query names
- * (notes/jobjson.md, schemas/job.schema.json). */
+ * (schemas/job.schema.json). */
 #define _GNU_SOURCE
 #include <ctype.h>
 #include <math.h>

@@ -1,4 +1,4 @@
-/* rubble: the campaign manager (DESIGN section 5). One subcommand per cli_*.c file. */
+/* rubble: the campaign manager (docs/design.md section 5). One subcommand per cli_*.c file. */
 #define _GNU_SOURCE
 #include <stdio.h>
 #include <string.h>

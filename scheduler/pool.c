@@ -1,5 +1,5 @@
-/* The worker pool (DESIGN section 5): K rubble-worker processes under libuv, one JSON
- * object per line over pipes (notes/jobjson.md). A worker is fed one job at a time; any
+/* The worker pool (docs/design.md section 5): K rubble-worker processes under libuv, one JSON
+ * object per line over pipes (schemas/protocol.md). A worker is fed one job at a time; any
  * line it writes is a heartbeat; silence longer than the heartbeat timeout kills it and
  * its job is retried. The database is written only here, in this process.
  *

@@ -1,4 +1,4 @@
-/* rubble init --accuracy reference: the campaign at the paper-faithful accuracy (issue 7).
+/* rubble init --accuracy reference: the campaign at the paper-faithful accuracy (docs/design.md 3.7).
  * The spec is rewritten before it is parsed: name + "-reference", base.numerics.accuracy =
  * "reference" and the numerics the reference fixes left out (the worker then uses
  * h = t_c/50, theta 0.3, gravity every step, no skips, fixed end). A spec that sweeps one

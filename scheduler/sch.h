@@ -15,7 +15,7 @@
 /* snprintf that may cut: paths and messages are bounded for display, not for truth. */
 int sch_snprintf(char *dst, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
-/* ---- fields.c: every job JSON field the scheduler knows (notes/jobjson.md) ---- */
+/* ---- fields.c: every job JSON field the scheduler knows (schemas/job.schema.json) ---- */
 typedef enum sch_kind {
   SCH_NUM,   /* finite number in the field's unit */
   SCH_INT,   /* integer */

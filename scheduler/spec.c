@@ -416,7 +416,7 @@ static void set_field(cJSON *job, const sch_field *f, const cJSON *v) {
   cJSON_AddItemToObject(g, dot + 1, cJSON_Duplicate(v, 1));
 }
 
-/* Pairs the worker refuses together (notes/jobjson-changes.md): caught before any job
+/* Pairs the worker refuses together (worker/job.c): caught before any job
  * reaches the database. */
 static int exclusive_pairs(const cJSON *job, char *err, size_t errlen) {
   static const char *const pairs[][3] = {{"body", "N", "particle_radius"},

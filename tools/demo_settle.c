@@ -1,6 +1,6 @@
 /* demo_settle: the engine demo scene run by tools/demo.sh until the scheduler exists.
  * A dense pile of 400 spheres (r = 0.5 m, 2.5 t each) in a loose lattice drops onto a
- * floor of fixed spheres under g = 9.81 m/s^2 (the reference material of DESIGN section 8
+ * floor of fixed spheres under g = 9.81 m/s^2 (the reference material of docs/design.md section 8
  * with k_N chosen by its rule for these masses: the larger of m (v_max/x_max)^2 with
  * x_max = 5 % of r for impacts and the static load over 1 % of r) and settles; prints the kinetic energy decay, the largest
  * overlap and the contacts per particle as it goes. */
@@ -61,7 +61,7 @@ int main(void)
       }
   eng_config cfg;
   eng_config_default(&cfg);
-  /* DESIGN section 7: k_N = max(m (v_max/x_max)^2, static load/x_max); v_max = sqrt(2 g H)
+  /* docs/design.md section 7: k_N = max(m (v_max/x_max)^2, static load/x_max); v_max = sqrt(2 g H)
    * for a fall from the top layer, static load = the column's weight */
   double H = 2.2 * r * nz, vmax = sqrt(2 * 9.81 * H), xdyn = 0.05 * r, xst = 0.01 * r;
   cfg.mat.k_n = fmax(m * (vmax / xdyn) * (vmax / xdyn), nz * m * 9.81 / xst);

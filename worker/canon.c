@@ -1,4 +1,4 @@
-/* Canonical JSON and content hashes (DESIGN section 2: job identity is content), the one
+/* Canonical JSON and content hashes (docs/design.md section 2: job identity is content), the one
  * implementation behind the scheduler's job ids and the worker's pile keys and job files.
  * Canonical: object keys sorted bytewise, no white space, numbers in one round-trip form
  * (integral values below 1e15 as integers, others the shortest %.Ng that reads back

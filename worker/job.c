@@ -1,4 +1,4 @@
-/* Job parsing: schema validation, the cross-field rules, defaults (DESIGN section 8)
+/* Job parsing: schema validation, the cross-field rules, defaults (docs/design.md section 8)
  * and the one conversion to SI. */
 #define _GNU_SOURCE
 #include <math.h>
@@ -157,7 +157,7 @@ static void parse_material(const cJSON *j, wrk_job *job)
   eng_material_default(mat);
   const char *preset = str(m, "preset", "");
   snprintf(job->preset, sizeof job->preset, "%s", preset);
-  /* (mu_S, beta) per friction angle, DESIGN section 8 */
+  /* (mu_S, beta) per friction angle, docs/design.md section 8 */
   if (strcmp(preset, "phi27") == 0) { mat->mu_s = 0.6; mat->beta = 0.5; }
   else if (strcmp(preset, "phi32") == 0) { mat->mu_s = 1.0; mat->beta = 0.8; }
   else if (strcmp(preset, "phi18") == 0) { mat->mu_s = 0.2; mat->beta = 0.3; }
@@ -171,7 +171,7 @@ static void parse_material(const cJSON *j, wrk_job *job)
   mat->beta = num(m, "beta", mat->beta);
 }
 
-/* accuracy = "reference" is one computation (issue 7: h = t_c/50, gravity every step at
+/* accuracy = "reference" is one computation (docs/design.md 3.7: h = t_c/50, gravity every step at
  * theta = 0.3, no skips); a field given with another value is a contradiction. */
 static void check_reference(const wrk_numerics *nu, wrk_errlist *e)
 {

@@ -1,5 +1,5 @@
 /* One job: parsed from JSON, validated against schemas/job.schema.json plus the rules a
- * schema cannot say (field combinations), defaults filled (DESIGN section 8), converted
+ * schema cannot say (field combinations), defaults filled (docs/design.md section 8), converted
  * to SI once. */
 #ifndef RUBBLE_WRK_JOB_H
 #define RUBBLE_WRK_JOB_H
@@ -22,10 +22,10 @@ typedef struct wrk_body {
   double spin_axis[3];     /* unit vector, orbit frame */
   uint64_t seed;           /* packing seed */
   double perturb_m;        /* displacement of particle id 0 along x at the start, m:
-                            * the round-off spread of a chaotic run (issue 7) */
+                            * the round-off spread of a chaotic run (docs/performance.md) */
 } wrk_body;
 
-/* Defaults of the numerics and skips (chosen from the accuracy benchmark, issue 7 and
+/* Defaults of the numerics and skips (chosen by the accuracy benchmark,
  * docs/performance.md), and the paper-faithful values that accuracy = "reference" fixes. */
 #define WRK_DEF_STEPS_PER_CONTACT 30
 #define WRK_DEF_THETA 0.7

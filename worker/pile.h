@@ -16,7 +16,7 @@ typedef struct wrk_pile_info {
   long health_steps;     /* steps of that check (0: not run) */
 } wrk_pile_info;
 
-/* Steps of the isolated health check (DESIGN 3.6 "numerical health"). The energy error of
+/* Steps of the isolated health check (docs/design.md 3.6 "numerical health"). The energy error of
  * kick-drift-kick on the contact springs oscillates with the contact time t_c, which is
  * 30-50 steps at the allowed h: 2000 steps sample ~40-65 contact periods, enough to see
  * the bounded oscillation's largest excursion, for ~0.1-1 % of a flyby's steps

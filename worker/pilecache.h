@@ -1,4 +1,4 @@
-/* The settled progenitor cache (DESIGN section 3.5): packings/<key>.h5, keyed by the
+/* The settled progenitor cache (docs/design.md section 3.5): packings/<key>.h5, keyed by the
  * XXH3-128 of the canonical JSON of the pile's parameters, written atomically and
  * shared by every job with the same pile. */
 #ifndef RUBBLE_WRK_PILECACHE_H

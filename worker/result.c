@@ -1,5 +1,5 @@
 /* Result line: flat snake_case scalars in SI unless the name says otherwise
- * (/work/notes/jobjson.md), JSON null for quantities that are not defined. */
+ * (schemas/result.schema.json), JSON null for quantities that are not defined. */
 #define _GNU_SOURCE
 #include <math.h>
 #include <stdio.h>

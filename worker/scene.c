@@ -1,4 +1,4 @@
-/* The scene: pile -> encounter -> outcome (issue 5 "The scene"). */
+/* The scene: pile -> encounter -> outcome (docs/design.md section 4). */
 #define _GNU_SOURCE
 #include <math.h>
 #include <stdio.h>
@@ -46,7 +46,7 @@ typedef struct run {
   long step0;
   int stop;                /* STOP_* requested by the callback */
   long resumed_from;       /* step, or -1 */
-  /* skips (DESIGN 3.7, eng_skip.h); their state travels in the checkpoint */
+  /* skips (docs/design.md 3.7, eng_skip.h); their state travels in the checkpoint */
   int approach_pending;    /* rigid approach still to be tried (before the first step) */
   struct { double skipped, t_switch; } approach; /* steps skipped, switch time (s) */
   int settle_on;           /* run.end = "settled" */
@@ -644,7 +644,7 @@ wrk_job_rc wrk_scene_run(const wrk_job *job, wrk_ctx *ctx)
     wrk_proto_error(job->id, kind, err, NULL);
     rc = strcmp(kind, "internal") == 0 ? WRK_JOB_INTERNAL : WRK_JOB_FAILED;
   } else {
-    /* numerical health (DESIGN 3.6): the settled pile alone under this job's numerics,
+    /* numerical health (docs/design.md 3.6): the settled pile alone under this job's numerics,
      * cached beside the pile per numerics (a hit has the bits of a recomputation) */
     if (wrk_pile_health_cached(eng_sim_config(r.sim), &pile, WRK_HEALTH_STEPS, ctx->packings,
                                &r.pile, &r.health_hit, err, sizeof err) != 0)

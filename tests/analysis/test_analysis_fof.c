@@ -1,4 +1,4 @@
-/* Issue 4 test 3: friends-of-friends clumps (DESIGN section 7: i, j linked when
+/* Friends-of-friends clumps (docs/design.md section 7: i, j linked when
  * |r_i - r_j| <= L (s_i + s_j), L = 1.1).
  *
  * Two touching-sphere clumps whose nearest spheres (radius r) are a surface gap g apart

@@ -1,4 +1,4 @@
-/* Whole-run outcome and bound-particle tracking (issue 4, outcome analysis).
+/* Whole-run outcome and bound-particle tracking.
  *
  * Scene: a largest remnant (6^3 touching spheres, at rest, spinning rigidly with period
  * P about z), clump B (2^3 spheres) at d_B = 2000 m moving at 0.5 v_esc, clump C (2^3)

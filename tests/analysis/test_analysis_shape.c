@@ -1,6 +1,6 @@
-/* Issue 4 test 1: ellipsoids carved from an HCP lattice with known semi-axes.
+/* Ellipsoids carved from an HCP lattice with known semi-axes.
  *
- * Lattice (DESIGN section 7, spheres of radius r): dx = 2r, dy = sqrt(3) r,
+ * Lattice (docs/design.md section 7, spheres of radius r): dx = 2r, dy = sqrt(3) r,
  * dz = (2/3) sqrt(6) r, x = i dx + ((j + k) mod 2) dx/2, y = j dy + (k mod 2) dy/3,
  * z = k dz. We keep every sphere whose CENTRE lies inside the ellipsoid (A, B, C), centred
  * on a lattice site, then rotate the body by a known tilted rotation.

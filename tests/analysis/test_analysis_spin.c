@@ -1,7 +1,7 @@
-/* Issue 4 test 2: spin of a rigid rotation.
+/* Spin of a rigid rotation.
  *
  * A rigid rotation with spin w about the centre of mass has v_i = V + w x r_i and
- * w_i = w, so L = sum m_i r_i x (w x r_i) + sum 0.4 m_i s_i^2 w = I w exactly (DESIGN
+ * w_i = w, so L = sum m_i r_i x (w x r_i) + sum 0.4 m_i s_i^2 w = I w exactly (docs/design.md
  * section 7's I includes each sphere's own inertia). w = I^-1 L must therefore return the
  * imposed w up to rounding: a few ulps per term of sums of ~1e3 terms and a 3x3 solve of
  * a tensor with condition number I3/I1 < 10, i.e. far below the 1e-12 relative required.

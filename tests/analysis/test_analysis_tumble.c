@@ -1,10 +1,10 @@
-/* Tumbling flag for near-spherical and symmetric bodies (eng_shape_compute, DESIGN 7).
+/* Tumbling flag for near-spherical and symmetric bodies (eng_shape_compute, docs/design.md 7).
  *
  * Bodies: six small spheres (s = 1 m, m = 1e9 kg) at +-A e1, +-B e2, +-C e3 of a body
  * frame turned by a generic rotation Q into the world, so the principal axes are Q's
  * columns (an off-diagonal tensor for the solver) with I_x = 2m(B^2 + C^2) + 2.4 m s^2,
  * I_y = 2m(A^2 + C^2) + ..., I_z = 2m(A^2 + B^2) + ...; and the HCP lattice ball of the
- * engine's builder (the near-sphere engineer D reported). Every body spins rigidly
+ * engine's builder (a near-sphere). Every body spins rigidly
  * (v = w x r, w_i = w), so L = I w exactly and w = I^-1 L comes back to rounding.
  *
  * Facts used (A SPD with eigenvalues I1 <= I3): the angle between w and L = I w obeys
@@ -116,7 +116,7 @@ int main(void)
         raw.tumble_angle);
   pset_free(&p);
 
-  /* 2. Engineer D's case: the builder's HCP ball (r = 40 m, R = 1 km), rigidly spinning
+  /* 2. The near-sphere: the builder's HCP ball (r = 40 m, R = 1 km), rigidly spinning
    * about a tilted axis. A lattice ball is isotropic to its surface granularity (relative
    * moment spread ~ r/R ~ 1e-2 or less): if (I3 - I1)/(I3 + I1) < sin(tumble_angle), no
    * rotation can tumble by the angle test, whatever the raw index. */
@@ -137,7 +137,7 @@ int main(void)
   /* 3. Clearly triaxial (A, B, C = 1000, 700, 400 m: I1 : I2 : I3 = 0.65 : 1.16 : 1.49),
    * w = W (e1 + e3)/sqrt 2 (body frame): L = W (I1 e1 + I3 e3)/sqrt 2, the angle is
    * atan((I3 - I1)/(I3 + I1)) = 0.39 rad, I_d = (I1^2 + I3^2)/(I1 + I3) lies between I1
-   * and I3: tumbling, index from DESIGN 7. And the generic tilted axis: tumbling too. */
+   * and I3: tumbling, index from docs/design.md 7. And the generic tilted axis: tumbling too. */
   p = six(1000.0, 700.0, 400.0);
   const double e13[3] = {1, 0, 1};
   s = run(&p, e13, &ap);
@@ -148,7 +148,7 @@ int main(void)
   printf("# triaxial: moments %.4e %.4e %.4e, index %.9f (want %.9f), angle %.6f (want %.6f)\n",
          mo[0], mo[1], mo[2], s.rot_index, want, s.spin_angle, wang);
   CHECK(s.tumbling, "triaxial body spinning between e1 and e3: tumbling");
-  CHECK(fabs(s.rot_index - want) < 1e-9, "its index %.9f = DESIGN 7 value %.9f", s.rot_index, want);
+  CHECK(fabs(s.rot_index - want) < 1e-9, "its index %.9f = docs/design.md 7 value %.9f", s.rot_index, want);
   CHECK(fabs(s.spin_angle - wang) < 1e-9, "its angle(w, L) %.9f = atan((I3-I1)/(I3+I1)) = %.9f",
         s.spin_angle, wang);
   s = run(&p, tilt, &ap);

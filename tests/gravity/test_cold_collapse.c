@@ -1,4 +1,4 @@
-/* Cold collapse of a uniform sphere through the integrator (issue 3, test 6).
+/* Cold collapse of a uniform sphere through the integrator.
  *
  * A pressureless uniform ball at rest collapses homologously: every shell reaches the
  * centre at the free-fall time t_ff = sqrt(3 pi/(32 G rho)). With N points the
@@ -57,7 +57,7 @@ int main(void)
   c.mat.eps_s = 1.0;
   c.skin = 30.0;
   double mu = 0.5 * p.m[0], le = log(c.mat.eps_n);
-  c.mat.k_n = mu * (M_PI * M_PI + le * le) / (tc * tc);   /* DESIGN section 7: t_c */
+  c.mat.k_n = mu * (M_PI * M_PI + le * le) / (tc * tc);   /* docs/design.md section 7: t_c */
   c.mat.k_s = 2.0 / 7.0 * c.mat.k_n;
   c.h = h;
   c.gravity = ENG_GRAVITY_TREE;

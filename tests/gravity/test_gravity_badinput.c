@@ -1,4 +1,4 @@
-/* Bad input to the gravity code: every rejection names the field (issue 3: theta <= 0
+/* Bad input to the gravity code: every rejection names the field (theta <= 0
  * or > 1.5, G <= 0, NaN) and nothing is evaluated. Traps are on, so the checks must
  * also classify NaN without raising FE_INVALID. */
 #include "gtest.h"

@@ -1,14 +1,14 @@
-/* r-RESPA through the integrator (issue 3, test 5).
+/* r-RESPA through the integrator.
  *
  * (a) K = 1 is plain kick-drift-kick, bit for bit. A sparse cloud (no contact ever
  *     forms: the fast force is exactly zero) under direct-sum self-gravity is advanced
- *     300 steps by eng_sim_run and by the reference below, written here from DESIGN
+ *     300 steps by eng_sim_run and by the reference below, written here from docs/design.md
  *     section 7: v += (h/2) a; x += h v; a = a(x); v += (h/2) a, with a from
  *     eng_gravity_direct on the particles in the sim's order (re-sorting is pushed
  *     beyond the run so the summation order is the same). Positions and velocities
  *     must agree bit for bit. K = 2 must not (the comparison can fail).
  * (b) K = 10 on an isolated elastic self-gravitating cluster: an HCP ball of touching
- *     spheres (DESIGN section 7 lattice) held together by its own gravity, with
+ *     spheres (docs/design.md section 7 lattice) held together by its own gravity, with
  *     eps_n = eps_s = 1 and no friction, rolling or twisting, so that kinetic + spring
  *     + gravitational energy is conserved by the flow. Released at zero overlap it
  *     settles into elastic oscillations about its compressed equilibrium with its
@@ -146,7 +146,7 @@ static void energy_run(const eng_particles *p, double h, int K, double k_n, doub
   eng_sim_free(sim);
 }
 
-/* HCP spheres of radius r wholly inside radius R (DESIGN section 7), touching. */
+/* HCP spheres of radius r wholly inside radius R (docs/design.md section 7), touching. */
 static void hcp_ball(eng_particles *p, double R, double r, double rho)
 {
   double dx = 2 * r, dy = sqrt(3.0) * r, dz = 2.0 / 3.0 * sqrt(6.0) * r;

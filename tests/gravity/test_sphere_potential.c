@@ -1,5 +1,4 @@
-/* Potential energy of N points uniform in a ball of radius R and mass M (issue 3,
- * test 2).
+/* Potential energy of N points uniform in a ball of radius R and mass M.
  *
  * W = -G m^2 sum_{i<j} f(r_ij), m = M/N, f = -pot the softened kernel (1/r beyond the
  * support hs = 2s). For two independent uniform points in the ball the separation has

@@ -1,5 +1,4 @@
-/* Tree versus direct summation, N = 10,000 points uniform in a 1 km ball (issue 3,
- * test 1).
+/* Tree versus direct summation, N = 10,000 points uniform in a 1 km ball.
  *
  * Expected: the tree's only approximation is truncating each accepted cell's expansion
  * after the quadrupole; the first neglected (octupole) term is ~(b/d)^3 <= theta^3 of
@@ -92,7 +91,7 @@ int main(void)
   double er = gt_rms_rel(n, tx, ty, tz, dx, dy, dz);
   CHECK(st == ENG_OK && er < 2e-3, "refitted tree after 5 m moves: rms rel err %.3e < 2e-3", er);
 
-  /* After a disruption fragments string out over thousands of km (DESIGN 3.2): two
+  /* After a disruption fragments string out over thousands of km (docs/design.md 3.2): two
    * 1 km clumps 1e4 km apart and one particle at 1e6 km. The tree's cube then spans
    * 1e9 m, the clumps sit ~14 levels down, and the far field spans 1e7-1e9 m, which
    * the single-precision kernels must carry without underflow: the same rule, so the

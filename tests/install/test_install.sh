@@ -12,7 +12,11 @@ trap 'rm -rf "$T"' EXIT
 n=0 fails=0
 ok() { n=$((n + 1)); echo "ok $n - $*"; }
 not_ok() { n=$((n + 1)); echo "not ok $n - $*"; fails=$((fails + 1)); }
-check() { local d=$1; shift; if "$@"; then ok "$d"; else not_ok "$d"; fi; }
+check() { # check DESCRIPTION COMMAND...: the command's output shown as TAP comments
+  local d=$1; shift
+  if "$@" > "$T/log" 2>&1; then ok "$d"; else not_ok "$d"; fi
+  sed 's/^/# /' "$T/log"
+}
 
 D=$T/root
 check "meson install --destdir" meson install -C "$build" --destdir "$D" --no-rebuild --quiet

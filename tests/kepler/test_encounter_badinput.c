@@ -1,4 +1,4 @@
-/* Issue 3, bad input: q <= 0, V_inf < 0, e < 0, planet mass or radius <= 0, a start
+/* Bad input: q <= 0, V_inf < 0, e < 0, planet mass or radius <= 0, a start
  * inside periapse (and beyond an ellipse's apoapse), an unknown planet and a zero spin
  * axis are ENG_ERR_CONFIG with a message naming the job field. Also the good paths of
  * the set-up: t = 0 at the start, R(0) at d0 incoming, periapse at t_to_peri, presets,

@@ -1,4 +1,4 @@
-/* Test 3 (issue 3): analytic Kepler conics against an independent numerical two-body
+/* Analytic Kepler conics against an independent numerical two-body
  * integration, for e = 0.5, 1 and 3 (and e = 0.997, SL9's, as an extra near-parabolic
  * case), plus conservation of energy and angular momentum by the analytic state.
  *

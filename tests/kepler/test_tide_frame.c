@@ -1,4 +1,4 @@
-/* Test 4 (issue 3): the encounter frame is exact. A massless particle at an offset r in
+/* The encounter frame is exact. A massless particle at an offset r in
  * the frame that rides R(t), with eng_tide_accel as its only force, must trace its own
  * planetocentric Kepler orbit minus R(t).
  *

@@ -1,4 +1,4 @@
-/* Issue 3, test 4 continued: the simulation's kick-drift-kick leapfrog with the planet's
+/* The frame test continued (test_tide_frame.c): the simulation's kick-drift-kick leapfrog with the planet's
  * tide as its only force (cfg.tide = 1, no gravity, no contacts: one particle) converges
  * at second order to the exact frame motion.
  *

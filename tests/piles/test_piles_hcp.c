@@ -1,4 +1,4 @@
-/* Issue 4 test 4 (HCP part, the paper's sizes; a lattice costs milliseconds).
+/* Rubble piles (HCP part, the paper's sizes; a lattice costs milliseconds).
  *
  * N: HCP fills space at pi/(3 sqrt 2) = 0.74048, one site per 4 sqrt(2) r^3. Keeping the
  * spheres wholly inside R keeps the sites within R - r, so N ~ 0.74048 ((R - r)/r)^3;
@@ -8,7 +8,7 @@
  * 3 * 2 sqrt(2) r / R = 8.5 r/R (51 % at r = 60 m), and cut cells fall in and out in
  * nearly equal measure, so the net term is a small fraction of that band: we allow 2.5 %
  * (1/20 of the band at r = 60 m, 1/14 at 40 m). The exact N is checked against an
- * independent enumeration of the DESIGN section 7 formula (another loop order and bounds).
+ * independent enumeration of the docs/design.md section 7 formula (another loop order and bounds).
  * Packing fraction N (r/R)^3 and bulk density rho_p N (r/R)^3 follow by definition; with a
  * wanted bulk density, the particle density is bulk / packing so that M / (4/3 pi R^3)
  * equals it to rounding.
@@ -87,9 +87,9 @@ static void one(double r, eng_carve carve, const char *name)
 int main(void)
 {
   traps();
-  one(40, ENG_CARVE_WHOLLY, "r = 40 m, wholly inside (DESIGN)");
+  one(40, ENG_CARVE_WHOLLY, "r = 40 m, wholly inside (docs/design.md)");
   one(40, ENG_CARVE_CENTRE, "r = 40 m, centres inside (paper: 11,577)");
-  one(60, ENG_CARVE_WHOLLY, "r = 60 m, wholly inside (DESIGN)");
+  one(60, ENG_CARVE_WHOLLY, "r = 60 m, wholly inside (docs/design.md)");
   one(60, ENG_CARVE_CENTRE, "r = 60 m, centres inside (paper: 2,953)");
 
   /* particle density from a wanted bulk density */

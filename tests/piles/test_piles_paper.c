@@ -1,6 +1,6 @@
-/* Issue 4 test 4 at the paper's sizes (suite 'slow': the RCP progenitor takes minutes).
+/* Rubble piles at the paper's sizes (suite 'slow': the RCP progenitor takes minutes).
  *
- * HCP r = 40 m and 60 m (DESIGN carving, wholly inside): N from the lattice, packing
+ * HCP r = 40 m and 60 m (docs/design.md carving, wholly inside): N from the lattice, packing
  * N (r/R)^3, bulk 3.34 g/cm^3 x packing; settled period within 1 % of P0 (L is conserved
  * through the spin-up and the body barely deforms).
  * RCP r = 40 m: the issue's target packing >= 0.62 (the paper: 0.641 at N = 10,011), so

@@ -1,4 +1,4 @@
-/* Issue 4 test 4 (RCP part, reduced N; the paper's N is in test_piles_paper, suite slow).
+/* Rubble piles (RCP part, reduced N; the paper's N is in test_piles_paper, suite slow).
  *
  * Packing: frictionless spheres collapsed under gravity jam at random close packing,
  * phi ~ 0.64 (Scott & Kilgour 0.637; O'Hern et al. 2003: 0.639). Carving centres inside R

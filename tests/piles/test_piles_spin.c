@@ -1,4 +1,4 @@
-/* Issue 4 test 4 (spin-up and hold, reduced N): a settled body spinning at P0 = 4.3 h with
+/* Rubble piles (spin-up and hold, reduced N): a settled body spinning at P0 = 4.3 h with
  * (mu_S, beta) = (0.2, 0.3) keeps its shape (eps change < 0.01) and its period (< 1 %)
  * over one hour of simulated time, and loses no particle.
  *

@@ -1,4 +1,4 @@
-/* A stand-in for rubble-worker that speaks the same protocol (notes/jobjson.md) without
+/* A stand-in for rubble-worker that speaks the same protocol (schemas/protocol.md) without
  * physics, for the scheduler's fault-injection tests and its benchmark.
  *
  * Environment:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 6 test 4: bad specs give an error that names the JSON path, exit non-zero and
+# Bad specs give an error that names the JSON path, exit non-zero and
 # leave the database untouched (not created; or byte for byte the same). A --where value
 # holding SQL text is a value: it matches nothing and changes nothing.
 . "$(dirname "$0")/lib.sh"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 6 test 1: a 2 x 3 campaign with 2 workers (the real rubble-worker on a tiny HCP
+# A 2 x 3 campaign with 2 workers (the real rubble-worker on a tiny HCP
 # pile of 19 spheres when it works, else the fake one). Every job is done exactly once
 # (one dispatch each; the fake worker also logs each computation), results and fragments
 # are in their tables, `rubble query` and the `outcomes` view agree row for row, and

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 6 test 3: a worker that crashes (abort in jobs with q = 1.6) and one that hangs
+# A worker that crashes (abort in jobs with q = 1.6) and one that hangs
 # (silent in jobs with q = 2.0). Each such job is retried (--retries 1: two attempts),
 # then marked failed with the reason; the other jobs of the campaign are done.
 . "$(dirname "$0")/lib.sh"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 6 test 5: `rubble init` twice adds nothing, an extended spec adds only the new
+# `rubble init` twice adds nothing, an extended spec adds only the new
 # points (done jobs stay done and are not rerun), and numbers that are equal (1.3, 1.30,
 # "1.3 R_p"; 3 km/s and 3000 m/s) give the same job ids.
 . "$(dirname "$0")/lib.sh"

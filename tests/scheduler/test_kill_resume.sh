@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 6 test 2: kill -9 the scheduler several times mid-campaign, restart: every job is
+# `kill -9` the scheduler several times mid-campaign, restart: every job is
 # done exactly once and the results are identical to an uninterrupted campaign.
 # Kills are driven by progress, not by the clock (a fast machine finishes a clock-timed
 # campaign before the first kill): each run is killed a random 0-90 ms after it made

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 7: `rubble init SPEC --accuracy reference` adds the same grid as campaign
+# `rubble init SPEC --accuracy reference` adds the same grid as campaign
 # NAME-reference at the paper-faithful accuracy; its results record h = t_c/50, theta 0.3,
 # gravity every step and no skips; a spec that sweeps a numerics field the reference fixes
 # is refused, naming the axis, and writes nothing.

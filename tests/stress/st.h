@@ -1,4 +1,4 @@
-/* Shared helpers of the stress and skip tests (issue 7): the contact tests' traps,
+/* Shared helpers of the stress and skip tests: the contact tests' traps,
  * checks and set-up (tests/contact/tc.h), and a zero-filled particle set.
  * Header-only so that each test stays one program. */
 #ifndef RUBBLE_ST_H

@@ -5,7 +5,7 @@
  * G M_b/r^2, so chi(d) = 2 (M_p/M_b)(r/d)^3 to relative O(r/d) and the switch distance
  * for chi = f is d_f = r (2 M_p/(f M_b))^(1/3). Checks, for the paper's body (R = 1 km,
  * bulk 2.47 g/cm^3) at Earth on (q, V_inf) = (1.6 R_E, 6 km/s):
- * - chi at 10 d_limit = 25 R_E is DESIGN 3.7's ~3e-4: 2 (5.97e24/1.0346e13)(1e3/1.5945e8)^3
+ * - chi at 10 d_limit = 25 R_E is docs/design.md 3.7's ~3e-4: 2 (5.97e24/1.0346e13)(1e3/1.5945e8)^3
  *   = 2.847e-4 (to 1e-3 relative: the inputs of that hand evaluation are rounded to 4 figures);
  * - chi(d_f) = f to round-off, and the exact tide of eng_tide_accel (an independent
  *   code: the frame's exact differential acceleration) at the sub-planet surface point
@@ -23,7 +23,7 @@ int main(void)
   const double RE = ENG_EARTH_RADIUS, Mp = ENG_EARTH_MASS, r = 1000;
   const double Mb = 4.0 / 3.0 * M_PI * r * r * r * 2470;
   double chi10 = eng_approach_ratio(Mp, Mb, r, 25 * RE);
-  tc_check(fabs(chi10 / 2.847e-4 - 1) < 1e-3, "chi at 25 R_E = %.4g (DESIGN 3.7: ~3e-4; 2.847e-4)", chi10);
+  tc_check(fabs(chi10 / 2.847e-4 - 1) < 1e-3, "chi at 25 R_E = %.4g (docs/design.md 3.7: ~3e-4; 2.847e-4)", chi10);
 
   eng_orbit o;
   if (eng_orbit_from_vinf(&o, ENG_G * Mp, 1.6 * RE, 6000, 50000, err, sizeof err)) {

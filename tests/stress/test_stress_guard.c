@@ -1,5 +1,5 @@
 /* The integrator's numerical guard (engine/integrate.c, owned by the contact engine;
- * tested here for issue 7): a NaN, an overlap above 50 % of a radius and a particle
+ * tested here with the skips): a NaN, an overlap above 50 % of a radius and a particle
  * faster than cfg.v_max each stop eng_sim_run with ENG_ERR_NUMERICAL and a message that
  * names the step, the particle(s) and the probable cause.
  * Two unit spheres (m = 1 kg, s = 1 m):

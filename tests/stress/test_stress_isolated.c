@@ -1,5 +1,5 @@
-/* A body alone for a long time (issue 7): 1e4 steps in 'unit', 1e6 with -DISOLATED_LONG
- * in 'slow'. An HCP cluster (DESIGN section 7 lattice, centres within 6.3 s of the
+/* A body alone for a long time: 1e4 steps in 'unit', 1e6 with -DISOLATED_LONG
+ * in 'slow'. An HCP cluster (docs/design.md section 7 lattice, centres within 6.3 s of the
  * origin, s = 40 m, 3.85 g/cm^3, paper material) held by its own gravity (direct
  * summation: exactly pairwise antisymmetric, like the contacts, whose forces act at the
  * contact point and whose rolling/twisting torques are equal and opposite), spinning

@@ -1,4 +1,4 @@
-/* Time-step stability and the configuration check's t_c/10 rule (issue 7).
+/* Time-step stability and the configuration check's t_c/10 rule.
  * 1. Leapfrog (kick-drift-kick) on a linear oscillator x'' = -w^2 x has the step
  *    map's eigenvalues lambda^2 - (2 - w^2 h^2) lambda + 1 = 0: |lambda| = 1 for w h <= 2,
  *    and for w h = 2.1 |lambda| = 1.88 per step. Two spheres (m = 1 kg, s = 1 m, eps_n = 1:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Rules of the house (DESIGN section 2, STYLE.md), checked on the built libraries and the
+# Rules of the house (docs/design.md section 2, STYLE.md), checked on the built libraries and the
 # sources: one prefix per library, engine/ does no I/O, only db/ holds SQL.
 # usage: check_rules.sh SOURCE_ROOT LIB:PREFIX [LIB:PREFIX ...]
 set -u

@@ -1,4 +1,4 @@
-/* Test 5 (issue 4): Holsapple's static Drucker-Prager theory (engine/theory.c,
+/* Holsapple's static Drucker-Prager theory (engine/theory.c,
  * engine/ellipsoid.c).
  *
  * a. Gravity coefficients. Sphere: A = 2/3 each (Chandrasekhar), checked to 4 eps.

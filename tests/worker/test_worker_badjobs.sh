@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Test 2 (issue 5): every kind of wrong field (missing, wrong type, out of range, unknown
+# Every kind of wrong field (missing, wrong type, out of range, unknown
 # field, bad enum, bad combination, not JSON, unknown message type) gives exactly one
 # error line of kind bad_input naming the field; a job whose physics fails gets one
 # error line of kind numerical naming the particles and the cause; the worker stays alive and serves the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Test 3 (issue 5): checkpoints and resume.
+# Checkpoints and resume.
 # - uninterrupted run: the reference; its progress lines come at least every 2 s of wall
 #   time (the heartbeat);
 # - kill -9 in the middle, start again on the same job: it resumes from the checkpoint

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Test 5 (issue 5): a corrupted or truncated checkpoint is detected; the worker falls back
+# A corrupted or truncated checkpoint is detected; the worker falls back
 # to checkpoint.h5.prev, or starts the job from the beginning when both are bad, says so
 # on stderr, and still ends bit-identical to an uninterrupted run (the physics does not
 # depend on where it resumed).

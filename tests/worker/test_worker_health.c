@@ -1,4 +1,4 @@
-/* Numerical health of the progenitor (DESIGN 3.6, wrk_pile_health in worker/pile.h):
+/* Numerical health of the progenitor (docs/design.md 3.6, wrk_pile_health in worker/pile.h):
  * the isolated check under the job's numerics gives finite, non-negative errors, the
  * angular-momentum error is within what round-off (direct gravity) or the tree's measured
  * force error allows, the result is deterministic (also through the health cache), and a
@@ -109,7 +109,7 @@ int main(void)
 
   /* 1. Default numerics (tree gravity, theta 0.5). Bound on the angular-momentum drift:
    * contact forces and torques conserve L exactly (equal and opposite forces along the
-   * lever arms l_p + l_n = d, DESIGN 7), leapfrog conserves it for any force that does; the
+   * lever arms l_p + l_n = d, docs/design.md 7), leapfrog conserves it for any force that does; the
    * tree's forces are not pairwise antisymmetric, so L changes at most at the rate
    * tau = sum m_i |r_i| |a_tree,i - a_direct,i| (all error torques aligned). Over T = n h
    * |dL| <= T tau; tau is measured at t = 0 and the body moves by less than a particle

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Test 1 (issue 5): a tiny job through the protocol gives progress lines and one result
+# A tiny job through the protocol gives progress lines and one result
 # line that validates against schemas/result.schema.json; stdout holds nothing but
 # protocol lines; `rubble-worker run job.json` prints the same result; a second job on
 # the same pile is a cache hit; the worker exits 0 at EOF.

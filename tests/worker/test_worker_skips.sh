@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Skips (DESIGN 3.7) through the worker, each recorded in the result's settings:
+# Skips (docs/design.md 3.7) through the worker, each recorded in the result's settings:
 # - numerics.approach_f: the body rides the orbit rigidly from 10 R_E to where the tide
 #   reaches f = 0.1 of its surface gravity (d = r (2 M_p/(f M_b))^(1/3) ~ 4.2 R_E for this
 #   6e12 kg, 1.07 km body), then full SSDEM. Same step count as the full run (the skip

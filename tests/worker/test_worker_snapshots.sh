@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Test 4 (issue 5): snapshots as documented. h5dump reads snap_NNNN.h5 with the Header
+# Snapshots as documented. h5dump reads snap_NNNN.h5 with the Header
 # attributes (Time, N, units), the particle datasets (Coordinates/Velocities/Spins N x 3;
 # Masses, Radii, ParticleIDs, ClumpIDs N), /Parameters and /Code; the XDMF files parse as
 # XML (xmllint) and every DataItem points at a dataset that exists with the stated size;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Test 3 (issue 5), continued: the other ways a job stops early.
+# The other ways a job stops early.
 # - EOF on stdin mid-job (the scheduler went away): checkpoint, exit 75; the rerun resumes
 #   and ends bit-identical to an uninterrupted run;
 # - run.max_wall: each attempt stops after max_wall with an error line of kind timeout

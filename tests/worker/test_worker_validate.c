@@ -1,8 +1,8 @@
-/* Job parsing and validation (issue 5, test 2 at the library level):
+/* Job parsing and validation at the library level:
  * - every kind of wrong field (missing, wrong type, out of range, unknown, bad enum,
  *   bad combination) is reported with its JSON path and reason;
  * - several wrong fields give several errors in ONE message;
- * - the defaults are the paper's reference values (DESIGN section 8) and agree with the
+ * - the defaults are the paper's reference values (docs/design.md section 8) and agree with the
  *   "default" of every field in schemas/job.schema.json;
  * - units are converted once (planet radii, km/s, hours, g/cm^3 -> SI);
  * - the job id is the content hash of the canonical JSON: independent of key order,
@@ -151,7 +151,7 @@ int main(int argc, char **argv)
   CHECK(job.body.spin_axis[0] == 0 && job.body.spin_axis[1] == 0 && job.body.spin_axis[2] == 1, "prograde = +z");
   CHECK(job.mat.k_n == 3.9e9 && fabs(job.mat.k_s - 2.0 / 7.0 * 3.9e9) < 1e-3 && job.mat.eps_n == 0.55 &&
         job.mat.eps_s == 0.55 && job.mat.mu_s == 0.2 && job.mat.mu_r == 1.05 && job.mat.mu_t == 1.3 &&
-        job.mat.beta == 0.3, "paper material (DESIGN section 8)");
+        job.mat.beta == 0.3, "paper material (docs/design.md section 8)");
   /* the defaults the accuracy benchmark chose (docs/performance.md) */
   CHECK(job.num.steps_per_contact == 30 && job.num.theta == 0.7 && job.num.gravity_every == 20 &&
         job.num.gravity == ENG_GRAVITY_TREE && job.num.approach_f == 0.01 &&

@@ -1,4 +1,4 @@
-/* tools/bench.sh accuracy: run time versus error of the numerical settings (issue 7).
+/* tools/bench.sh accuracy: run time versus error of the numerical settings (docs/design.md 3.7).
  *
  * A fixed set of encounters covering the three outcome classes (RCP, phi = 18 deg
  * material, Earth: (V_inf, q) = (2 km/s, 1.3 R_E) disruption, (6, 1.6) shedding,
@@ -211,7 +211,7 @@ static void matrix(int mode)
     /* the combinations (the candidates for the defaults) run before the single-knob
      * sweeps, so that a benchmark cut short still answers the question */
     for (int i = 0; i < 2; i++) { snprintf(b, sizeof b, "n%d", ns[i]); add(b, ns[i], 1, 0.3, 0, 0, ROLE_CAND); }
-    add("n30_th0.5", 30, 1, 0.5, 0, 0, ROLE_CAND); /* the defaults of session 1 */
+    add("n30_th0.5", 30, 1, 0.5, 0, 0, ROLE_CAND); /* an earlier default */
     add("n30_th0.5_set", 30, 1, 0.5, 0, 1, ROLE_CAND);
     add("n30_th0.7_set", 30, 1, 0.7, 0, 1, ROLE_CAND);
     add("n30_K2_th0.5_set", 30, 2, 0.5, 0, 1, ROLE_CAND);

@@ -1,4 +1,4 @@
-/* Step cost at the paper's size (issue 7, second target): CPU time per step of an HCP
+/* Step cost at the paper's size (docs/performance.md): CPU time per step of an HCP
  * body (eng_pack_hcp with the paper's parameters: N ~ 1e4, s = 40 m) spinning rigidly
  * with P = 4.3 h under self-gravity (tree), for a given K, theta and h = t_c/n, and the
  * split between neighbour search, contacts and the rest (gravity, kicks, drift).

@@ -2,7 +2,7 @@
 # tools/bench.sh accuracy [--quick|--full|--large|--smoke] [-j N] [--out DIR] [--radius M] [--end H]
 #                         [--runs N (--large: runs per ensemble, 2-10, default 5)]:
 # run time versus error of the numerical settings over a fixed set of encounters, through
-# rubble-worker (issue 7; the driver's header comment says what is measured). Default --quick.
+# rubble-worker (the driver's header comment says what is measured). Default --quick.
 set -euo pipefail
 build=${1:?usage: bench_accuracy.sh BUILD_DIR [args]}
 shift

@@ -1,4 +1,4 @@
-/* bench_contacts: the SSDEM contact engine on the paper's scene (issue 2).
+/* bench_contacts: the SSDEM contact engine on the paper's scene.
  * 10,000 equal spheres (r = 40 m, particle density 3.85 g/cm^3), k_N = 3.9e9 N/m,
  * eps = 0.55, mu_S = 0.2, beta = 0.3, mu_R = 1.05, mu_T = 1.3, h = 0.03 s, full model on,
  * in a dense random packing held together by a central pull (no walls, no gravity tree).

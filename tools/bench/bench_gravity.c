@@ -1,8 +1,8 @@
-/* tools/bench.sh gravity: self-gravity cost and accuracy (issue 3).
+/* tools/bench.sh gravity: self-gravity cost and accuracy.
  *
  * Bodies: (1) N points uniform in a 1 km ball, radii s = R (0.64/N)^(1/3) (the radius
  * the particles would have at the packing fraction of a pile); (2) a stand-in for a
- * settled pile: an HCP lattice carved to a 1 km sphere (DESIGN section 7 layout) with
+ * settled pile: an HCP lattice carved to a 1 km sphere (docs/design.md section 7 layout) with
  * touching spheres, built here because no settled pile exists in the engine yet.
  * For each theta: build, refit and walk times (medians), interactions per particle and
  * the RMS relative acceleration error against direct summation: all particles at
@@ -77,7 +77,7 @@ static void uniform(eng_particles *p, size_t n, double R, uint64_t seed)
   }
 }
 
-/* HCP spheres of radius r wholly inside radius R (DESIGN section 7), the lattice
+/* HCP spheres of radius r wholly inside radius R (docs/design.md section 7), the lattice
  * shifted off the centre (a lattice point at the centre would feel exactly zero force
  * by symmetry, and no real pile is centrally symmetric). */
 static void hcp(eng_particles *p, double R, double r)

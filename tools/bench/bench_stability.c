@@ -1,10 +1,10 @@
-/* tools/bench.sh stability: where does the step blow up? (issue 7)
+/* tools/bench.sh stability: where does the step blow up?
  *
  * Systems, paper particles (s = 40 m, 3.85 g/cm^3, eps = 0.55, default friction), for
  * k_N = 3.9e9 N/m and 10x stiffer:
  *  pair: two spheres pressed together by the central pull (c chosen so that the static
  *        overlap is 1e-3 s), with a small relative kick;
- *  pile: an HCP cluster (DESIGN section 7 lattice, spheres whose centres lie within
+ *  pile: an HCP cluster (docs/design.md section 7 lattice, spheres whose centres lie within
  *        2.6 s of the origin) collapsing and settling under the same pull: every sphere
  *        has up to 12 contacts, so its stiffest mode is faster than a pair's.
  * h = x t_c for x = 0.05 .. 1.00 (t_c of the stiffest pair, eng_contact_time). Beyond

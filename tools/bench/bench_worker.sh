@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/bench.sh worker: the worker's own overhead, not physics (issue 5).
+# tools/bench.sh worker: the worker's own overhead, not physics.
 #  job_overhead_ms: one trivial-physics job end to end -- spawn rubble-worker, parse and
 #    validate the job, pile-cache hit, a few steps, initial + final snapshots, series row,
 #    result.json, result line, exit -- median of 11 runs (the first run, which builds and
