@@ -13,8 +13,8 @@
 
 #include <stddef.h>
 
-#define DB_SCHEMA_VERSION 3 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
-                             * 3: and departure_f */
+#define DB_SCHEMA_VERSION 4 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
+                             * 3: and departure_f; 4: defaults from results.settings */
 
 enum {
   DB_OK = 0,

@@ -325,6 +325,8 @@ static cJSON *settings_json(const run *r)
   cJSON_AddStringToObject(s, "pile_cache", r->pile.cache_hit ? "hit" : "miss");
   cJSON_AddStringToObject(s, "pile_builder", r->pile.builder);
   cJSON_AddNumberToObject(s, "resumed_from_step", (double)r->resumed_from);
+  /* the job with every default filled in: what it ran with, for the outcomes view */
+  cJSON_AddItemToObject(s, "resolved", cJSON_Parse(r->resolved));
   cJSON *hl = cJSON_AddObjectToObject(s, "health");
   cJSON_AddNumberToObject(hl, "n_steps", (double)r->pile.health_steps);
   cJSON_AddNumberToObject(hl, "t_s", (double)r->pile.health_steps * cfg->h);
