@@ -3,9 +3,11 @@
 #include <dirent.h>
 #include <getopt.h>
 #include <libgen.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "sch.h"
 
@@ -14,7 +16,7 @@ static void help(FILE *f) {
       "usage: rubble show JOB [--db FILE] [--json]\n\n"
       "JOB is a job id or a unique prefix of one. Prints the job's parameters (canonical\n"
       "job JSON), state, attempts and last error, its result and fragments, its history\n"
-      "and the files under runs/JOB/ beside the database.\n");
+      "and the files under runs/JOB/ beside the database. Times are ISO 8601 UTC.\n");
 }
 
 typedef struct show {
@@ -54,6 +56,19 @@ static int frag_row(void *ud, int ncol, const char *const *names, const char *co
 static int event_row(void *ud, int ncol, const char *const *names, const char *const *vals,
                      const int *types) {
   return sch_row_json(((show *)ud)->events, ncol, names, vals, types);
+}
+
+/* obj.key, Unix seconds in the database, as ISO 8601 UTC to the millisecond. */
+static void iso_utc(cJSON *obj, const char *key) {
+  cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+  if (!cJSON_IsNumber(v) || !isfinite(v->valuedouble)) return;
+  double t = floor(v->valuedouble * 1e3 + 0.5) / 1e3;
+  time_t s = (time_t)floor(t);
+  struct tm tm;
+  char b[64];
+  if (!gmtime_r(&s, &tm) || !strftime(b, 32, "%Y-%m-%dT%H:%M:%S", &tm)) return;
+  snprintf(b + strlen(b), sizeof b - strlen(b), ".%03dZ", (int)((t - (double)s) * 1e3 + 0.5) % 1000);
+  cJSON_ReplaceItemInObjectCaseSensitive(obj, key, cJSON_CreateString(b));
 }
 
 static cJSON *list_files(const char *dbp, const char *id, char *dir, size_t dirlen) {
@@ -101,6 +116,9 @@ int sch_cli_show(int argc, char **argv) {
     return 1;
   }
   cJSON *o = s.job;
+  iso_utc(o, "started_at");
+  iso_utc(o, "finished_at");
+  for (cJSON *e = s.events->child; e; e = e->next) iso_utc(e, "at");
   const cJSON *id = cJSON_GetObjectItemCaseSensitive(o, "id");
   char dir[4096];
   cJSON *files = list_files(dbp, cJSON_IsString(id) ? id->valuestring : "", dir, sizeof dir);
@@ -136,8 +154,9 @@ int sch_cli_show(int argc, char **argv) {
     printf("fragments    %d\n", cJSON_GetArraySize(s.frags));
     for (cJSON *e = s.events->child; e; e = e->next) {
       cJSON *k = cJSON_GetObjectItemCaseSensitive(e, "kind"), *m = cJSON_GetObjectItemCaseSensitive(e, "message");
-      printf("event        %s: %s\n", cJSON_IsString(k) ? k->valuestring : "?",
-             cJSON_IsString(m) ? m->valuestring : "");
+      cJSON *at = cJSON_GetObjectItemCaseSensitive(e, "at");
+      printf("event        %s %s: %s\n", cJSON_IsString(at) ? at->valuestring : "-",
+             cJSON_IsString(k) ? k->valuestring : "?", cJSON_IsString(m) ? m->valuestring : "");
     }
     printf("files        %s/", dir);
     for (cJSON *f = files->child; f; f = f->next) printf(" %s", f->valuestring);

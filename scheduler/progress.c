@@ -53,8 +53,10 @@ void sch_progress_update(sch_progress *p, long long done, long long running, lon
   /* work units: a finished job is 1, a running one its reported fraction */
   double work = (double)(done + failed) + running_fraction;
   double left = (double)(pending + running) - running_fraction;
-  /* no estimate until 1 % of the work is done: a first heartbeat alone extrapolates wildly */
-  double eta = work > 0.01 * (work + left) ? el * left / work : NAN;
+  /* no estimate before a job of this run has finished and 1 % of the work is done: the
+   * first heartbeats alone extrapolate wildly (a job's fraction grows unevenly: the pile
+   * and the approach come first) */
+  double eta = done + failed > 0 && work > 0.01 * (work + left) ? el * left / work : NAN;
   char e[32];
   fmt_eta(eta, e, sizeof e);
   if (p->json) {
