@@ -44,13 +44,20 @@ int wrk_h5_attr_i64(hid_t loc, const char *name, int64_t v)
   return r;
 }
 
-int wrk_h5_attr_str(hid_t loc, const char *name, const char *str)
+/* UTF-8 variable-length: what h5py and ParaView read as text, not as bytes. */
+static hid_t vlen_utf8(void)
 {
   hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, strlen(str) + 1);
-  H5Tset_strpad(t, H5T_STR_NULLTERM);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return t;
+}
+
+int wrk_h5_attr_str(hid_t loc, const char *name, const char *str)
+{
+  hid_t t = vlen_utf8();
   hid_t s = H5Screate(H5S_SCALAR);
-  int r = attr_write(loc, name, t, s, str);
+  int r = attr_write(loc, name, t, s, &str);
   H5Sclose(s);
   H5Tclose(t);
   return r;
@@ -84,7 +91,14 @@ char *wrk_h5_attr_read_str(hid_t loc, const char *name)
   hid_t ft = H5Aget_type(a);
   size_t n = H5Tget_size(ft);
   char *s = NULL;
-  if (H5Tget_class(ft) == H5T_STRING && !H5Tis_variable_str(ft) && (s = calloc(n + 1, 1))) {
+  if (H5Tget_class(ft) == H5T_STRING && H5Tis_variable_str(ft) > 0) {
+    hid_t t = vlen_utf8();
+    char *v = NULL;
+    if (H5Aread(a, t, &v) >= 0 && v) s = strdup(v);
+    if (v) H5free_memory(v);
+    H5Tclose(t);
+  } else if (H5Tget_class(ft) == H5T_STRING && (s = calloc(n + 1, 1))) {
+    /* fixed-length: files written before the strings became variable-length */
     hid_t t = H5Tcopy(H5T_C_S1);
     H5Tset_size(t, n);
     if (H5Aread(a, t, s) < 0) { free(s); s = NULL; }

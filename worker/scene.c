@@ -270,8 +270,8 @@ static int series_row(run *r, char *err, size_t errlen)
   double R[3], t = eng_sim_time(r->sim);
   eng_orbit_state(&r->enc.orbit, t, R, NULL);
   double d = sqrt(pow(R[0] + sh.com[0], 2) + pow(R[1] + sh.com[1], 2) + pow(R[2] + sh.com[2], 2));
-  wrk_series_row row = {t, (double)eng_sim_step_count(r->sim), d, sh.eps, sh.alpha1, sh.alpha2,
-                        sh.period, sh.omega_hat, sh.mass, (double)sh.n, kin};
+  wrk_series_row row = {t, eng_sim_step_count(r->sim), d, sh.eps, sh.alpha1, sh.alpha2,
+                        sh.period, sh.omega_hat, sh.mass, (int64_t)sh.n, kin};
   char path[4200];
   snprintf(path, sizeof path, "%s/series.h5", r->dir);
   int rc = wrk_series_append(path, &row, err, errlen);

@@ -6,18 +6,19 @@
 #include "h5util.h"
 #include "series.h"
 
-static const struct { const char *name, *units; size_t off; } cols[WRK_SERIES_COLUMNS] = {
-  {"Time", "s", offsetof(wrk_series_row, time)},
-  {"Step", "1", offsetof(wrk_series_row, step)},
-  {"Distance", "m", offsetof(wrk_series_row, distance)},
-  {"Eps", "1", offsetof(wrk_series_row, eps)},
-  {"Alpha1", "1", offsetof(wrk_series_row, alpha1)},
-  {"Alpha2", "1", offsetof(wrk_series_row, alpha2)},
-  {"Period", "s", offsetof(wrk_series_row, period)},
-  {"OmegaHat", "1", offsetof(wrk_series_row, omega_hat)},
-  {"MassLR", "kg", offsetof(wrk_series_row, m_lr)},
-  {"NumberLR", "1", offsetof(wrk_series_row, n_lr)},
-  {"KineticEnergy", "J", offsetof(wrk_series_row, kinetic)},
+/* integer: a count, stored as int64; else a double */
+static const struct { const char *name, *units; size_t off; int integer; } cols[WRK_SERIES_COLUMNS] = {
+  {"Time", "s", offsetof(wrk_series_row, time), 0},
+  {"Step", "1", offsetof(wrk_series_row, step), 1},
+  {"Distance", "m", offsetof(wrk_series_row, distance), 0},
+  {"Eps", "1", offsetof(wrk_series_row, eps), 0},
+  {"Alpha1", "1", offsetof(wrk_series_row, alpha1), 0},
+  {"Alpha2", "1", offsetof(wrk_series_row, alpha2), 0},
+  {"Period", "s", offsetof(wrk_series_row, period), 0},
+  {"OmegaHat", "1", offsetof(wrk_series_row, omega_hat), 0},
+  {"MassLR", "kg", offsetof(wrk_series_row, m_lr), 0},
+  {"NumberLR", "1", offsetof(wrk_series_row, n_lr), 1},
+  {"KineticEnergy", "J", offsetof(wrk_series_row, kinetic), 0},
 };
 
 /* No file locking: a reader that keeps series.h5 open (ParaView, h5py) must not make the
@@ -40,7 +41,8 @@ static hid_t create(const char *path)
     hid_t s = H5Screate_simple(1, &dim, &maxdim);
     hid_t p = H5Pcreate(H5P_DATASET_CREATE);
     H5Pset_chunk(p, 1, &chunk);
-    hid_t d = H5Dcreate2(f, cols[c].name, H5T_NATIVE_DOUBLE, s, H5P_DEFAULT, p, H5P_DEFAULT);
+    hid_t d = H5Dcreate2(f, cols[c].name, cols[c].integer ? H5T_STD_I64LE : H5T_IEEE_F64LE, s,
+                         H5P_DEFAULT, p, H5P_DEFAULT);
     if (d >= 0) {
       wrk_h5_attr_str(d, "Units", cols[c].units);
       H5Dclose(d);
@@ -72,8 +74,9 @@ int wrk_series_append(const char *path, const wrk_series_row *row, char *err, si
     if (H5Dset_extent(d, &nn) < 0) r = -1;
     hid_t fs = H5Dget_space(d), ms = H5Screate_simple(1, &one, NULL);
     H5Sselect_hyperslab(fs, H5S_SELECT_SET, &n, NULL, &one, NULL);
-    const double *v = (const double *)((const char *)row + cols[c].off);
-    if (r == 0 && H5Dwrite(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, v) < 0) r = -1;
+    const void *v = (const char *)row + cols[c].off;
+    hid_t mt = cols[c].integer ? H5T_NATIVE_INT64 : H5T_NATIVE_DOUBLE;
+    if (r == 0 && H5Dwrite(d, mt, ms, fs, H5P_DEFAULT, v) < 0) r = -1;
     H5Sclose(ms);
     H5Sclose(fs);
     H5Dclose(d);

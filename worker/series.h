@@ -4,9 +4,11 @@
 #ifndef RUBBLE_WRK_SERIES_H
 #define RUBBLE_WRK_SERIES_H
 
+#include <stdint.h>
+
 typedef struct wrk_series_row {
   double time;      /* simulation time, s */
-  double step;      /* engine step count */
+  int64_t step;     /* engine step count */
   double distance;  /* distance of the bound particles' centre of mass to the planet, m */
   double eps;       /* elongation 1 - (alpha1 + alpha2)/2 */
   double alpha1;    /* c/a */
@@ -14,7 +16,7 @@ typedef struct wrk_series_row {
   double period;    /* spin period, s (inf when not spinning) */
   double omega_hat; /* |w| / sqrt(4 pi rho G / 3) */
   double m_lr;      /* mass of the bound particles (the largest remnant), kg */
-  double n_lr;      /* their number */
+  int64_t n_lr;     /* their number */
   double kinetic;   /* their kinetic energy about their centre of mass (incl. spins), J */
 } wrk_series_row;
 

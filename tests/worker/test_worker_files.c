@@ -63,6 +63,31 @@ static int has_filters(hid_t f, const char *name)
   return shuffle && deflate && chunked;
 }
 
+/* Attribute `name` of loc is a variable-length string in UTF-8 (h5py reads it as str). */
+static int vlen_utf8(hid_t loc, const char *name)
+{
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+  if (a < 0) return 0;
+  hid_t t = H5Aget_type(a);
+  int ok = H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) > 0 &&
+           H5Tget_cset(t) == H5T_CSET_UTF8;
+  H5Tclose(t);
+  H5Aclose(a);
+  return ok;
+}
+
+/* Dataset `name` of loc is stored as a 64-bit signed integer. */
+static int stored_i64(hid_t loc, const char *name)
+{
+  hid_t d = H5Dopen2(loc, name, H5P_DEFAULT);
+  if (d < 0) return 0;
+  hid_t t = H5Dget_type(d);
+  int ok = H5Tget_class(t) == H5T_INTEGER && H5Tget_size(t) == 8 && H5Tget_sign(t) == H5T_SGN_2;
+  H5Tclose(t);
+  H5Dclose(d);
+  return ok;
+}
+
 static void test_snapshot(const char *dir, const eng_particles *p)
 {
   char path[512], err[512];
@@ -84,6 +109,8 @@ static void test_snapshot(const char *dir, const eng_particles *p)
   CHECK(fabs(d - 5e7) < 1e-6, "PlanetDistance = |(-3e7, 4e7, 0)| = 5e7 m");
   CHECK(units && strstr(units, "SI"), "Header Units says SI: %s", units ? units : "(none)");
   free(units);
+  CHECK(vlen_utf8(g, "Units") && vlen_utf8(g, "Frame"),
+        "Header string attributes are UTF-8 variable-length strings");
   H5Gclose(g);
   double *c = malloc(3 * N * sizeof *c), *m = malloc(N * sizeof *m);
   uint64_t *ids = malloc(N * sizeof *ids);
@@ -113,6 +140,7 @@ static void test_snapshot(const char *dir, const eng_particles *p)
   g = H5Gopen2(f, "Parameters", H5P_DEFAULT);
   char *job = wrk_h5_attr_read_str(g, "job");
   CHECK(job && strstr(job, "\"q\":1.6"), "/Parameters job holds the job JSON");
+  CHECK(vlen_utf8(g, "job") && vlen_utf8(g, "resolved"), "/Parameters job and resolved: UTF-8 variable-length");
   free(job);
   H5Gclose(g);
   g = H5Gopen2(f, "Code", H5P_DEFAULT);
@@ -132,15 +160,23 @@ static void test_series(const char *dir)
   char path[512], err[512];
   snprintf(path, sizeof path, "%s/series.h5", dir);
   for (int k = 0; k < 3; k++) {
-    wrk_series_row row = {.time = 10.0 * k, .eps = 0.1 * k, .m_lr = 1e13};
+    wrk_series_row row = {.time = 10.0 * k, .step = 1000000007LL * k, .eps = 0.1 * k,
+                          .m_lr = 1e13, .n_lr = 9857 - k};
     CHECK(wrk_series_append(path, &row, err, sizeof err) == 0, "series row %d appended", k);
   }
   CHECK(wrk_series_rows(path) == 3, "3 rows");
   hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
   double t[3] = {0}, e[3] = {0};
+  int64_t st[3] = {0}, nl[3] = {0};
   int ok = wrk_h5_read(f, "Time", H5T_NATIVE_DOUBLE, t, 3, 1) == 0 && wrk_h5_read(f, "Eps", H5T_NATIVE_DOUBLE, e, 3, 1) == 0;
+  int oki = wrk_h5_read(f, "Step", H5T_NATIVE_INT64, st, 3, 1) == 0 &&
+            wrk_h5_read(f, "NumberLR", H5T_NATIVE_INT64, nl, 3, 1) == 0;
+  CHECK(stored_i64(f, "Step") && stored_i64(f, "NumberLR"), "Step and NumberLR are stored as int64");
+  CHECK(!stored_i64(f, "Time") && !stored_i64(f, "MassLR"), "the other columns are not");
+  CHECK(vlen_utf8(f, "Description"), "the Description attribute is a UTF-8 variable-length string");
   H5Fclose(f);
   CHECK(ok && t[2] == 20 && e[1] == 0.1, "Time and Eps read back");
+  CHECK(oki && st[2] == 2000000014LL && nl[1] == 9856, "Step and NumberLR read back exactly");
   CHECK(wrk_series_truncate(path, 2, err, sizeof err) == 0 && wrk_series_rows(path) == 2, "truncated to 2 rows");
   wrk_series_row row = {.time = 99};
   wrk_series_append(path, &row, err, sizeof err);
