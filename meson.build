@@ -37,5 +37,6 @@ foreach d : ['engine', 'db', 'worker', 'scheduler', 'schemas', 'tools', 'tests']
   subdir(d)
 endforeach
 
-# `meson test` runs the default suites (unit, integration); 'slow' only on request.
-add_test_setup('default', exclude_suites: ['slow'], is_default: true)
+# `meson test` runs the default suites (unit, integration); 'slow' and 'ecosystem' only on
+# request (tools/test.sh runs 'ecosystem').
+add_test_setup('default', exclude_suites: ['slow', 'ecosystem'], is_default: true)

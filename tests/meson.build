@@ -3,6 +3,6 @@
 # files). The default `meson test` runs unit and integration (see tools/test.sh).
 test_c_args = []
 foreach d : ['contact', 'gravity', 'kepler', 'analysis', 'piles', 'theory', 'worker',
-             'scheduler', 'stress', 'style', 'install']
+             'scheduler', 'stress', 'style', 'install', 'ecosystem']
   subdir(d)
 endforeach

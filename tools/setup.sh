@@ -3,9 +3,14 @@
 RUBBLE_PACKAGES="meson ninja-build pkg-config gcc libc6-dev libsqlite3-dev sqlite3 \
 libuv1-dev libhdf5-dev hdf5-tools libcjson-dev libcairo2-dev libxxhash-dev libxml2-utils"
 
+# The readers of the ecosystem suite (docs/python.md, ParaView): about 0.5 GB for the
+# Python ones and 1.3 GB more for ParaView, several minutes to install on a fresh machine.
+RUBBLE_ECOSYSTEM_PACKAGES="python3-pandas python3-h5py python3-matplotlib paraview"
+
+# rubble_install [PACKAGE...]: installs those missing (default: RUBBLE_PACKAGES).
 rubble_install() {
   local missing=() p
-  for p in $RUBBLE_PACKAGES; do
+  for p in ${*:-$RUBBLE_PACKAGES}; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' \
       || missing+=("$p")
   done

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, runs the default test suites, then the unit suite
-# again under AddressSanitizer + UndefinedBehaviorSanitizer. Non-zero on any failure.
+# again under AddressSanitizer + UndefinedBehaviorSanitizer, then the ecosystem suite
+# (pandas, h5py, matplotlib, ParaView reading our files; its packages are installed here
+# too unless RUBBLE_ECOSYSTEM=0, and a test whose package is missing skips). Non-zero on
+# any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . tools/setup.sh
@@ -11,4 +14,9 @@ rubble_build build-asan -Db_sanitize=address,undefined -Dbuildtype=debugoptimize
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   meson test -C build-asan --suite unit --print-errorlogs --num-processes "${RUBBLE_TEST_JOBS:-2}" \
   --timeout-multiplier 4
+if [ "${RUBBLE_ECOSYSTEM:-1}" != 0 ]; then
+  rubble_install $RUBBLE_ECOSYSTEM_PACKAGES ||
+    echo "rubble: the ecosystem packages could not be installed; their tests skip" >&2
+fi
+meson test -C build --suite ecosystem --print-errorlogs --num-processes "${RUBBLE_TEST_JOBS:-2}"
 echo "rubble: all tests passed"
