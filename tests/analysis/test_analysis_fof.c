@@ -12,7 +12,7 @@
  * partition), including sets spread over 1e7 m with negative coordinates (the grid is
  * hashed, not a box), mixed radii, and after shuffling the particle order (clumps are
  * numbered by mass then smallest id, members listed by id: order-independent). */
-#include "pset.h"
+#include "../common/check.h"
 
 /* A 5 x 5 x 5 cube of touching spheres of radius r with its low-x face at x0. */
 static size_t cube(eng_particles *p, size_t n, double x0, double r)
@@ -35,7 +35,7 @@ static size_t cube(eng_particles *p, size_t n, double x0, double r)
 static size_t two_cubes(double gap_over_r)
 {
   double r = 40;
-  eng_particles p = pset_alloc(250);
+  eng_particles p = check_particles(250);
   size_t n = cube(&p, 0, 0.0, r);
   cube(&p, n, 10 * r + gap_over_r * r, r);
   eng_clumps c;
@@ -46,7 +46,7 @@ static size_t two_cubes(double gap_over_r)
   }
   size_t k = c.nclumps;
   eng_clumps_free(&c);
-  pset_free(&p);
+  check_particles_free(&p);
   return k;
 }
 
@@ -64,19 +64,19 @@ static int same(const eng_clumps *a, const eng_clumps *b)
 
 static void random_set(size_t n, double box, double spread, uint64_t seed, const char *name)
 {
-  eng_particles p = pset_alloc(n);
+  eng_particles p = check_particles(n);
   const uint64_t base = seed;
   for (size_t i = 0; i < n; i++) {
     /* clusters of ~20 particles scattered over `spread`, particles within `box` of their
      * cluster's centre: many links, many clumps */
     uint64_t cs = base * 1000003u + i / 20;
-    double cx = (pset_uniform(&cs) - 0.5) * spread, cy = (pset_uniform(&cs) - 0.5) * spread,
-           cz = (pset_uniform(&cs) - 0.5) * spread;
-    p.x[i] = cx + (pset_uniform(&seed) - 0.5) * box;
-    p.y[i] = cy + (pset_uniform(&seed) - 0.5) * box;
-    p.z[i] = cz + (pset_uniform(&seed) - 0.5) * box;
-    p.s[i] = 10 + 30 * pset_uniform(&seed);
-    p.m[i] = (double)(1 + pset_rand(&seed) % 3); /* integer masses: exact ties happen */
+    double cx = (check_uniform(&cs) - 0.5) * spread, cy = (check_uniform(&cs) - 0.5) * spread,
+           cz = (check_uniform(&cs) - 0.5) * spread;
+    p.x[i] = cx + (check_uniform(&seed) - 0.5) * box;
+    p.y[i] = cy + (check_uniform(&seed) - 0.5) * box;
+    p.z[i] = cz + (check_uniform(&seed) - 0.5) * box;
+    p.s[i] = 10 + 30 * check_uniform(&seed);
+    p.m[i] = (double)(1 + check_rand(&seed) % 3); /* integer masses: exact ties happen */
     p.id[i] = 7 * i + 3;
   }
   eng_clumps fast, ref;
@@ -95,7 +95,7 @@ static void random_set(size_t n, double box, double spread, uint64_t seed, const
   for (size_t k = 1; k < fast.nclumps; k++) sorted &= fast.mass[k] <= fast.mass[k - 1];
   CHECK(sorted, "%s: clumps by decreasing mass", name);
   /* the same set in another order gives the same clumps, by id */
-  pset_shuffle(&p, seed + 1);
+  check_particles_shuffle(&p, seed + 1);
   eng_clumps sh;
   eng_clumps_find(&p, ENG_FOF_LINK, &sh, err, sizeof err);
   int ok = sh.nclumps == fast.nclumps;
@@ -109,12 +109,12 @@ static void random_set(size_t n, double box, double spread, uint64_t seed, const
   eng_clumps_free(&sh);
   eng_clumps_free(&fast);
   eng_clumps_free(&ref);
-  pset_free(&p);
+  check_particles_free(&p);
 }
 
 int main(void)
 {
-  pset_traps();
+  check_traps();
   CHECK(two_cubes(0.21) == 2, "gap 0.21 r: two clumps");
   CHECK(two_cubes(0.19) == 1, "gap 0.19 r: one clump");
   CHECK(two_cubes(0.05) == 1, "gap 0.05 r: one clump");
@@ -123,7 +123,7 @@ int main(void)
   random_set(3000, 120, 1.0e7, 2, "random set spread over 1e7 m");
   random_set(2000, 100, 900, 3, "overlapping clusters");
 
-  eng_particles one = pset_alloc(1);
+  eng_particles one = check_particles(1);
   one.s[0] = 40; one.m[0] = 1;
   eng_clumps c;
   char err[256];
@@ -135,6 +135,6 @@ int main(void)
   fedisableexcept(FE_INVALID);
   CHECK(eng_clumps_find(&one, ENG_FOF_LINK, &c, err, sizeof err) == ENG_ERR_NUMERICAL,
         "a NaN position is refused: %s", err);
-  pset_free(&one);
-  return pset_failures ? 1 : 0;
+  check_particles_free(&one);
+  return check_done();
 }

@@ -13,7 +13,7 @@
  * Fragment speeds: B's nearest fragment is the LR (2000 m vs 5000 m to C), C's too.
  * Tracking: the LR's members followed by id after shuffling the particle order must give
  * bit-for-bit the LR's shape, because both sum over the same particles in id order. */
-#include "pset.h"
+#include "../common/check.h"
 
 static const double R = 40.0, RHO = 3000.0;
 
@@ -38,11 +38,11 @@ static size_t cube(eng_particles *p, size_t n, int side, double cx, double v)
 
 int main(void)
 {
-  pset_traps();
+  check_traps();
   double m = RHO * 4.0 / 3.0 * M_PI * R * R * R, M = 216 * m, P = 4.3 * 3600;
   double vB = 0.5 * sqrt(2 * ENG_G * (M + 8 * m) / 2000.0);
   double vC = 2.0 * sqrt(2 * ENG_G * (M + 8 * m) / 3000.0);
-  eng_particles p = pset_alloc(233);
+  eng_particles p = check_particles(233);
   size_t n = cube(&p, 0, 6, 0.0, 0.0);
   double W = 2 * M_PI / P;
   for (size_t i = 0; i < n; i++) {
@@ -51,7 +51,7 @@ int main(void)
   n = cube(&p, n, 2, 2000.0, vB);
   n = cube(&p, n, 2, -3000.0, -vC);
   p.x[n] = 1e5; p.vy[n] = 10; p.s[n] = R; p.m[n] = m; n++;
-  pset_shuffle(&p, 9);
+  check_particles_shuffle(&p, 9);
 
   eng_analysis_params ap;
   eng_analysis_default(&ap);
@@ -99,7 +99,7 @@ int main(void)
   eng_track t;
   CHECK(eng_track_from_clump(&t, &p, &o.clumps, 0, err, sizeof err) == ENG_OK, "track made");
   eng_shape lr = o.shape[0], ts;
-  pset_shuffle(&p, 77);
+  check_particles_shuffle(&p, 77);
   st = eng_track_shape(&t, &p, &ap, &ts, err, sizeof err);
   CHECK(st == ENG_OK && ts.n == 216, "tracked shape computed");
   CHECK(ts.mass == lr.mass && ts.w[2] == lr.w[2] && ts.eps == lr.eps && ts.a == lr.a,
@@ -116,14 +116,14 @@ int main(void)
   /* everything in one clump: deformation */
   eng_analysis_default(&ap);
   p.n = 216;
-  eng_particles lr_only = pset_alloc(216);
+  eng_particles lr_only = check_particles(216);
   n = cube(&lr_only, 0, 6, 0.0, 0.0);
   eng_outcome_compute(&lr_only, &ap, &o, err, sizeof err);
   CHECK(o.cls == ENG_OUTCOME_DEFORMATION && o.n_fragments == 1 && o.m_lr_over_m0 == 1.0,
         "one clump: deformation, one fragment, M_lr/M0 = 1");
   eng_outcome_free(&o);
-  pset_free(&lr_only);
+  check_particles_free(&lr_only);
   p.n = 233;
-  pset_free(&p);
-  return pset_failures ? 1 : 0;
+  check_particles_free(&p);
+  return check_done();
 }

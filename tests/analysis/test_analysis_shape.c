@@ -27,7 +27,7 @@
  * a surface sampling error of relative order (r / C) ~ 5 % at worst on a single moment and
  * much less on average, and each sphere's own 0.4 m r^2 adds r^2 to every a_eq^2
  * (relative (r/C)^2/2 = 0.1 %). The issue's 3 % bound is the acceptance criterion. */
-#include "pset.h"
+#include "../common/check.h"
 
 static void rotation(double R[3][3])
 {
@@ -47,7 +47,7 @@ static eng_particles carve(double A, double B, double C, double r)
   double dx = 2 * r, dy = sqrt(3.0) * r, dz = 2.0 / 3.0 * sqrt(6.0) * r;
   int ni = (int)(A / dx) + 2, nj = (int)(B / dy) + 2, nk = (int)(C / dz) + 2;
   size_t cap = (size_t)(2 * ni + 1) * (size_t)(2 * nj + 1) * (size_t)(2 * nk + 1);
-  eng_particles p = pset_alloc(cap);
+  eng_particles p = check_particles(cap);
   double R[3][3];
   rotation(R);
   size_t n = 0;
@@ -100,7 +100,7 @@ static void one(double A, double B, double C, double r, const char *name)
   /* alpha and eps follow from the extent axes by definition */
   CHECK(fabs(s.eps - (1 - 0.5 * (s.c / s.a + s.b / s.a))) < 1e-15, "%s: eps definition", name);
   free(idx);
-  pset_free(&p);
+  check_particles_free(&p);
 }
 
 /* An HCP ball centred on a site has 3-fold symmetry about the lattice's z axis, so two
@@ -113,7 +113,7 @@ static void one(double A, double B, double C, double r, const char *name)
  * the body about that axis must not change a, b, c beyond those bounds. */
 static void degenerate_invariance(void)
 {
-  eng_particles p = carve(600, 600, 600, 19), q = pset_alloc(p.n);
+  eng_particles p = carve(600, 600, 600, 19), q = check_particles(p.n);
   double R[3][3];
   rotation(R);
   double u[3] = {R[0][2], R[1][2], R[2][2]}; /* the lattice z axis, tilted */
@@ -149,15 +149,15 @@ static void degenerate_invariance(void)
         "degenerate moments: extents invariant under rotation about the symmetry axis "
         "(max changes %.2e, %.2e, %.2e m)", worst_a, worst_b, worst_c);
   free(idx);
-  pset_free(&p);
-  pset_free(&q);
+  check_particles_free(&p);
+  check_particles_free(&q);
 }
 
 int main(void)
 {
-  pset_traps();
+  check_traps();
   degenerate_invariance();
   one(1000, 700, 500, 19, "triaxial 1:0.7:0.5");
   one(1000, 400, 400, 19, "prolate 1:0.4:0.4");
-  return pset_failures ? 1 : 0;
+  return check_done();
 }

@@ -11,7 +11,7 @@
  * tumbling. For w = W (e_2 + e_3)/sqrt 2, L = W (I2 e2 + I3 e3)/sqrt 2 and
  * I_d = (I2^2 + I3^2)/(I2 + I3), so the index is (I_d - I2)/(I3 - I2) = I3/(I2 + I3),
  * about 0.5: tumbling. */
-#include "pset.h"
+#include "../common/check.h"
 
 static eng_particles body(void)
 {
@@ -19,18 +19,18 @@ static eng_particles body(void)
    * with a bulk velocity; overlaps do not matter to the analysis */
   uint64_t seed = 42;
   size_t n = 1500;
-  eng_particles p = pset_alloc(n);
+  eng_particles p = check_particles(n);
   double c = cos(0.4), s = sin(0.4), c2 = cos(0.9), s2 = sin(0.9);
   for (size_t i = 0; i < n;) {
-    double x = 2 * pset_uniform(&seed) - 1, y = 2 * pset_uniform(&seed) - 1,
-           z = 2 * pset_uniform(&seed) - 1;
+    double x = 2 * check_uniform(&seed) - 1, y = 2 * check_uniform(&seed) - 1,
+           z = 2 * check_uniform(&seed) - 1;
     if (x * x + y * y + z * z > 1) continue;
     x *= 1000; y *= 600; z *= 400;
     /* tilt: about z by 0.4 rad, then about x by 0.9 rad */
     double x1 = c * x - s * y, y1 = s * x + c * y;
     double y2 = c2 * y1 - s2 * z, z2 = s2 * y1 + c2 * z;
     p.x[i] = x1 + 5.0e6; p.y[i] = y2 - 3.0e5; p.z[i] = z2 + 1.0e4; /* far from the origin */
-    p.s[i] = 20 + 20 * pset_uniform(&seed);
+    p.s[i] = 20 + 20 * check_uniform(&seed);
     p.m[i] = 3000.0 * 4.0 / 3.0 * M_PI * p.s[i] * p.s[i] * p.s[i];
     i++;
   }
@@ -57,7 +57,7 @@ static double rel_err(const double a[3], const double b[3])
 
 int main(void)
 {
-  pset_traps();
+  check_traps();
   eng_particles p = body();
   size_t *idx = malloc(p.n * sizeof *idx);
   for (size_t i = 0; i < p.n; i++) idx[i] = i;
@@ -145,6 +145,6 @@ int main(void)
         "exact, no floating-point trap");
 
   free(idx);
-  pset_free(&p);
-  return pset_failures ? 1 : 0;
+  check_particles_free(&p);
+  return check_done();
 }

@@ -11,7 +11,7 @@
  * sin(angle) <= (I3 - I1)/(I3 + I1) (Kantorovich / Wielandt), so a body whose moments agree
  * to 1e-4 has w within 5e-5 rad of L whatever the axis, far below tumble_angle (1 degree);
  * for w = W (e_j + e_k)/sqrt 2 the angle is atan((I_k - I_j)/(I_k + I_j)) exactly. */
-#include "pset.h"
+#include "../common/check.h"
 
 static double Q[3][3];
 
@@ -33,7 +33,7 @@ static void world(const double b[3], double out[3])
 
 static eng_particles six(double A, double B, double C)
 {
-  eng_particles p = pset_alloc(6);
+  eng_particles p = check_particles(6);
   double d[3] = {A, B, C};
   for (int k = 0; k < 6; k++) {
     double b[3] = {0, 0, 0}, w[3];
@@ -69,15 +69,14 @@ static eng_shape run(eng_particles *p, const double b[3], const eng_analysis_par
   eng_shape s;
   char err[256];
   if (eng_shape_compute(p, NULL, p->n, ap, &s, err, sizeof err) != ENG_OK) {
-    printf("not ok: %s\n", err);
-    exit(1);
+    check_bail("%s", err);
   }
   return s;
 }
 
 int main(void)
 {
-  pset_traps();
+  check_traps();
   make_q();
   eng_analysis_params ap;
   eng_analysis_default(&ap);
@@ -114,7 +113,7 @@ int main(void)
   printf("# near-sphere, moments not merged: raw index %.6f, angle %.3g rad\n", s.rot_index, s.spin_angle);
   CHECK(!s.tumbling, "near-sphere without merging: not tumbling (angle %.3g < %.3g)", s.spin_angle,
         raw.tumble_angle);
-  pset_free(&p);
+  check_particles_free(&p);
 
   /* 2. The near-sphere: the builder's HCP ball (r = 40 m, R = 1 km), rigidly spinning
    * about a tilted axis. A lattice ball is isotropic to its surface granularity (relative
@@ -123,7 +122,7 @@ int main(void)
   eng_pile_params pp;
   eng_pile_default(&pp, ENG_PACK_HCP);
   eng_particles h;
-  if (eng_pack_hcp(&pp, &h, err, sizeof err) != ENG_OK) { printf("not ok: %s\n", err); return 1; }
+  if (eng_pack_hcp(&pp, &h, err, sizeof err) != ENG_OK) check_bail("%s", err);
   double ht[3] = {0.2, 0.1, 1.0};
   s = run(&h, ht, &ap);
   double hk = (s.moments[2] - s.moments[0]) / (s.moments[2] + s.moments[0]);
@@ -159,7 +158,7 @@ int main(void)
   CHECK(!s.tumbling && fabs(s.rot_index - 1) < 1e-9, "triaxial about e3 (largest moment): index +1, not tumbling");
   s = run(&p, e1, &ap);
   CHECK(!s.tumbling && fabs(s.rot_index + 1) < 1e-9, "triaxial about e1 (smallest moment): index -1, not tumbling");
-  pset_free(&p);
+  check_particles_free(&p);
 
   /* 4. Symmetric tops (a pair of equal moments, merged): prolate A = 1000, B = C = 500,
    * I1 < I2 = I3. Rotation about any axis in the e2-e3 plane is principal: +1. Rotation
@@ -174,7 +173,7 @@ int main(void)
   want = (s.moments[1] - s.moments[0]) / (s.moments[0] + s.moments[1]);
   CHECK(s.tumbling && fabs(s.rot_index - want) < 1e-9,
         "prolate top at 45 degrees: tumbling, index %.9f = (I2-I1)/(I1+I2) = %.9f", s.rot_index, want);
-  pset_free(&p);
+  check_particles_free(&p);
   /* oblate A = B = 1000, C = 500: I1 = I2 < I3; a rotation in the e1-e2 plane is -1 */
   p = six(1000.0, 1000.0, 500.0);
   const double e12b[3] = {0.8, -0.6, 0};
@@ -183,6 +182,6 @@ int main(void)
         s.rot_index);
   s = run(&p, e3, &ap);
   CHECK(!s.tumbling && fabs(s.rot_index - 1) < 1e-9, "oblate top about its symmetry axis: index +1");
-  pset_free(&p);
-  return pset_failures ? 1 : 0;
+  check_particles_free(&p);
+  return check_done();
 }

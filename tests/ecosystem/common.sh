@@ -9,11 +9,11 @@ T=$(mktemp -d "${TMPDIR:-/tmp}/rubble-eco.XXXXXX")
 trap 'rm -rf "$T"' EXIT
 cd "$T"
 # skip_unless_python MODULE...: exit 77 (skipped), saying why, when a module is missing
+. "$SOURCE_ROOT/tests/common/tap.sh"
 skip_unless_python() {
   local m
   for m in "$@"; do
-    "$PY" -c "import $m" 2> /dev/null ||
-      { echo "1..0 # SKIP $PY cannot import $m (Debian: apt-get install python3-$m)"; exit 77; }
+    "$PY" -c "import $m" 2> /dev/null || skip_all "$PY cannot import $m (Debian: apt-get install python3-$m)"
   done
 }
 # a 2 x 2 grid of a 19-sphere HCP pile, 0.3 h after periapse, snapshots every 300 s

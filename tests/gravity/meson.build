@@ -4,5 +4,5 @@ foreach t : ['test_gravity_kernel', 'test_tree_vs_direct', 'test_sphere_potentia
              'test_gravity_badinput', 'test_slow_rebuild', 'test_respa', 'test_cold_collapse']
   test(t, executable(t, t + '.c', dependencies: [engine_dep, m_dep],
                      c_args: test_c_args),
-       suite: 'unit', timeout: 120)
+       suite: 'unit', timeout: 120, protocol: 'tap')
 endforeach

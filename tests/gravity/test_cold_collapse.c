@@ -17,7 +17,7 @@
  * below the integrator's 50 % guard. A 30 m Verlet skin keeps neighbour rebuilds rare
  * at these speeds. Gravity is the tree (theta 0.5), every K = 10 steps (r-RESPA),
  * t_ff = 1000 s; the run stops at 1.2 t_ff (the minimum must come before). */
-#include "gtest.h"
+#include "../common/check.h"
 
 #define NP 200
 
@@ -44,12 +44,12 @@ static double r50(const eng_particles *p)
 
 int main(void)
 {
-  gt_traps();
+  check_traps();
   const double R = 1000.0, s = 2.0, t_ff = 1000.0, G = ENG_G;
   const double rho = 3.0 * M_PI / (32.0 * G * t_ff * t_ff);
   const double M = rho * 4.0 / 3.0 * M_PI * R * R * R;
   eng_particles p;
-  gt_uniform_sphere(&p, NP, R, M, s, 2024);
+  check_uniform_ball(&p, NP, R, M, s, 2024);
   double v = 2.9 * R / t_ff, h = 0.157 * s / (6.0 * v), tc = 10.0 * h;
   eng_config c;
   eng_config_default(&c);
@@ -84,6 +84,6 @@ int main(void)
         tmin / t_ff);
   CHECK(rmin < 0.3 * r0, "the sphere did collapse (r50 %.0f -> %.0f m)", r0, rmin);
   eng_sim_free(sim);
-  gt_free(&p);
-  return g_fail;
+  check_particles_free(&p);
+  return check_done();
 }

@@ -1,7 +1,7 @@
 /* Bad input to the gravity code: every rejection names the field (theta <= 0
  * or > 1.5, G <= 0, NaN) and nothing is evaluated. Traps are on, so the checks must
  * also classify NaN without raising FE_INVALID. */
-#include "gtest.h"
+#include "../common/check.h"
 
 static eng_config cfg_tree(void)
 {
@@ -25,7 +25,7 @@ static void expect_cfg(eng_config c, const char *field, const char *what)
 
 int main(void)
 {
-  gt_traps();
+  check_traps();
   eng_config c = cfg_tree();
   const double thetas[] = {0.0, -0.5, 1.6, NAN, INFINITY};
   const char *tn[] = {"theta = 0", "theta = -0.5", "theta = 1.6", "theta = NaN", "theta = inf"};
@@ -45,7 +45,7 @@ int main(void)
   CHECK(eng_gravity_check(&c, err, sizeof err) == ENG_OK, "gravity off ignores G and theta");
 
   eng_particles p;
-  gt_uniform_sphere(&p, 50, 100.0, 1e9, 1.0, 3);
+  check_uniform_ball(&p, 50, 100.0, 1e9, 1.0, 3);
   double ax[50], ay[50], az[50], w;
   eng_tree *t;
   eng_tree_new(&t, err, sizeof err);
@@ -71,6 +71,6 @@ int main(void)
     bad[k].arr[7] = keep;
   }
   eng_tree_free(t);
-  gt_free(&p);
-  return g_fail;
+  check_particles_free(&p);
+  return check_done();
 }

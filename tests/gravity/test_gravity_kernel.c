@@ -16,13 +16,13 @@
  *   at d = 1.2 s (overlap) both give the spline value G m fac d. The tree's kernels
  *   may be single precision (eng_tree_kernel_eps): 8 eps for the chain of operations,
  *   times 2^5 because the spline's outer piece cancels terms of ~20 down to ~1. */
-#include "gtest.h"
+#include "../common/check.h"
 
 static int close_rel(double a, double b, double tol) { return fabs(a - b) <= tol * fabs(b); }
 
 int main(void)
 {
-  gt_traps();
+  check_traps();
   const double hs = 2.0;
   double fac, pot, f2, p2;
   int ok = 1;
@@ -61,7 +61,7 @@ int main(void)
         "r = 0: pot = -2.8/hs, fac = (32/3)/hs^3");
 
   eng_particles p;
-  gt_alloc(&p, 2);
+  p = check_particles(2);
   const double m = 1e9, s = 1.0, G = ENG_G;
   const double ds[] = {2.5, 1.2};
   for (int k = 0; k < 2; k++) {
@@ -82,6 +82,6 @@ int main(void)
           close_rel(wt, G * m * m * pot, tt),
           "tree, d = %.1f s: a = %.6e, W = %.6e", ds[k], tx[0], wt);
   }
-  gt_free(&p);
-  return g_fail;
+  check_particles_free(&p);
+  return check_done();
 }

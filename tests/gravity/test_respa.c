@@ -23,18 +23,18 @@
  *     breathing period ~t_c R/s ~ 100 s fits ~10 times in each half). Units are scaled
  *     (G ~ 2e-10, k_n ~ 4e7 N/m) so that t_dyn = sqrt(R^3/(G M)) = 1000 s is 100 contact
  *     times. */
-#include "gtest.h"
+#include "../common/check.h"
 
 #define NA 64
 
 static void cloud(eng_particles *p, size_t n, double R, double s, double rho, double mind,
                   uint64_t seed)
 {
-  gt_alloc(p, n);
+  *p = check_particles(n);
   uint64_t st = seed;
   for (size_t i = 0; i < n; i++) {
     for (;;) {
-      double x = 2 * gt_rand(&st) - 1, y = 2 * gt_rand(&st) - 1, z = 2 * gt_rand(&st) - 1;
+      double x = 2 * check_uniform(&st) - 1, y = 2 * check_uniform(&st) - 1, z = 2 * check_uniform(&st) - 1;
       if (x * x + y * y + z * z > 1) continue;
       int clash = 0;
       for (size_t j = 0; j < i && !clash; j++) {
@@ -81,7 +81,7 @@ static int part_a(void)
     /* reference from the sim's own (sorted) initial state */
     eng_particles r;
     const eng_particles *sp = eng_sim_particles(sim);
-    gt_alloc(&r, NA);
+    r = check_particles(NA);
     memcpy(r.x, sp->x, NA * sizeof(double)); memcpy(r.y, sp->y, NA * sizeof(double));
     memcpy(r.z, sp->z, NA * sizeof(double)); memcpy(r.m, sp->m, NA * sizeof(double));
     memcpy(r.s, sp->s, NA * sizeof(double)); memcpy(r.id, sp->id, NA * sizeof(uint64_t));
@@ -113,10 +113,10 @@ static int part_a(void)
       CHECK(st == ENG_OK && !same && bad > 0.0,
             "K = 2 differs from plain KDK (max |dx| %.2e m): the comparison can fail", bad);
     (void)moved;
-    gt_free(&r);
+    check_particles_free(&r);
     eng_sim_free(sim);
   }
-  gt_free(&p);
+  check_particles_free(&p);
   return 0;
 }
 
@@ -152,7 +152,7 @@ static void hcp_ball(eng_particles *p, double R, double r, double rho)
   double dx = 2 * r, dy = sqrt(3.0) * r, dz = 2.0 / 3.0 * sqrt(6.0) * r;
   int nx = (int)(R / dx) + 2, ny = (int)(R / dy) + 2, nz = (int)(R / dz) + 2;
   size_t n = 0;
-  gt_alloc(p, (size_t)(8 * (nx + 1) * (ny + 1) * (nz + 1)));
+  *p = check_particles((size_t)(8 * (nx + 1) * (ny + 1) * (nz + 1)));
   for (int k = -nz; k <= nz; k++)
     for (int j = -ny; j <= ny; j++)
       for (int i = -nx; i <= nx; i++) {
@@ -186,13 +186,13 @@ static void part_b(void)
         eb, ea);
   CHECK(a2 < 2.0 * a1 && b2 < 2.0 * b1, "K = 10: bounded, no secular drift (second/first "
         "half %.2f and %.2f < 2)", a2 / a1, b2 / b1);
-  gt_free(&p);
+  check_particles_free(&p);
 }
 
 int main(void)
 {
-  gt_traps();
+  check_traps();
   part_a();
   part_b();
-  return g_fail;
+  return check_done();
 }

@@ -12,7 +12,7 @@
  *   build/refit sequence (the policy depends only on states since the last build);
  * - DIRECT is eng_gravity_direct bit for bit; OFF with the tide is eng_tide_accel
  *   added to zero, bit for bit; OFF alone is zero with zero potential. */
-#include "gtest.h"
+#include "../common/check.h"
 
 #define N 3000
 
@@ -49,11 +49,11 @@ static void state(eng_particles *p, const eng_particles *p0, int k)
 
 int main(void)
 {
-  gt_traps();
+  check_traps();
   char err[256];
   eng_particles p0, p;
-  gt_uniform_sphere(&p0, N, 1000.0, 1e13, 30.0, 5);
-  gt_uniform_sphere(&p, N, 1000.0, 1e13, 30.0, 5);
+  check_uniform_ball(&p0, N, 1000.0, 1e13, 30.0, 5);
+  check_uniform_ball(&p, N, 1000.0, 1e13, 30.0, 5);
   eng_config c = cfg_of(ENG_GRAVITY_TREE);
   eng_slow *s;
   eng_status st = eng_slow_new(&s, &c, N, err, sizeof err);
@@ -148,7 +148,7 @@ int main(void)
   for (size_t i = 0; i < N; i++) zero &= ax[i] == 0.0 && ay[i] == 0.0 && az[i] == 0.0;
   CHECK(zero && eng_slow_potential(s) == 0.0, "OFF: zero accelerations and potential");
   eng_slow_free(s);
-  gt_free(&p0);
-  gt_free(&p);
-  return g_fail;
+  check_particles_free(&p0);
+  check_particles_free(&p);
+  return check_done();
 }

@@ -20,7 +20,7 @@
  *     differ from the continuum value by more than 4 sd (the 1/N term is resolved).
  * (b) N = 10,000 by the tree at theta = 0.5, one sphere: within 4 sd (8.7e-3) plus
  *     1e-3 for the tree (test_tree_vs_direct measures its W error at ~1e-5). */
-#include "gtest.h"
+#include "../common/check.h"
 
 static double pair_density(double r, double R)
 {
@@ -56,7 +56,7 @@ static void expect(size_t N, double R, double s, double *ratio, double *sd)
 
 int main(void)
 {
-  gt_traps();
+  check_traps();
   const double R = 1000.0, M = 1e13, G = ENG_G, W0 = -0.6 * G * M * M / R;
   char err[256];
 
@@ -69,11 +69,11 @@ int main(void)
          *az = malloc(10000 * sizeof *az);
   for (int k = 0; k < reps; k++) {
     eng_particles p;
-    gt_uniform_sphere(&p, n1, R, M, 1.0, 1000 + (uint64_t)k);
+    check_uniform_ball(&p, n1, R, M, 1.0, 1000 + (uint64_t)k);
     double w;
     eng_gravity_direct(&p, G, ax, ay, az, &w, err, sizeof err);
     mean += w / W0 / reps;
-    gt_free(&p);
+    check_particles_free(&p);
   }
   double sdm = sd / sqrt((double)reps);
   double cont = ratio / (1.0 - 1.0 / n1);
@@ -89,14 +89,14 @@ int main(void)
   const double s2 = 20.0;
   expect(n2, R, s2, &ratio, &sd);
   eng_particles p;
-  gt_uniform_sphere(&p, n2, R, M, s2, 777);
+  check_uniform_ball(&p, n2, R, M, s2, 777);
   double w;
   eng_status st = eng_gravity_tree(&p, G, 0.5, ax, ay, az, &w, err, sizeof err);
   double tol = 4.0 * sd + 1e-3;
   printf("# N = %zu tree: W/W0 = %.5f, expected %.5f (sd %.1e)\n", n2, w / W0, ratio, sd);
   CHECK(st == ENG_OK && fabs(w / W0 - ratio) < tol,
         "N = 1e4, tree: W/W0 %.5f = %.5f within %.1e", w / W0, ratio, tol);
-  gt_free(&p);
+  check_particles_free(&p);
   free(ax); free(ay); free(az);
-  return g_fail;
+  return check_done();
 }

@@ -17,7 +17,7 @@
  * Radii s = 20 m put a few percent of the pairs (those closer than 2s = 40 m, the
  * spline's support) in the softened regime, so the softening of the tree's exact part
  * is compared against the reference too. */
-#include "gtest.h"
+#include "../common/check.h"
 
 static double momentum(size_t n, const double *m, const double *ax, const double *ay,
                        const double *az)
@@ -32,11 +32,11 @@ static double momentum(size_t n, const double *m, const double *ax, const double
 
 int main(void)
 {
-  gt_traps();
+  check_traps();
   const size_t n = 10000;
   const double G = ENG_G;
   eng_particles p;
-  gt_uniform_sphere(&p, n, 1000.0, 1e13, 20.0, 12345);
+  check_uniform_ball(&p, n, 1000.0, 1e13, 20.0, 12345);
   double *dx = malloc(n * sizeof *dx), *dy = malloc(n * sizeof *dy), *dz = malloc(n * sizeof *dz);
   double *tx = malloc(n * sizeof *tx), *ty = malloc(n * sizeof *ty), *tz = malloc(n * sizeof *tz);
   char err[256];
@@ -52,7 +52,7 @@ int main(void)
   CHECK(st == ENG_OK, "tree builds (%s)", st == ENG_OK ? "ok" : err);
 
   st = eng_tree_accel(t, &p, G, 0.01, tx, ty, tz, &wt, err, sizeof err);
-  double e0 = gt_rms_rel(n, tx, ty, tz, dx, dy, dz);
+  double e0 = check_rms_rel(n, tx, ty, tz, dx, dy, dz);
   double tol0 = fmax(50.0 * eng_tree_kernel_eps(), 1e-12);
   CHECK(st == ENG_OK && e0 < tol0, "theta = 0.01: pure pair sum, rms rel err %.2e < %.1e",
         e0, tol0);
@@ -65,7 +65,7 @@ int main(void)
   double e[4];
   for (int k = 0; k < 4; k++) {
     st = eng_tree_accel(t, &p, G, thetas[k], tx, ty, tz, &wt, err, sizeof err);
-    e[k] = gt_rms_rel(n, tx, ty, tz, dx, dy, dz);
+    e[k] = check_rms_rel(n, tx, ty, tz, dx, dy, dz);
     eng_tree_stats ts;
     eng_tree_get_stats(t, &ts);
     printf("# theta %.1f: rms rel err %.3e, momentum drift %.2e, W rel err %.2e, "
@@ -82,13 +82,13 @@ int main(void)
    * (both < 2e-3 at theta 0.5; same rule, so same order). */
   uint64_t rs = 99;
   for (size_t i = 0; i < n; i++) {
-    p.x[i] += 10.0 * (gt_rand(&rs) - 0.5); p.y[i] += 10.0 * (gt_rand(&rs) - 0.5);
-    p.z[i] += 10.0 * (gt_rand(&rs) - 0.5);
+    p.x[i] += 10.0 * (check_uniform(&rs) - 0.5); p.y[i] += 10.0 * (check_uniform(&rs) - 0.5);
+    p.z[i] += 10.0 * (check_uniform(&rs) - 0.5);
   }
   eng_gravity_direct(&p, G, dx, dy, dz, NULL, err, sizeof err);
   st = eng_tree_refit(t, &p, err, sizeof err);
   if (st == ENG_OK) st = eng_tree_accel(t, &p, G, 0.5, tx, ty, tz, NULL, err, sizeof err);
-  double er = gt_rms_rel(n, tx, ty, tz, dx, dy, dz);
+  double er = check_rms_rel(n, tx, ty, tz, dx, dy, dz);
   CHECK(st == ENG_OK && er < 2e-3, "refitted tree after 5 m moves: rms rel err %.3e < 2e-3", er);
 
   /* After a disruption fragments string out over thousands of km (docs/design.md 3.2): two
@@ -96,14 +96,14 @@ int main(void)
    * 1e9 m, the clumps sit ~14 levels down, and the far field spans 1e7-1e9 m, which
    * the single-precision kernels must carry without underflow: the same rule, so the
    * same < 2e-3, and the lone particle's pull (from two far cells) to 1e-3. */
-  gt_free(&p);
-  gt_uniform_sphere(&p, 3001, 1000.0, 1e13, 20.0, 9);
+  check_particles_free(&p);
+  check_uniform_ball(&p, 3001, 1000.0, 1e13, 20.0, 9);
   for (size_t i = 1500; i < 3000; i++) p.x[i] += 1e7;
   p.x[3000] = 1e9;
   eng_gravity_direct(&p, G, dx, dy, dz, NULL, err, sizeof err);
   st = eng_tree_build(t, &p, err, sizeof err);
   if (st == ENG_OK) st = eng_tree_accel(t, &p, G, 0.5, tx, ty, tz, NULL, err, sizeof err);
-  double es = gt_rms_rel(p.n, tx, ty, tz, dx, dy, dz);
+  double es = check_rms_rel(p.n, tx, ty, tz, dx, dy, dz);
   CHECK(st == ENG_OK && es < 2e-3, "strung-out fragments (1e4 km, 1e6 km): rms rel err "
         "%.3e < 2e-3", es);
   CHECK(fabs(tx[3000] / dx[3000] - 1.0) < 1e-3, "the particle at 1e6 km: a = %.6e "
@@ -111,6 +111,6 @@ int main(void)
 
   eng_tree_free(t);
   free(dx); free(dy); free(dz); free(tx); free(ty); free(tz);
-  gt_free(&p);
-  return g_fail;
+  check_particles_free(&p);
+  return check_done();
 }

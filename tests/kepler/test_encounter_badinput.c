@@ -8,25 +8,22 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include "engine.h"
+#include "../common/check.h"
 
-static int failures = 0;
-#define CHECK(cond, ...) do { if (!(cond)) { failures++; printf("not ok: " __VA_ARGS__); \
-  printf("\n"); } } while (0)
 
 static void expect_bad(const eng_encounter_spec *s, const char *field, const char *what)
 {
   eng_encounter enc;
   char err[256] = "";
   eng_status st = eng_encounter_setup(s, &enc, err, sizeof err);
-  CHECK(st == ENG_ERR_CONFIG, "%s: accepted (status %d)", what, (int)st);
-  CHECK(strstr(err, field) != NULL, "%s: message \"%s\" does not name %s", what, err, field);
+  CHECK(st == ENG_ERR_CONFIG, "%s: refused (status %d)", what, (int)st);
+  CHECK(strstr(err, field) != NULL, "%s: the message names %s: \"%s\"", what, field, err);
   printf("# %s -> %s\n", what, err);
 }
 
 int main(void)
 {
-  feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
+  check_traps();
   const double RE = ENG_EARTH_RADIUS;
   eng_encounter_spec s0, s;
   eng_encounter_spec_default(&s0);
@@ -84,7 +81,7 @@ int main(void)
   double P[3];
   eng_orbit_state(&enc.orbit, enc.t_to_peri, P, NULL);
   CHECK(fabs(P[0] - s0.q) <= 1e-12 * s0.q && fabs(P[1]) <= 1e-12 * s0.q,
-        "not at periapse at t_to_peri");
+        "at periapse at t_to_peri");
   /* SL9: Jupiter, e = 0.997, q = 1.33 R_J */
   s = s0; s.planet = pl; s.q = 1.33 * pl.radius; s.use_e = 1; s.e = 0.997;
   s.d_limit = 2.5 * pl.radius;
@@ -106,9 +103,9 @@ int main(void)
     double cw[3] = {wy[0] * z[0] - wz[0] * y[0], wz[0] * x[0] - wx[0] * z[0],
                     wx[0] * y[0] - wy[0] * x[0]};   /* w x r */
     CHECK(fabs(wx[0] - axes[k][0] / n) < 1e-15 && fabs(wy[0] - axes[k][1] / n) < 1e-15 &&
-          fabs(wz[0] - axes[k][2] / n) < 1e-15, "axis %d: spin not along the axis", k);
+          fabs(wz[0] - axes[k][2] / n) < 1e-15, "axis %d: the spin is along the axis", k);
     CHECK(fabs(cw[0] - vx[0]) < 1e-15 && fabs(cw[1] - vy[0]) < 1e-15 &&
-          fabs(cw[2] - vz[0]) < 1e-15, "axis %d: v != w x r after rotation", k);
+          fabs(cw[2] - vz[0]) < 1e-15, "axis %d: v = w x r after the rotation", k);
     /* back to +z for the next case */
     double zp[3] = {0, 0, 1};
     eng_particles_orient_spin(&p, zp, err, sizeof err);
@@ -119,6 +116,5 @@ int main(void)
   const double zero[3] = {0, 0, 0};
   CHECK(eng_particles_orient_spin(&p, zero, err, sizeof err) == ENG_ERR_CONFIG &&
         strstr(err, "body.spin_axis"), "zero axis: \"%s\"", err);
-  printf(failures ? "FAIL (%d)\n" : "ok\n", failures);
-  return failures ? 1 : 0;
+  return check_done();
 }

@@ -23,12 +23,9 @@
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
-#include "engine.h"
+#include "../common/check.h"
 #include "bs.h"
 
-static int failures = 0;
-#define CHECK(cond, ...) do { if (!(cond)) { failures++; printf("not ok: " __VA_ARGS__); \
-  printf("\n"); } } while (0)
 
 static void two_body(long double t, const long double *y, long double *dy, void *u)
 {
@@ -44,6 +41,7 @@ static void check_conservation(const eng_orbit *o, double t0, double t1)
 {
   double emax = 0.0, hmax = 0.0;
   double E0 = eng_orbit_energy(o), h0 = eng_orbit_angmom(o);
+  int planar = 1;
   for (int k = 0; k <= 2000; k++) {
     double t = t0 + (t1 - t0) * k / 2000.0, P[3], V[3];
     eng_orbit_state(o, t, P, V);
@@ -52,12 +50,13 @@ static void check_conservation(const eng_orbit *o, double t0, double t1)
     double dh = fabs(P[0] * V[1] - P[1] * V[0] - h0) /
                 (fabs(P[0] * V[1]) + fabs(P[1] * V[0]));
     emax = fmax(emax, de); hmax = fmax(hmax, dh);
-    CHECK(P[2] == 0.0 && V[2] == 0.0, "e=%g: orbit leaves the x-y plane", o->e);
+    planar &= P[2] == 0.0 && V[2] == 0.0;
   }
+  CHECK(planar, "e=%g: the orbit stays in the x-y plane", o->e);
   printf("# e=%g energy err %.2g eps, angmom err %.2g eps\n", o->e, emax / DBL_EPSILON,
          hmax / DBL_EPSILON);
-  CHECK(emax <= 256 * DBL_EPSILON, "e=%g: energy varies by %g (> 256 eps)", o->e, emax);
-  CHECK(hmax <= 256 * DBL_EPSILON, "e=%g: angular momentum varies by %g", o->e, hmax);
+  CHECK(emax <= 256 * DBL_EPSILON, "e=%g: energy varies by %g <= 256 eps", o->e, emax);
+  CHECK(hmax <= 256 * DBL_EPSILON, "e=%g: angular momentum varies by %g <= 256 eps", o->e, hmax);
 }
 
 /* Integrates from periapse to +-t_end in nseg pieces, comparing with the analytic state. */
@@ -66,13 +65,14 @@ static void check_against_ode(const eng_orbit *o, double t_end, int nseg)
   long double gm = o->gm;
   double vp = sqrt(o->gm * (1.0 + o->e) / o->q);
   double worst = 0.0;
+  int integrated = 1;
   for (int dir = -1; dir <= 1; dir += 2) {
     long double y[6] = {o->q, 0, 0, 0, vp, 0}, H = 1.0L;
     for (int s = 1; s <= nseg; s++) {
       long double ta = o->t_peri + dir * t_end * (s - 1) / nseg;
       long double tb = o->t_peri + dir * t_end * s / nseg;
       long n = bs_integrate(two_body, &gm, 6, ta, tb, y, &H, 1e-17L);
-      CHECK(n > 0, "e=%g: reference integration failed", o->e);
+      integrated &= n > 0;
       double P[3];
       eng_orbit_state(o, (double)tb, P, NULL);
       double d = sqrt((double)((P[0] - y[0]) * (P[0] - y[0]) + (P[1] - y[1]) * (P[1] - y[1])
@@ -81,15 +81,16 @@ static void check_against_ode(const eng_orbit *o, double t_end, int nseg)
     }
   }
   printf("# e=%g max relative position difference %.3g over +-%g s\n", o->e, worst, t_end);
-  CHECK(worst <= 1e-9, "e=%g: analytic vs numerical position differ by %g", o->e, worst);
+  CHECK(integrated, "e=%g: the reference integration converges", o->e);
+  CHECK(worst <= 1e-9, "e=%g: analytic and numerical positions agree to %g <= 1e-9", o->e, worst);
 }
 
 static void check_time_to_peri(const eng_orbit *o, double r0)
 {
-  double dt;
-  char err[256];
+  double dt = 0;
+  char err[256] = "";
   eng_status st = eng_orbit_time_to_peri(o, r0, &dt, err, sizeof err);
-  CHECK(st == ENG_OK && dt > 0.0, "e=%g: time_to_peri(%g) failed: %s", o->e, r0, err);
+  CHECK(st == ENG_OK && dt > 0.0, "e=%g: time_to_peri(%g) = %g s > 0 %s", o->e, r0, dt, err);
   if (st != ENG_OK) return;
   long double gm = o->gm, H = 1.0L;
   long double y[6] = {o->q, 0, 0, 0, sqrt(o->gm * (1.0 + o->e) / o->q), 0};
@@ -99,14 +100,14 @@ static void check_time_to_peri(const eng_orbit *o, double r0)
   double dt_err = (double)((r - r0) / rdot);
   printf("# e=%g time to periapse from r0=%g m: %.9g s, error %.2g s\n", o->e, r0, dt,
          dt_err);
-  CHECK(fabs(dt_err) <= 1e-9 * dt, "e=%g: time to periapse off by %g s of %g s", o->e,
+  CHECK(fabs(dt_err) <= 1e-9 * dt, "e=%g: time to periapse off by %g s of %g s (<= 1e-9)", o->e,
         dt_err, dt);
   /* and the analytic state at t_peri - dt is at r0 on the incoming branch */
   double P[3], V[3];
   eng_orbit_state(o, o->t_peri - dt, P, V);
   double ra = hypot(P[0], P[1]);
   CHECK(fabs(ra - r0) <= 1e-12 * r0 && P[0] * V[0] + P[1] * V[1] < 0.0,
-        "e=%g: state at t_peri - dt is at r = %.15g, not r0 = %.15g incoming", o->e, ra, r0);
+        "e=%g: the state at t_peri - dt is at r = %.15g = r0 = %.15g, incoming", o->e, ra, r0);
 }
 
 /* Robustness sweep: eccentricities from 0.1 through SL9's 0.997 and 1 -+ 1e-12 to
@@ -121,6 +122,7 @@ static void sweep(double gm, double q)
                        1.0 + 1e-12, 1.0 + 1e-6, 1.01, 2.0, 10.0, 100.0};
   double worst = 0.0;
   for (size_t k = 0; k < sizeof es / sizeof es[0]; k++) {
+    int back = 1, tried = 0;
     eng_orbit o;
     char err[256];
     eng_orbit_from_e(&o, gm, q, es[k], 0.0, err, sizeof err);
@@ -133,44 +135,48 @@ static void sweep(double gm, double q)
       double r = hypot(P[0], P[1]), rdot = fabs(P[0] * V[0] + P[1] * V[1]) / r;
       eng_status st = eng_orbit_time_to_peri(&o, fmax(r, q), &dt, err, sizeof err);
       double tol = 1e-12 * t + 8 * DBL_EPSILON * r / rdot;
-      CHECK(st == ENG_OK && fabs(dt - t) <= tol, "sweep e=%.15g M=%g: t %.17g back as %.17g",
-            es[k], m, t, dt);
+      if (!(st == ENG_OK && fabs(dt - t) <= tol))
+        check_note("sweep e=%.15g M=%g: t %.17g back as %.17g", es[k], m, t, dt);
+      back &= st == ENG_OK && fabs(dt - t) <= tol;
+      tried++;
       if (st == ENG_OK) worst = fmax(worst, fabs(dt - t) / tol);
     }
+    CHECK(back, "sweep e=%.15g: %d mean anomalies, t comes back through time_to_peri", es[k], tried);
   }
   printf("# sweep: worst round trip %.2g of its tolerance\n", worst);
   /* the circle (e = 0) has no time from r: its state stays at r = q, speed sqrt(GM/q) */
   eng_orbit c;
   char err[256];
   eng_orbit_from_e(&c, gm, q, 0.0, 0.0, err, sizeof err);
+  int round = 1;
   for (double t = -1e5; t <= 1e5; t += 1234.5) {
     double P[3], V[3];
     eng_orbit_state(&c, t, P, V);
-    CHECK(fabs(hypot(P[0], P[1]) - q) <= 8 * DBL_EPSILON * q &&
-          fabs(hypot(V[0], V[1]) - sqrt(gm / q)) <= 8 * DBL_EPSILON * sqrt(gm / q),
-          "circle at t=%g: r = %.17g, q = %.17g", t, hypot(P[0], P[1]), q);
+    round &= fabs(hypot(P[0], P[1]) - q) <= 8 * DBL_EPSILON * q &&
+             fabs(hypot(V[0], V[1]) - sqrt(gm / q)) <= 8 * DBL_EPSILON * sqrt(gm / q);
   }
+  CHECK(round, "the circle stays at r = q with speed sqrt(GM/q) (8 eps) over +-1e5 s");
 }
 
 int main(void)
 {
-  feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
+  check_traps();
   const double gm = ENG_G * ENG_EARTH_MASS, RE = ENG_EARTH_RADIUS, q = 1.1 * RE;
   const double r0 = 25.0 * RE;   /* the default start, 10 x 2.5 R_E */
-  char err[256];
+  char err[256] = "";
   const double es[] = {0.5, 1.0, 3.0, 0.997};
   for (int k = 0; k < 4; k++) {
     eng_orbit o;
     eng_status st = eng_orbit_from_e(&o, gm, q, es[k], 1234.5, err, sizeof err);
-    CHECK(st == ENG_OK, "from_e(%g): %s", es[k], err);
+    CHECK(st == ENG_OK, "from_e(%g) %s", es[k], err);
     double t_end;
     if (es[k] < 1.0) {
       double a = q / (1.0 - es[k]), Q = a * (1.0 + es[k]), half = M_PI * sqrt(a * a * a / gm);
       double tq;
       eng_orbit_time_to_peri(&o, Q, &tq, err, sizeof err);
       printf("# e=%g half period %.12g s, time_to_peri(Q) %.12g s\n", es[k], half, tq);
-      CHECK(fabs(tq - half) <= 64 * DBL_EPSILON * half, "e=%g: time from apoapse %g != "
-            "half period %g", es[k], tq, half);
+      CHECK(fabs(tq - half) <= 64 * DBL_EPSILON * half, "e=%g: time from apoapse %g = "
+            "half period %g (64 eps)", es[k], tq, half);
       double rs = fmin(r0, 0.999 * Q);
       check_time_to_peri(&o, rs);
       /* the whole orbit for e = 0.5; for e = 0.997 the encounter (+-time from 25 R_E) */
@@ -186,9 +192,9 @@ int main(void)
   sweep(gm, q);
   /* from v_inf: e = 1 + q v^2/GM, so V -> v_inf far out (energy v_inf^2/2) */
   eng_orbit o;
-  CHECK(eng_orbit_from_vinf(&o, gm, q, 2.0e4, 0.0, err, sizeof err) == ENG_OK, "%s", err);
+  CHECK(eng_orbit_from_vinf(&o, gm, q, 2.0e4, 0.0, err, sizeof err) == ENG_OK, "from_vinf %s", err);
   CHECK(fabs(eng_orbit_energy(&o) - 0.5 * 2.0e4 * 2.0e4) <= 4 * DBL_EPSILON * 2.0e8,
-        "from_vinf: energy %g != v_inf^2/2", eng_orbit_energy(&o));
+        "from_vinf: energy %g = v_inf^2/2", eng_orbit_energy(&o));
   /* a nearly parabolic hyperbola (e - 1 = 1e-12) stays continuous with the parabola:
    * positions differ by O(e - 1) relative, checked at 1e-9 */
   eng_orbit p = o, h = o;
@@ -198,7 +204,7 @@ int main(void)
     eng_orbit_state(&p, t, A, NULL);
     eng_orbit_state(&h, t, B, NULL);
     CHECK(hypot(A[0] - B[0], A[1] - B[1]) <= 1e-9 * hypot(A[0], A[1]),
-          "e-1=1e-12 at t=%g: hyperbola departs from the parabola", t);
+          "e-1=1e-12 at t=%g: the hyperbola stays on the parabola (1e-9)", t);
   }
   /* large mean anomaly: an e = 0.5 ellipse after 1e4 periods repeats its periapse state */
   eng_orbit_from_e(&o, gm, q, 0.5, 0.0, err, sizeof err);
@@ -206,7 +212,6 @@ int main(void)
   eng_orbit_state(&o, 1e4 * T, P, NULL);
   /* 1e4 T carries a rounding of ~1e4 T eps in time, i.e. ~1e4 eps M; position ~ a n dt */
   CHECK(fabs(P[0] - q) <= 1e-9 * q && fabs(P[1]) <= 1e-9 * q,
-        "after 1e4 periods not at periapse: (%g, %g)", P[0], P[1]);
-  printf(failures ? "FAIL (%d)\n" : "ok\n", failures);
-  return failures ? 1 : 0;
+        "after 1e4 periods at periapse again: (%g, %g)", P[0], P[1]);
+  return check_done();
 }

@@ -28,10 +28,9 @@
 #include <fenv.h>
 #include <math.h>
 #include <stdio.h>
-#include "engine.h"
+#include "../common/check.h"
 #include "bs.h"
 
-static int failures = 0;
 
 static void rot(const double n[3], double al, const double v[3], double out[3])
 {
@@ -76,8 +75,7 @@ static void run_case(double v_inf)
   s.v_inf = v_inf;
   eng_encounter enc;
   if (eng_encounter_setup(&s, &enc, err, sizeof err) != ENG_OK) {
-    printf("not ok: setup: %s\n", err);
-    failures++;
+    check(0, "v_inf=%g: setup: %s", v_inf, err);
     return;
   }
   const double n[3] = {0.267261241912424, 0.534522483824849, 0.801783725737273}; /* (1,2,3)/sqrt14 */
@@ -91,8 +89,7 @@ static void run_case(double v_inf)
   for (int k = 1; k <= nseg; k++) {
     long double ta = t_end * (k - 1) / nseg, tb = t_end * k / nseg;
     if (bs_integrate(frame_rhs, &c, 6, ta, tb, y, &H, 1e-14L) < 0) {
-      printf("not ok: v_inf=%g integration failed\n", v_inf);
-      failures++;
+      check(0, "v_inf=%g: the reference integration converges", v_inf);
       return;
     }
     oracle(&enc.orbit, n, al, tau, (double)tb, r, v);
@@ -104,11 +101,8 @@ static void run_case(double v_inf)
   }
   printf("# v_inf=%g m/s e=%.6g: max relative offset error %.3g (at periapse %.3g)\n",
          v_inf, enc.orbit.e, worst, at_peri);
-  if (!(worst <= 1e-8)) {
-    printf("not ok: v_inf=%g: frame offset departs from the Kepler difference by %g\n",
-           v_inf, worst);
-    failures++;
-  }
+  check(worst <= 1e-8, "v_inf=%g: the frame offset follows the Kepler difference to %.3g <= 1e-8",
+        v_inf, worst);
 }
 
 typedef __float128 f128;
@@ -152,18 +146,15 @@ static void check_cancellation(void)
   }
   printf("# tide vs __float128: max error %.3g eps of |a| (offsets 1 m .. 100 km)\n",
          worst / 2.220446049250313e-16);
-  if (!(worst <= 64 * 2.220446049250313e-16)) {
-    printf("not ok: tide loses digits: error %g of |a|\n", worst);
-    failures++;
-  }
+  check(worst <= 64 * 2.220446049250313e-16, "the tide keeps its digits: error %g of |a| <= 64 eps",
+        worst);
 }
 
 int main(void)
 {
-  feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
+  check_traps();
   run_case(0.0);
   run_case(2.0e4);
   check_cancellation();
-  printf(failures ? "FAIL (%d)\n" : "ok\n", failures);
-  return failures ? 1 : 0;
+  return check_done();
 }

@@ -19,7 +19,7 @@
 #include <fenv.h>
 #include <math.h>
 #include <stdio.h>
-#include "engine.h"
+#include "../common/check.h"
 
 static void rot(const double n[3], double al, const double v[3], double out[3])
 {
@@ -68,12 +68,11 @@ static double run(const eng_encounter *enc, double h, double t_end)
     double d = sqrt((q->x[0] - r[0]) * (q->x[0] - r[0]) + (q->y[0] - r[1]) * (q->y[0] - r[1]) +
                     (q->z[0] - r[2]) * (q->z[0] - r[2]));
     rel = d / sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-    if (fabs(eng_sim_time(sim) - t_end) > 1e-9 * t_end) {
-      printf("not ok: sim time %.9g != %.9g\n", eng_sim_time(sim), t_end);
+    if (!check(fabs(eng_sim_time(sim) - t_end) <= 1e-9 * t_end, "h = %g: sim time %.9g = %.9g",
+               h, eng_sim_time(sim), t_end))
       rel = -1.0;
-    }
   } else {
-    printf("not ok: h = %g: %s\n", h, err);
+    check(0, "h = %g: %s", h, err);
   }
   eng_sim_free(sim);
   eng_particles_free(&p);
@@ -82,26 +81,22 @@ static double run(const eng_encounter *enc, double h, double t_end)
 
 int main(void)
 {
-  feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
+  check_traps();
   char err[256];
   eng_encounter_spec s;
   eng_encounter_spec_default(&s);
   s.q = 1.1 * ENG_EARTH_RADIUS;
   eng_encounter enc;
   if (eng_encounter_setup(&s, &enc, err, sizeof err) != ENG_OK) {
-    printf("not ok: %s\n", err);
-    return 1;
+    check_bail("%s", err);
   }
   double t_end = 40.0 * floor(2.0 * enc.t_to_peri / 40.0);
   double e40 = run(&enc, 40.0, t_end), e20 = run(&enc, 20.0, t_end),
          e10 = run(&enc, 10.0, t_end);
   printf("# leapfrog relative error over %.0f s: h=40 %.3e, h=20 %.3e, h=10 %.3e; "
          "ratios %.3f %.3f\n", t_end, e40, e20, e10, e40 / e20, e20 / e10);
-  int fail = !(e40 > 0 && e20 > 0 && e10 > 0);
-  if (!fail && !(e40 / e20 >= 3.8 && e40 / e20 <= 4.2 && e20 / e10 >= 3.8 && e20 / e10 <= 4.2)) {
-    printf("not ok: leapfrog is not second order in h with the tide\n");
-    fail = 1;
-  }
-  printf(fail ? "FAIL\n" : "ok\n");
-  return fail;
+  CHECK(e40 > 0 && e20 > 0 && e10 > 0 && e40 / e20 >= 3.8 && e40 / e20 <= 4.2 &&
+        e20 / e10 >= 3.8 && e20 / e10 <= 4.2,
+        "leapfrog with the tide is second order in h: error ratios in [3.8, 4.2]");
+  return check_done();
 }

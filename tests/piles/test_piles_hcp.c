@@ -14,7 +14,7 @@
  * equals it to rounding.
  * Lattice: every sphere at least 3r inside the surface has the 12 touching neighbours of
  * close packing, at exactly 2r (to rounding), and no pair overlaps. */
-#include "common.h"
+#include "../common/check.h"
 
 static void lattice_checks(const eng_particles *p, double R, double r, const char *name)
 {
@@ -71,7 +71,7 @@ static void one(double r, eng_carve carve, const char *name)
   double reff = carve == ENG_CARVE_WHOLLY ? R - r : R;
   double want = phi * pow(reff / r, 3);
   double pack = (double)p.n * pow(r / R, 3);
-  double bulk = total_mass(&p) / (4.0 / 3.0 * M_PI * R * R * R);
+  double bulk = check_total_mass(&p) / (4.0 / 3.0 * M_PI * R * R * R);
   printf("# %s: N = %zu (volume estimate %.0f), packing %.4f, bulk %.4f g/cm^3\n", name, p.n,
          want, pack, bulk / 1000);
   CHECK(fabs(p.n / want - 1) < 0.025, "%s: N = %zu within 2.5 %% of %.0f", name, p.n, want);
@@ -86,7 +86,7 @@ static void one(double r, eng_carve carve, const char *name)
 
 int main(void)
 {
-  traps();
+  check_traps();
   one(40, ENG_CARVE_WHOLLY, "r = 40 m, wholly inside (docs/design.md)");
   one(40, ENG_CARVE_CENTRE, "r = 40 m, centres inside (paper: 11,577)");
   one(60, ENG_CARVE_WHOLLY, "r = 60 m, wholly inside (docs/design.md)");
@@ -100,7 +100,7 @@ int main(void)
   eng_particles p;
   char err[256];
   CHECK(eng_pack_hcp(&pp, &p, err, sizeof err) == ENG_OK, "bulk-density mode built");
-  double bulk = total_mass(&p) / (4.0 / 3.0 * M_PI * pow(pp.body_radius, 3));
+  double bulk = check_total_mass(&p) / (4.0 / 3.0 * M_PI * pow(pp.body_radius, 3));
   CHECK(fabs(bulk / 2470 - 1) < 1e-12, "bulk density 2470 kg/m^3 reproduced (%.6f)", bulk);
   eng_particles_free(&p);
 
@@ -140,5 +140,5 @@ int main(void)
   char want[64];
   snprintf(want, sizeof want, "tree_eps=%.17g", eng_tree_kernel_eps());
   CHECK(strstr(k1, want) != NULL, "key names the tree kernels (%s)", want);
-  return failures ? 1 : 0;
+  return check_done();
 }

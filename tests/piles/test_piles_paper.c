@@ -9,7 +9,7 @@
  * One hour at P0 with (mu_S, beta) = (0.2, 0.3) at the paper's N (RCP r = 40 m; ~92,000
  * steps, ~20 min of one core): eps change < 0.01, period change < 1 %, no particle lost
  * (see test_piles_spin.c for why this must hold). */
-#include "common.h"
+#include "../common/check.h"
 
 static int progress(const char *stage, double f, void *user)
 {
@@ -88,7 +88,7 @@ static int want(int argc, char **argv, const char *part)
 
 int main(int argc, char **argv)
 {
-  traps();
+  check_traps();
   eng_particles p;
   eng_pile_report rep;
   if (want(argc, argv, "hcp")) {
@@ -110,5 +110,5 @@ int main(int argc, char **argv)
     hold_hour(&p, "RCP r = 40 m");
     eng_particles_free(&p);
   }
-  return failures ? 1 : 0;
+  return check_done();
 }

@@ -14,7 +14,7 @@
  * M / (4/3 pi R^3) equals it to rounding (1e-12).
  * Determinism: the builder uses its own generator and a single-threaded engine, so the
  * same parameters give the same bits, and another seed gives another packing. */
-#include "common.h"
+#include "../common/check.h"
 
 static eng_status build(double r, uint64_t seed, double bulk, eng_particles *p,
                         eng_pile_report *rep, char *err)
@@ -36,7 +36,7 @@ static int same_bits(const eng_particles *a, const eng_particles *b)
 
 int main(void)
 {
-  traps();
+  check_traps();
   char err[256];
   eng_particles p, q, s;
   eng_pile_report rep;
@@ -48,19 +48,19 @@ int main(void)
          rep.collapse_time, rep.steps);
   CHECK(rep.packing_fraction >= 0.60 && rep.packing_fraction <= 0.68,
         "packing fraction %.4f in [0.60, 0.68]", rep.packing_fraction);
-  double ov = max_overlap(&p);
+  double ov = check_max_overlap(&p);
   CHECK(ov < 1e-3, "largest overlap %.2e r < 1e-3 r", ov);
   int ids = 1;
   for (size_t i = 0; i < p.n; i++) ids &= p.id[i] == i;
   CHECK(ids, "ids 0..N-1");
-  double R = 1000.0, M = total_mass(&p);
+  double R = 1000.0, M = check_total_mass(&p);
   CHECK(fabs(rep.bulk_density / (M / (4.0 / 3.0 * M_PI * R * R * R)) - 1) < 1e-12 &&
         fabs(rep.bulk_density / (3850 * rep.packing_fraction) - 1) < 1e-12,
         "bulk density = rho_p * packing");
   eng_particles_free(&p);
 
   CHECK(build(150, 7, 2470, &p, &rep, err) == ENG_OK, "r = 150 m, bulk 2.47 g/cm^3 built");
-  M = total_mass(&p);
+  M = check_total_mass(&p);
   CHECK(fabs(M / (4.0 / 3.0 * M_PI * R * R * R) / 2470 - 1) < 1e-12,
         "bulk density 2470 kg/m^3 reproduced (particle density %.1f)", rep.particle_density);
   CHECK(build(150, 7, 2470, &q, &rep, err) == ENG_OK && same_bits(&p, &q),
@@ -70,5 +70,5 @@ int main(void)
   eng_particles_free(&p);
   eng_particles_free(&q);
   eng_particles_free(&s);
-  return failures ? 1 : 0;
+  return check_done();
 }

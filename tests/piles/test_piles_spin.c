@@ -11,7 +11,7 @@
  * The spin-up itself conserves L from the rigid start, so the settled period must also be
  * within 1 % of P0 (deformation during settling changes I by far less).
  * Reduced N (r = 150 m: N ~ 150-200) keeps the hour at ~14,000 steps of h = t_c/30. */
-#include "common.h"
+#include "../common/check.h"
 
 static void hold(eng_packing packing, double r, const char *name)
 {
@@ -67,8 +67,8 @@ static void hold(eng_packing packing, double r, const char *name)
 
 int main(void)
 {
-  traps();
+  check_traps();
   hold(ENG_PACK_HCP, 150, "HCP r = 150 m");
   hold(ENG_PACK_RCP, 150, "RCP r = 150 m");
-  return failures ? 1 : 0;
+  return check_done();
 }

@@ -1,21 +1,12 @@
 # Shared by the scheduler tests: a scratch directory, the spec writer, assertions.
 # RUBBLE, FAKE_WORKER, PNG_CHECK come from tests/scheduler/meson.build.
 set -u
+. "$(dirname "${BASH_SOURCE[0]}")/../common/tap.sh" # check, eq, ok, not_ok, note, tap_done
 : "${RUBBLE:?}" "${FAKE_WORKER:?}"
 T=$(mktemp -d "${TMPDIR:-/tmp}/rubble-test.XXXXXX")
 trap 'rm -rf "$T"' EXIT
 cd "$T"
-fails=0
-ok() { echo "ok - $*"; }
-not_ok() { echo "not ok - $*"; fails=$((fails + 1)); }
-check() { # check DESCRIPTION COMMAND...
-  local d=$1; shift
-  if "$@"; then ok "$d"; else not_ok "$d"; fi
-}
-eq() { # eq DESCRIPTION GOT WANT
-  if [ "$2" = "$3" ]; then ok "$1 ($2)"; else not_ok "$1: got '$2', want '$3'"; fi
-}
-finish() { [ "$fails" -eq 0 ] && { echo "# all passed"; exit 0; }; echo "# $fails failed"; exit 1; }
+finish() { tap_done; }
 q1() { sqlite3 "$1" "$2"; }
 
 # The end-to-end tests (1, 2) use the real rubble-worker when it is built and answers a

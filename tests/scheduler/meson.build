@@ -17,5 +17,5 @@ foreach t : ['campaign_2x3', 'kill_resume', 'faults', 'bad_specs', 'init_idempot
            'outcome_defaults', 'progress', 'show']
   test('scheduler_' + t, find_program('test_' + t + '.sh'),
     env: sch_test_env, depends: sch_test_deps, suite: 'integration', timeout: 60,
-    is_parallel: false)
+    is_parallel: false, protocol: 'tap')
 endforeach

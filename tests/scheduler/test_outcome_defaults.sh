@@ -6,7 +6,7 @@
 # the job ids are those of the job as given (filling defaults renames nothing).
 . "$(dirname "$0")/lib.sh"
 : "${SOURCE_ROOT:?}"
-real_worker_ok || { echo "1..0 # SKIP the real rubble-worker does not answer a tiny job"; exit 77; }
+real_worker_ok || skip_all "the real rubble-worker does not answer a tiny job"
 schema=$SOURCE_ROOT/schemas/job.schema.json
 default() { sqlite3 :memory: "select json_extract(readfile('$schema'), '$.properties.$1.properties.$2.default')"; }
 END_H=0.05 spec dflt "1.6" "6, 8" > d.json

@@ -6,7 +6,8 @@
 export FAKE_STEPS=8 FAKE_STEP_MS=100 RUBBLE_PROGRESS_EVERY=0.1
 spec eta "1.2, 1.6" "3" > e.json
 check "init" "$RUBBLE" init e.json --db e.db
-check "run" "$RUBBLE" run --db e.db --workers 1 --worker "$FAKE_WORKER" --json 2> progress.jsonl
+"$RUBBLE" run --db e.db --workers 1 --worker "$FAKE_WORKER" --json 2> progress.jsonl
+eq "run exits 0" "$?" 0
 grep '"type":"progress"' progress.jsonl > p.jsonl
 field() { sed -n "s/.*\"$1\":\\(-\\{0,1\\}[0-9.]*\\).*/\\1/p"; }
 paste -d' ' <(field done < p.jsonl) <(field failed < p.jsonl) <(field eta_s < p.jsonl) > dfe.txt

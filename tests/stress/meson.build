@@ -5,9 +5,9 @@ stress_unit = ['skip_rotator', 'skip_threshold', 'skip_depart', 'skip_settle', '
 foreach t : stress_unit
   exe = executable('test_' + t, 'test_' + t + '.c', dependencies: [engine_dep, m_dep],
                    c_args: test_c_args)
-  test(t, exe, suite: 'unit', timeout: 120)
+  test(t, exe, suite: 'unit', timeout: 120, protocol: 'tap')
 endforeach
 # The long isolated run: 1e6 steps of a settled body (minutes), opt-in.
 test('stress_isolated_long', executable('test_stress_isolated_long', 'test_stress_isolated.c',
      dependencies: [engine_dep, m_dep], c_args: test_c_args + ['-DISOLATED_LONG']),
-     suite: 'slow', timeout: 3600)
+     suite: 'slow', timeout: 3600, protocol: 'tap')

@@ -48,7 +48,7 @@ static void pair(eng_particles *p, double r0, double vx, double vy)
 
 static void rel(const eng_particles *p, double r[3])
 {
-  size_t a = tc_find(p, 0), b = tc_find(p, 1);
+  size_t a = st_find(p, 0), b = st_find(p, 1);
   r[0] = p->x[b] - p->x[a];
   r[1] = p->y[b] - p->y[a];
   r[2] = p->z[b] - p->z[a];
@@ -69,32 +69,32 @@ static void test_two_body(void)
   cfg.mat.k_s = 2.0 / 7.0 * cfg.mat.k_n;
   cfg.h = T / 4000;
   char err[512];
-  eng_sim *full = tc_new(&cfg, &p), *skip = tc_new(&cfg, &p);
+  eng_sim *full = st_new(&cfg, &p), *skip = st_new(&cfg, &p);
   long sync = eng_sim_sync_interval(full), k = (long)(0.7 * 4000 / sync) * sync;
   long skipped = -1;
   eng_status st = eng_depart_skip(skip, (double)k * cfg.h + 0.5 * cfg.h, &skipped, err, sizeof err);
-  tc_check(st == ENG_OK && skipped == k, "two-body: skip status %s, %ld steps skipped (want %ld): %s",
+  check(st == ENG_OK && skipped == k, "two-body: skip status %s, %ld steps skipped (want %ld): %s",
            eng_status_name(st), skipped, k, st ? err : "");
   st = eng_sim_run(full, k, NULL, 0, NULL, err, sizeof err);
-  if (st) { printf("FAIL: two-body run: %s\n", err); exit(1); }
+  if (st) { check_bail("two-body run: %s", err); }
   double rf[3], rs[3];
   rel(eng_sim_particles(full), rf);
   rel(eng_sim_particles(skip), rs);
   double d = sqrt(pow(rf[0] - rs[0], 2) + pow(rf[1] - rs[1], 2) + pow(rf[2] - rs[2], 2));
-  tc_check(d < 1e-4 * R0, "two-body: skip's relative position matches the sim's to %.3g m (%.2g of r0; tolerance 1e-4)",
+  check(d < 1e-4 * R0, "two-body: skip's relative position matches the sim's to %.3g m (%.2g of r0; tolerance 1e-4)",
            d, d / R0);
   /* the straight-line drift the conic replaces */
   double t = (double)k * cfg.h, rl[3] = {R0, 0.8 * vc * t, 0};
   double dl = sqrt(pow(rf[0] - rl[0], 2) + pow(rf[1] - rl[1], 2) + pow(rf[2] - rl[2], 2));
-  tc_check(dl > 0.3 * R0, "two-body: a straight drift would miss by %.3g m (> 0.3 r0): the test can fail", dl);
+  check(dl > 0.3 * R0, "two-body: a straight drift would miss by %.3g m (> 0.3 r0): the test can fail", dl);
   const eng_particles *pf = eng_sim_particles(full), *ps = eng_sim_particles(skip);
-  size_t i = tc_find(pf, 0), j = tc_find(ps, 0);
+  size_t i = st_find(pf, 0), j = st_find(ps, 0);
   double dlr = sqrt(pow(pf->x[i] - ps->x[j], 2) + pow(pf->y[i] - ps->y[j], 2) + pow(pf->z[i] - ps->z[j], 2));
   /* the skip drifts the LR at its start velocity -f1 v0; the sim's stays at -f1 r(t) */
   double f1 = M2 / (M1 + M2), ref = f1 * hypot(R0 - rf[0], 0.8 * vc * t - rf[1]);
-  tc_check(fabs(dlr - ref) < 1e-2 * ref, "two-body: LR position off by its neglected reflex motion only (%.4g m, predicted %.4g m)",
+  check(fabs(dlr - ref) < 1e-2 * ref, "two-body: LR position off by its neglected reflex motion only (%.4g m, predicted %.4g m)",
            dlr, ref);
-  tc_check(fabs(eng_sim_time(skip) - t) <= 1e-12 * t && eng_sim_step_count(skip) == k,
+  check(fabs(eng_sim_time(skip) - t) <= 1e-12 * t && eng_sim_step_count(skip) == k,
            "two-body: time %.9g s and step %ld after the skip (want %.9g, %ld)", eng_sim_time(skip),
            eng_sim_step_count(skip), t, k);
   eng_sim_free(full);
@@ -117,10 +117,10 @@ static void test_dumbbell(void)
   cfg.central_pull = 0.01;
   cfg.h = eng_contact_time(&cfg.mat, &p) / 50;
   char err[512];
-  eng_sim *sim = tc_new(&cfg, &p);
+  eng_sim *sim = st_new(&cfg, &p);
   long sync = eng_sim_sync_interval(sim);
   eng_status st = eng_sim_run(sim, 50 * sync, NULL, 0, NULL, err, sizeof err); /* settle */
-  if (st) { printf("FAIL: dumbbell settle: %s\n", err); exit(1); }
+  if (st) { check_bail("dumbbell settle: %s", err); }
   /* spin it rigidly about z at 1e-3 rad/s (the sim re-sorts: set by id) */
   eng_particles *q = eng_sim_particles_mut(sim);
   for (size_t i = 0; i < 2; i++) {
@@ -129,7 +129,7 @@ static void test_dumbbell(void)
     q->wz[i] = 1e-3;
   }
   st = eng_sim_run(sim, sync, NULL, 0, NULL, err, sizeof err);
-  if (st) { printf("FAIL: dumbbell spin: %s\n", err); exit(1); }
+  if (st) { check_bail("dumbbell spin: %s", err); }
   const eng_particles *sp = eng_sim_particles(sim);
   double d0 = hypot(hypot(sp->x[1] - sp->x[0], sp->y[1] - sp->y[0]), sp->z[1] - sp->z[0]);
   size_t c0 = eng_sim_contact_count(sim);
@@ -138,12 +138,12 @@ static void test_dumbbell(void)
   st = eng_depart_skip(sim, t_end, &skipped, err, sizeof err);
   sp = eng_sim_particles(sim);
   double d1 = hypot(hypot(sp->x[1] - sp->x[0], sp->y[1] - sp->y[0]), sp->z[1] - sp->z[0]);
-  tc_check(st == ENG_OK && skipped > 0 && fabs(d1 - d0) <= 1e-9 * d0 && eng_sim_contact_count(sim) == c0 && c0 == 1,
+  check(st == ENG_OK && skipped > 0 && fabs(d1 - d0) <= 1e-9 * d0 && eng_sim_contact_count(sim) == c0 && c0 == 1,
            "dumbbell: skip status %s, %ld steps, separation %.12g -> %.12g m, contacts %zu -> %zu",
            eng_status_name(st), skipped, d0, d1, c0, eng_sim_contact_count(sim));
   eng_sim_reset_max_overlap(sim);
   st = eng_sim_run(sim, 10 * sync, NULL, 0, NULL, err, sizeof err);
-  tc_check(st == ENG_OK && eng_sim_contact_count(sim) == 1 && eng_sim_max_overlap(sim) < 0.01,
+  check(st == ENG_OK && eng_sim_contact_count(sim) == 1 && eng_sim_max_overlap(sim) < 0.01,
            "dumbbell: SSDEM runs on after the skip (status %s, %zu contact, max overlap %.3g)",
            eng_status_name(st), eng_sim_contact_count(sim), eng_sim_max_overlap(sim));
   eng_sim_free(sim);
@@ -156,7 +156,7 @@ static int clear_of(double r0, double vx, double vy, double t_end)
   pair(&p, r0, vx, vy);
   eng_clumps cl;
   char err[256];
-  if (eng_clumps_find(&p, ENG_FOF_LINK, &cl, err, sizeof err)) { printf("FAIL: clumps: %s\n", err); exit(1); }
+  if (eng_clumps_find(&p, ENG_FOF_LINK, &cl, err, sizeof err)) { check_bail("clumps: %s", err); }
   int c = eng_depart_clear(&p, &cl, ENG_G, 0, t_end, NULL);
   eng_clumps_free(&cl);
   eng_particles_free(&p);
@@ -167,14 +167,14 @@ static void test_clear(void)
 {
   double mu = ENG_G * (M1 + M2), vesc = sqrt(2 * mu / R0), vc = sqrt(mu / R0);
   /* hyperbola: 1.5 v_esc, mostly radial with a little tangential speed */
-  tc_check(clear_of(R0, 1.5 * vesc, 0.1 * vesc, 1e9) == 1, "clear: receding on a hyperbola");
-  tc_check(clear_of(R0, -1.5 * vesc, 0.01 * vesc, 1e9) == 0, "clear: approaching, periapse inside the reach: blocked");
-  tc_check(clear_of(R0, 0, 0.8 * vc, 1e9) == 1, "clear: ellipse with periapse 941 m beyond the reach 121 m");
+  check(clear_of(R0, 1.5 * vesc, 0.1 * vesc, 1e9) == 1, "clear: receding on a hyperbola");
+  check(clear_of(R0, -1.5 * vesc, 0.01 * vesc, 1e9) == 0, "clear: approaching, periapse inside the reach: blocked");
+  check(clear_of(R0, 0, 0.8 * vc, 1e9) == 1, "clear: ellipse with periapse 941 m beyond the reach 121 m");
   /* periapse 50 m: from apoapse r0 the tangential speed v with r0 v^2 = 2 mu q/(r0 + q) */
   double q = 50, v = sqrt(2 * mu * q / (R0 * (R0 + q))), a = (R0 + q) / 2;
   double T = 2 * M_PI * sqrt(a * a * a / mu);
-  tc_check(clear_of(R0, 0, v, 0.6 * T) == 0, "clear: ellipse of periapse 50 m, end after its next periapse: blocked");
-  tc_check(clear_of(R0, 0, v, 0.3 * T) == 1, "clear: the same ellipse, end before it comes within reach (0.3 T)");
+  check(clear_of(R0, 0, v, 0.6 * T) == 0, "clear: ellipse of periapse 50 m, end after its next periapse: blocked");
+  check(clear_of(R0, 0, v, 0.3 * T) == 1, "clear: the same ellipse, end before it comes within reach (0.3 T)");
 }
 
 static void test_quiet(void)
@@ -196,19 +196,19 @@ static void test_quiet(void)
       if (t_quiet < 0 && eng_settle_quiet(&s)) t_quiet = t;
     }
     if (which == 0)
-      tc_check(!settled && t_quiet == par.window, "quiet: P swinging 3 %%: settled %d, quiet from t = %g s (want never, %g s)",
+      check(!settled && t_quiet == par.window, "quiet: P swinging 3 %%: settled %d, quiet from t = %g s (want never, %g s)",
                settled, t_quiet, par.window);
     else
-      tc_check(!settled && t_quiet < 0, "quiet: eps swinging: settled %d, quiet at %g s (want never, never)", settled, t_quiet);
+      check(!settled && t_quiet < 0, "quiet: eps swinging: settled %d, quiet at %g s (want never, never)", settled, t_quiet);
   }
 }
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   test_two_body();
   test_dumbbell();
   test_clear();
   test_quiet();
-  return tc_done();
+  return check_done();
 }

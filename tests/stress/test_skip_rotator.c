@@ -79,8 +79,7 @@ static double top_error(double max_angle, double T, eng_rigid *out)
   eng_rigid rb;
   char err[256];
   if (eng_rigid_init(&rb, &p, NULL, 0, err, sizeof err) != ENG_OK) {
-    printf("FAIL: init: %s\n", err);
-    exit(1);
+    check_bail("init: %s", err);
   }
   rb.max_angle = max_angle;
   /* principal moments from the construction: A about x (= y), C about z */
@@ -113,14 +112,14 @@ static void test_top(void)
 {
   double T = 1000; /* |w| ~ 3.2e-3: ~3 rad */
   double e1 = top_error(0.04, T, NULL), e2 = top_error(0.02, T, NULL);
-  tc_check(e2 > 0 && e1 / e2 > 12 && e1 / e2 < 20,
+  check(e2 > 0 && e1 / e2 > 12 && e1 / e2 < 20,
            "symmetric top: RK4 error ratio at max_angle 0.04/0.02 = %.3g (4th order: 16)", e1 / e2);
   eng_rigid rb;
   double e0 = top_error(1e-3, T, &rb);
-  tc_check(e0 < 1e-9, "symmetric top: relative position error at max_angle 1e-3 = %.3g (< 1e-9)", e0);
+  check(e0 < 1e-9, "symmetric top: relative position error at max_angle 1e-3 = %.3g (< 1e-9)", e0);
   double E0 = 0.5 * (rb.w0[0] * rb.L[0] + rb.w0[1] * rb.L[1] + rb.w0[2] * rb.L[2]);
   double E1 = 0.5 * (rb.w[0] * rb.L[0] + rb.w[1] * rb.L[1] + rb.w[2] * rb.L[2]);
-  tc_check(fabs(E1 / E0 - 1) < 1e-9, "symmetric top: rotational energy kept to %.3g (< 1e-9)", fabs(E1 / E0 - 1));
+  check(fabs(E1 / E0 - 1) < 1e-9, "symmetric top: rotational energy kept to %.3g (< 1e-9)", fabs(E1 / E0 - 1));
 }
 
 /* L of free particles about their centre of mass (spheres 0.4 m s^2). */
@@ -178,14 +177,14 @@ static void test_ssdem(void)
   char err[512];
   /* settle without spin: 300 contact times, the ring-down (restitution 0.55 per contact
    * time) is gone */
-  eng_sim *sim = tc_new(&cfg, &p);
+  eng_sim *sim = st_new(&cfg, &p);
   eng_status st = eng_sim_run(sim, 15000, NULL, 0, NULL, err, sizeof err);
-  if (st) { printf("FAIL: settle: %s\n", err); exit(1); }
+  if (st) { check_bail("settle: %s", err); }
   eng_particles q;
   st_alloc(&q, 6);
   const eng_particles *sp = eng_sim_particles(sim);
   for (int k = 0; k < 6; k++) {
-    size_t i = tc_find(sp, (uint64_t)k);
+    size_t i = st_find(sp, (uint64_t)k);
     q.x[k] = sp->x[i]; q.y[k] = sp->y[i]; q.z[k] = sp->z[i];
     q.m[k] = sp->m[i]; q.s[k] = sp->s[i];
   }
@@ -193,14 +192,14 @@ static void test_ssdem(void)
   double ax[3] = {1, 0.4, 0.8}, an = sqrt(1 + 0.16 + 0.64), w0[3];
   for (int k = 0; k < 3; k++) w0[k] = w * ax[k] / an;
   set_rigid_velocity(&q, w0);
-  sim = tc_new(&cfg, &q);
+  sim = st_new(&cfg, &q);
   const double T = 1000;
   long nsteps = (long)(T / cfg.h);
   st = eng_sim_run(sim, nsteps, NULL, 0, NULL, err, sizeof err);
-  if (st) { printf("FAIL: spin run: %s\n", err); exit(1); }
+  if (st) { check_bail("spin run: %s", err); }
   double t_run = nsteps * cfg.h;
   eng_rigid rb;
-  if (eng_rigid_init(&rb, &q, NULL, 0, err, sizeof err) != ENG_OK) { printf("FAIL: %s\n", err); exit(1); }
+  if (eng_rigid_init(&rb, &q, NULL, 0, err, sizeof err) != ENG_OK) { check_bail("%s", err); }
   eng_rigid_advance(&rb, t_run);
   eng_particles r;
   st_alloc(&r, 6);
@@ -211,7 +210,7 @@ static void test_ssdem(void)
   rot_axis(w0, w * t_run, Rc);
   sp = eng_sim_particles(sim);
   for (int k = 0; k < 6; k++) {
-    size_t i = tc_find(sp, (uint64_t)k);
+    size_t i = st_find(sp, (uint64_t)k);
     double d[3] = {sp->x[i] - r.x[k], sp->y[i] - r.y[k], sp->z[i] - r.z[k]};
     dev = fmax(dev, sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
     double r0[3] = {q.x[k], q.y[k], q.z[k]}, xc[3];
@@ -219,23 +218,23 @@ static void test_ssdem(void)
     double e[3] = {sp->x[i] - xc[0], sp->y[i] - xc[1], sp->z[i] - xc[2]};
     dev_const = fmax(dev_const, sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]));
   }
-  tc_check(dev < 10 * delta, "octahedron vs SSDEM after %.0f s: rigid rotator off by %.3g m (< 10 delta = %.3g m)",
+  check(dev < 10 * delta, "octahedron vs SSDEM after %.0f s: rigid rotator off by %.3g m (< 10 delta = %.3g m)",
            t_run, dev, 10 * delta);
-  tc_check(dev_const > 100 * delta, "octahedron: a constant-w0 rotation is off by %.3g m (> 100 delta = %.3g m)",
+  check(dev_const > 100 * delta, "octahedron: a constant-w0 rotation is off by %.3g m (> 100 delta = %.3g m)",
            dev_const, 100 * delta);
   double L0[3], L1[3];
   ang_mom(&q, L0);
   ang_mom(&r, L1);
   double Ln = sqrt(L0[0] * L0[0] + L0[1] * L0[1] + L0[2] * L0[2]);
   double dL = sqrt(pow(L1[0] - L0[0], 2) + pow(L1[1] - L0[1], 2) + pow(L1[2] - L0[2], 2));
-  tc_check(dL < 1e-12 * Ln, "rigid rotator keeps L of the particles to %.3g relative (< 1e-12)", dL / Ln);
+  check(dL < 1e-12 * Ln, "rigid rotator keeps L of the particles to %.3g relative (< 1e-12)", dL / Ln);
 
   /* 4. the one call for a scene, on this sim (at a sync point after the run) */
   long sync = eng_sim_sync_interval(sim);
   long steps_before = eng_sim_step_count(sim);
   if (steps_before % sync) {
     st = eng_sim_run(sim, sync - steps_before % sync, NULL, 0, NULL, err, sizeof err);
-    if (st) { printf("FAIL: %s\n", err); exit(1); }
+    if (st) { check_bail("%s", err); }
   }
   double t_a = eng_sim_time(sim);
   long step_a = eng_sim_step_count(sim);
@@ -254,9 +253,9 @@ static void test_ssdem(void)
   long skipped = -1;
   double t_switch = t_a + 3.3 * sync * cfg.h;
   st = eng_approach_skip(sim, t_switch, &skipped, err, sizeof err);
-  tc_check(st == ENG_OK && skipped == 3 * sync, "approach skip: status %s, skipped %ld steps (3 sync intervals = %ld): %s",
+  check(st == ENG_OK && skipped == 3 * sync, "approach skip: status %s, skipped %ld steps (3 sync intervals = %ld): %s",
            eng_status_name(st), skipped, 3 * sync, st ? err : "");
-  tc_check(eng_sim_step_count(sim) == step_a + skipped &&
+  check(eng_sim_step_count(sim) == step_a + skipped &&
                fabs(eng_sim_time(sim) - (t_a + skipped * cfg.h)) <= 1e-12 * eng_sim_time(sim),
            "approach skip: step %ld, t = %.9g s (expected %ld, %.9g s)", eng_sim_step_count(sim),
            eng_sim_time(sim), step_a + skipped, t_a + skipped * cfg.h);
@@ -267,15 +266,15 @@ static void test_ssdem(void)
   sp = eng_sim_particles(sim);
   double dmax = 0;
   for (size_t k = 0; k < 6; k++) {
-    size_t i = tc_find(sp, before.id[k]);
+    size_t i = st_find(sp, before.id[k]);
     dmax = fmax(dmax, fabs(sp->x[i] - before.x[k]) + fabs(sp->y[i] - before.y[k]) + fabs(sp->z[i] - before.z[k]));
   }
-  tc_check(dmax < 1e-9 * a, "approach skip: sim state is the rigid prediction (max |dx| = %.3g m)", dmax);
-  tc_check(eng_sim_contact_count(sim) == nrec0, "approach skip: %zu contacts kept (before %zu)",
+  check(dmax < 1e-9 * a, "approach skip: sim state is the rigid prediction (max |dx| = %.3g m)", dmax);
+  check(eng_sim_contact_count(sim) == nrec0, "approach skip: %zu contacts kept (before %zu)",
            eng_sim_contact_count(sim), nrec0);
   eng_sim_reset_max_overlap(sim);
   st = eng_sim_run(sim, 2000, NULL, 0, NULL, err, sizeof err);
-  tc_check(st == ENG_OK && eng_sim_max_overlap(sim) < 0.01 && eng_sim_contact_count(sim) == nrec0,
+  check(st == ENG_OK && eng_sim_max_overlap(sim) < 0.01 && eng_sim_contact_count(sim) == nrec0,
            "after the skip, SSDEM runs on: status %s, max overlap %.3g of a radius, %zu contacts",
            eng_status_name(st), eng_sim_max_overlap(sim), eng_sim_contact_count(sim));
   eng_sim_free(sim);
@@ -287,8 +286,8 @@ static void test_ssdem(void)
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   test_top();
   test_ssdem();
-  return tc_done();
+  return check_done();
 }

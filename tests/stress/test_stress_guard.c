@@ -29,27 +29,27 @@ static eng_sim *pair(double gap, double v, double k_n, double v_max, eng_config 
   cfg->mat.k_s = 2.0 / 7.0 * k_n;
   cfg->v_max = v_max;
   cfg->h = eng_contact_time(&cfg->mat, &p) / 30;
-  eng_sim *sim = tc_new(cfg, &p);
+  eng_sim *sim = st_new(cfg, &p);
   eng_particles_free(&p);
   return sim;
 }
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   char err[512];
   eng_config cfg;
   /* NaN injection */
   {
     eng_sim *sim = pair(0.5, 0, 3.9e9, 0, &cfg);
     eng_particles *p = eng_sim_particles_mut(sim);
-    size_t i = tc_find(p, 1);
+    size_t i = st_find(p, 1);
     fedisableexcept(FE_INVALID);
     p->vx[i] = NAN;
     err[0] = 0;
     eng_status st = eng_sim_run(sim, 10, NULL, 0, NULL, err, sizeof err);
-    tc_traps();
-    tc_check(st == ENG_ERR_NUMERICAL && strstr(err, "step 1") && strstr(err, "id 1") &&
+    check_traps();
+    check(st == ENG_ERR_NUMERICAL && strstr(err, "step 1") && strstr(err, "id 1") &&
                  strstr(err, "non-finite") && strstr(err, "probable cause"),
              "NaN velocity: %s: %s", eng_status_name(st), err);
     eng_sim_free(sim);
@@ -58,7 +58,7 @@ int main(void)
   {
     eng_sim *sim = pair(-1.2, 0, 3.9e9, 0, &cfg); /* centres 0.8 m apart: overlap 1.2 m = 1.2 radii */
     eng_status st = eng_sim_run(sim, 10, NULL, 0, NULL, err, sizeof err);
-    tc_check(st == ENG_ERR_NUMERICAL && strstr(err, "step 1") && strstr(err, "id 0") && strstr(err, "id 1") &&
+    check(st == ENG_ERR_NUMERICAL && strstr(err, "step 1") && strstr(err, "id 0") && strstr(err, "id 1") &&
                  strstr(err, "50 %"),
              "placed overlap: %s: %s", eng_status_name(st), err);
     eng_sim_free(sim);
@@ -70,7 +70,7 @@ int main(void)
     long n = (long)(0.01 / 60 / cfg.h) + (long)(tc / cfg.h) + 2;
     eng_status st = eng_sim_run(sim, n, NULL, 0, NULL, err, sizeof err);
     long at = eng_sim_step_count(sim);
-    tc_check(st == ENG_ERR_NUMERICAL && strstr(err, "50 %") && strstr(err, "id 0") && at < n,
+    check(st == ENG_ERR_NUMERICAL && strstr(err, "50 %") && strstr(err, "id 0") && at < n,
              "head-on at 60 m/s, k_N = 1e3: %s at step %ld of %ld: %s", eng_status_name(st), at, n, err);
     eng_sim_free(sim);
   }
@@ -83,9 +83,9 @@ int main(void)
     eng_config_default(&cfg);
     cfg.v_max = 100;
     cfg.h = eng_contact_time(&cfg.mat, &p) / 30;
-    eng_sim *sim = tc_new(&cfg, &p);
+    eng_sim *sim = st_new(&cfg, &p);
     eng_status st = eng_sim_run(sim, 10, NULL, 0, NULL, err, sizeof err);
-    tc_check(st == ENG_ERR_NUMERICAL && strstr(err, "step 1") && strstr(err, "id 1") && strstr(err, "v_max"),
+    check(st == ENG_ERR_NUMERICAL && strstr(err, "step 1") && strstr(err, "id 1") && strstr(err, "v_max"),
              "runaway at 150 m/s over v_max = 100: %s: %s", eng_status_name(st), err);
     eng_sim_free(sim);
     eng_particles_free(&p);
@@ -96,8 +96,8 @@ int main(void)
     double tc = eng_contact_time(&cfg.mat, eng_sim_particles(sim));
     long n = (long)(0.001 / cfg.h) + 3 * (long)(tc / cfg.h);
     eng_status st = eng_sim_run(sim, n, NULL, 0, NULL, err, sizeof err);
-    tc_check(st == ENG_OK, "gentle collision at 1 m/s runs clean: %s %s", eng_status_name(st), st ? err : "");
+    check(st == ENG_OK, "gentle collision at 1 m/s runs clean: %s %s", eng_status_name(st), st ? err : "");
     eng_sim_free(sim);
   }
-  return tc_done();
+  return check_done();
 }

@@ -45,7 +45,7 @@ static double mean_radius(const eng_particles *p)
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   const double s = 40, m = 4.0 / 3.0 * M_PI * s * s * s * 3850;
   const double dx = 2 * s, dy = sqrt(3.0) * s, dz = 2.0 / 3.0 * sqrt(6.0) * s;
   double X[3000][3];
@@ -71,7 +71,7 @@ int main(void)
   eng_config_default(&cfg);
   cfg.gravity = ENG_GRAVITY_DIRECT;
   cfg.h = eng_sim_default_h(&cfg.mat, &p);
-  eng_sim *sim = tc_new(&cfg, &p);
+  eng_sim *sim = st_new(&cfg, &p);
   char err[512];
   eng_energy e0, e;
   eng_sim_energy(sim, &e0);
@@ -80,12 +80,12 @@ int main(void)
   const long every = NSTEPS / 200;
   for (long k = every; k <= NSTEPS; k += every) {
     eng_status st = eng_sim_run(sim, every, NULL, 0, NULL, err, sizeof err);
-    if (st) { printf("FAIL: run: %s\n", err); return 1; }
+    if (st) check_bail("run: %s", err);
     eng_sim_energy(sim, &e);
     spring_max = fmax(spring_max, e.spring);
     double rise = (e.total - emin) / (0.025 * spring_max + 1e-9 * fabs(e.total));
     if (rise > worst_rise)
-      printf("step %ld: E - min(E) = %.4g J, spring %.4g J (max %.4g), kinetic %.4g J, grav %.6g J\n", k,
+      printf("# step %ld: E - min(E) = %.4g J, spring %.4g J (max %.4g), kinetic %.4g J, grav %.6g J\n", k,
              e.total - emin, e.spring, spring_max, e.kin_trans + e.kin_rot, e.grav);
     worst_rise = fmax(worst_rise, rise);
     emin = fmin(emin, e.total);
@@ -94,13 +94,13 @@ int main(void)
     if (k == NSTEPS / 2) r_half = mean_radius(eng_sim_particles(sim));
   }
   double r_end = mean_radius(eng_sim_particles(sim));
-  printf("N = %zu, %ld steps of h = %.4g s (%.3g h of sim time)\n", n, NSTEPS, cfg.h, NSTEPS * cfg.h / 3600);
-  tc_check(worst_dl < 1e-9, "angular momentum about the centre of mass: max relative drift %.3g (< 1e-9)", worst_dl);
-  tc_check(worst_rise <= 1, "energy never rises above its running minimum by more than the bound (worst %.3g of it)", worst_rise);
-  tc_check(e.total < e0.total, "energy dissipated: %.6g J -> %.6g J", e0.total, e.total);
-  tc_check(fabs(r_end / r_half - 1) < 1e-3, "settled state: mean radius %.6g m at half, %.6g m at end (|rel| %.2g < 1e-3)",
+  printf("# N = %zu, %ld steps of h = %.4g s (%.3g h of sim time)\n", n, NSTEPS, cfg.h, NSTEPS * cfg.h / 3600);
+  check(worst_dl < 1e-9, "angular momentum about the centre of mass: max relative drift %.3g (< 1e-9)", worst_dl);
+  check(worst_rise <= 1, "energy never rises above its running minimum by more than the bound (worst %.3g of it)", worst_rise);
+  check(e.total < e0.total, "energy dissipated: %.6g J -> %.6g J", e0.total, e.total);
+  check(fabs(r_end / r_half - 1) < 1e-3, "settled state: mean radius %.6g m at half, %.6g m at end (|rel| %.2g < 1e-3)",
            r_half, r_end, fabs(r_end / r_half - 1));
   eng_sim_free(sim);
   eng_particles_free(&p);
-  return tc_done();
+  return check_done();
 }

@@ -44,7 +44,7 @@ static eng_status oscillate(double wh, double v_max, double *growth, long *steps
   p.x[1] = 1 - xs / 2;
   p.vx[0] = -A * w / 2;
   p.vx[1] = A * w / 2;
-  eng_sim *sim = tc_new(&cfg, &p);
+  eng_sim *sim = st_new(&cfg, &p);
   eng_particles *q = eng_sim_particles_mut(sim);
   /* the stored forces are those of the 100 kg spheres; at the 1 kg static overlap the
    * contact force k x_s balances the pull m c exactly, so the force on each is zero */
@@ -71,18 +71,18 @@ static eng_status oscillate(double wh, double v_max, double *growth, long *steps
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   double g;
   long n;
   eng_status st = oscillate(1.9, 0, &g, &n);
-  tc_check(st == ENG_OK && g < 5, "w h = 1.9: %s after %ld steps, amplitude %.3g x initial (< 5)",
+  check(st == ENG_OK && g < 5, "w h = 1.9: %s after %ld steps, amplitude %.3g x initial (< 5)",
            eng_status_name(st), n, g);
   st = oscillate(2.1, 0, &g, &n);
-  tc_check(st == ENG_ERR_NUMERICAL || g > 1e3, "w h = 2.1: %s after %ld steps, amplitude %.3g x initial (blown up: guard or > 1e3)",
+  check(st == ENG_ERR_NUMERICAL || g > 1e3, "w h = 2.1: %s after %ld steps, amplitude %.3g x initial (blown up: guard or > 1e3)",
            eng_status_name(st), n, g);
 
   st = oscillate(2.1, 1.0, &g, &n);
-  tc_check(st == ENG_ERR_NUMERICAL && n < 2000, "w h = 2.1 with v_max = 1 m/s: %s after %ld steps (guard within 2000)",
+  check(st == ENG_ERR_NUMERICAL && n < 2000, "w h = 2.1 with v_max = 1 m/s: %s after %ld steps (guard within 2000)",
            eng_status_name(st), n);
 
   const double kn[2] = {3.9e9, 3.9e10};
@@ -106,9 +106,9 @@ int main(void)
     eng_status s2 = eng_config_check(&cfg, &p, err, sizeof err);
     char want[64];
     snprintf(want, sizeof want, "%.3g s", tc / 10);
-    tc_check(s1 == ENG_OK && s2 == ENG_ERR_TIMESTEP && strstr(err, "t_contact/10") && strstr(err, want),
+    check(s1 == ENG_OK && s2 == ENG_ERR_TIMESTEP && strstr(err, "t_contact/10") && strstr(err, want),
              "k_N = %.2g: h = t_c/10 = %.4g s accepted, just above refused: %s", kn[a], tc / 10, err);
     eng_particles_free(&p);
   }
-  return tc_done();
+  return check_done();
 }

@@ -4,7 +4,7 @@
 # usage: check_rules.sh SOURCE_ROOT LIB:PREFIX [LIB:PREFIX ...]
 set -u
 root=$1; shift
-fail=0
+. "$root/tests/common/tap.sh"
 for spec in "$@"; do
   lib=${spec%%:*}; prefix=${spec##*:}
   [ -f "$lib" ] || continue
@@ -13,20 +13,19 @@ for spec in "$@"; do
   bad=$(nm -g --defined-only "$lib" 2>/dev/null | awk 'NF == 3 && $2 ~ /[TDBR]/ {print $3}' \
         | grep -v "^${prefix}" | grep -v "^__odr_asan" | sort -u)
   if [ -n "$bad" ]; then
-    echo "not ok: $(basename "$lib") exports symbols without the ${prefix} prefix:"; echo "$bad"
-    fail=1
+    not_ok "$(basename "$lib") exports symbols without the ${prefix} prefix:"; sed 's/^/# /' <<< "$bad"
   else
-    echo "ok: $(basename "$lib") symbols all start with ${prefix}"
+    ok "$(basename "$lib") symbols all start with ${prefix}"
   fi
 done
 # engine/ never does I/O: no stdio streams, no file descriptors, no printing to the terminal
 io=$(grep -nE '\b(fopen|fprintf|printf|puts|fputs|fwrite|fread|open|write|read|exit|abort)\s*\(' \
        "$root"/engine/*.c 2>/dev/null | grep -vE 'snprintf|vsnprintf' || true)
-if [ -n "$io" ]; then echo "not ok: engine/ does I/O:"; echo "$io"; fail=1
-else echo "ok: engine/ does no I/O"; fi
+if [ -n "$io" ]; then not_ok "engine/ does I/O:"; sed 's/^/# /' <<< "$io"
+else ok "engine/ does no I/O"; fi
 # only db/ contains SQL text
 sql=$(grep -lE '"[^"]*\b(SELECT|INSERT INTO|UPDATE [a-z_]+ SET|CREATE TABLE|DELETE FROM)\b' \
         "$root"/engine/*.c "$root"/worker/*.c "$root"/scheduler/*.c 2>/dev/null || true)
-if [ -n "$sql" ]; then echo "not ok: SQL outside db/:"; echo "$sql"; fail=1
-else echo "ok: SQL only in db/"; fi
-exit $fail
+if [ -n "$sql" ]; then not_ok "SQL outside db/:"; sed 's/^/# /' <<< "$sql"
+else ok "SQL only in db/"; fi
+tap_done

@@ -7,4 +7,4 @@ foreach pair : [[libwrk, 'wrk_'], [libwrkcanon, 'wrk_'], [libdb, 'db_'], [libsch
 endforeach
 test('house_rules', find_program('check_rules.sh'),
   args: [meson.project_source_root()] + style_libs,
-  depends: style_deps, suite: 'unit')
+  depends: style_deps, suite: 'unit', protocol: 'tap')

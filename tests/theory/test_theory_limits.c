@@ -32,11 +32,8 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include "engine.h"
+#include "../common/check.h"
 
-static int failures = 0;
-#define CHECK(cond, ...) do { if (!(cond)) { failures++; printf("not ok: " __VA_ARGS__); \
-  printf("\n"); } } while (0)
 
 /* the defining integral alpha beta int du / ((u + ax^2) Delta(u)), axis squares sq[3] */
 static double integrand(double w, const double sq[3], int axis)
@@ -86,10 +83,10 @@ static void test_coeffs(void)
 static void test_sphere_spin(void)
 {
   double lo, hi;
-  char err[256];
+  char err[256] = "";
   CHECK(eng_theory_spin_limits(90.0, 1.0, 1.0, &lo, &hi, err, sizeof err) == ENG_OK, "%s", err);
   printf("# sphere, phi = 90: Omega_hat in [%.17g, %.17g]\n", lo, hi);
-  CHECK(lo == 0.0 && fabs(hi - 1.0) <= 1e-14, "sphere at phi = 90: limit %.17g != 1", hi);
+  CHECK(lo == 0.0 && fabs(hi - 1.0) <= 1e-14, "sphere at phi = 90: limit %.17g = 1", hi);
   const double phis[3] = {18.0, 27.0, 32.0};
   for (int j = 0; j < 3; j++) {
     double s = eng_theory_dp_slope(phis[j]);
@@ -108,7 +105,7 @@ static void test_sphere_spin(void)
     prev = hi;
   }
   eng_theory_spin_limits(18.0, 0.3, 0.3, &lo, &hi, err, sizeof err);
-  CHECK(lo > 0.0, "prolate 1:0.3 at 18 deg needs spin to stand, got lower limit %g", lo);
+  CHECK(lo > 0.0, "prolate 1:0.3 at 18 deg needs spin to stand: lower limit %g > 0", lo);
 }
 
 static void test_d_limit(void)
@@ -116,7 +113,7 @@ static void test_d_limit(void)
   const double RE = ENG_EARTH_RADIUS, M = ENG_EARTH_MASS, rho = 2470.0, P = 4.3 * 3600.0;
   const double phis[3] = {18.0, 27.0, 32.0}, paper[3] = {2.5, 2.1, 1.9};
   const double k = 4.0 * M_PI * ENG_G * rho / 3.0, w = 2.0 * M_PI / P, W = w * w / k;
-  char err[256];
+  char err[256] = "";
   for (int j = 0; j < 3; j++) {
     double d, s = eng_theory_dp_slope(phis[j]);
     CHECK(eng_theory_d_limit(phis[j], P, rho, M, RE, &d, err, sizeof err) == ENG_OK, "%s", err);
@@ -140,7 +137,7 @@ static void test_d_limit(void)
 static void test_roche(void)
 {
   double b, c, mu, d;
-  char err[256];
+  char err[256] = "";
   CHECK(eng_theory_roche_critical(&b, &c, &mu, err, sizeof err) == ENG_OK, "%s", err);
   /* planet of density rho_p = rho: the distance unit (rho_p/rho)^(1/3) R_p = R_p */
   const double rho = 1000.0, Rp = 1.0e7, Mp = rho * 4.0 / 3.0 * M_PI * Rp * Rp * Rp;
@@ -160,14 +157,14 @@ static void test_roche(void)
     eng_theory_roche_member(others[j], &bo, &muo, err, sizeof err);
     CHECK(eng_theory_d_limit_ellipsoid(0.001, bo, others[j], ENG_THEORY_SYNCHRONOUS, rho, Mp,
                                        &dd, err, sizeof err) == ENG_OK, "%s", err);
-    CHECK(dd > d, "member c/a=%g fails at %g R_p, inside the critical %g", others[j],
+    CHECK(dd > d, "member c/a=%g fails at %g R_p, outside the critical %g", others[j],
           dd / Rp, d / Rp);
   }
 }
 
 static void expect_bad(eng_status st, const char *err, const char *field)
 {
-  CHECK(st == ENG_ERR_CONFIG && strstr(err, field), "bad input not named %s: \"%s\"", field,
+  CHECK(st == ENG_ERR_CONFIG && strstr(err, field), "bad input named %s: \"%s\"", field,
         err);
   printf("# %s\n", err);
 }
@@ -202,12 +199,11 @@ static void test_bad_input(void)
 
 int main(void)
 {
-  feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
+  check_traps();
   test_coeffs();
   test_sphere_spin();
   test_d_limit();
   test_roche();
   test_bad_input();
-  printf(failures ? "FAIL (%d)\n" : "ok\n", failures);
-  return failures ? 1 : 0;
+  return check_done();
 }

@@ -3,12 +3,10 @@ set -u
 W=$(realpath "$1") J=$(realpath "$2") SRC=$(realpath "$3")
 T=$(mktemp -d /tmp/rubble-wtest-XXXXXX)
 export RUBBLE_PACKINGS=$T/packings
-fails=0
 trap 'rm -rf "$T"' EXIT
-ok() { echo "ok - $*"; }
-fail() { echo "not ok - $*"; fails=$((fails + 1)); }
-check() { local what=$1; shift; if "$@"; then ok "$what"; else fail "$what"; fi; }
-done_tests() { [ "$fails" -eq 0 ] && echo "all passed" || echo "$fails failed"; exit $((fails > 0)); }
+. "$SRC/tests/common/tap.sh" # check, eq, ok, not_ok, note, tap_done
+fail() { not_ok "$@"; }
+done_tests() { tap_done; }
 
 # tiny_job ID [EXTRA_RUN_FIELDS]: ~60 HCP particles, a short hyperbolic flyby starting at
 # 2 Earth radii (q = 1.6), ending 72 s after periapse: a fraction of a second of CPU.

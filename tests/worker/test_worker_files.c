@@ -23,7 +23,7 @@
 #include "pilecache.h"
 #include "series.h"
 #include "snapshot.h"
-#include "tap.h"
+#include "../common/check.h"
 
 #define N 1000
 
@@ -305,6 +305,6 @@ int main(void)
   eng_particles_free(&p);
   char cmd[600];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  if (!tap_fail && system(cmd) != 0) return 1;
-  return TAP_DONE();
+  if (!check_failures && system(cmd) != 0) return 1;
+  return check_done();
 }

@@ -16,7 +16,7 @@
 #include <string.h>
 #include <unistd.h>
 #include "pile.h"
-#include "tap.h"
+#include "../common/check.h"
 
 /* The job's numerics as worker/scene.c setup_sim makes them (tide is switched off by the
  * health check itself). */
@@ -217,5 +217,5 @@ int main(void)
   char cmd[200];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
-  return TAP_DONE();
+  return check_done();
 }

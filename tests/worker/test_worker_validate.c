@@ -13,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "job.h"
-#include "tap.h"
+#include "../common/check.h"
 
 #define MIN_ENC "\"encounter\":{\"q\":1.6,\"v_inf\":6}"
 
@@ -206,5 +206,5 @@ int main(int argc, char **argv)
   CHECK(n == 0 && fabs(job.body.particle_radius - 500 * cbrt(0.641 / 1000)) < 1e-9, "N -> particle radius by the RCP packing fraction: %g", job.body.particle_radius);
   wrk_job_free(&job);
   free(m);
-  return TAP_DONE();
+  return check_done();
 }
