@@ -7,6 +7,8 @@ import glob
 import os
 import sys
 
+from tap import check, done  # tests/ecosystem/tap.py, beside this file
+
 import h5py
 import numpy as np
 from paraview import servermanager as sm
@@ -14,15 +16,6 @@ from paraview import simple
 from vtk.numpy_interface import dataset_adapter as dsa
 
 run = sys.argv[1]
-n = 0
-fails = 0
-
-
-def check(ok, what):
-    global n, fails
-    n += 1
-    fails += 0 if ok else 1
-    print(("ok" if ok else "not ok") + " %d - %s" % (n, what))
 
 
 ARRAYS = ["Velocities", "Spins", "Masses", "Radii", "ParticleIDs", "ClumpIDs"]
@@ -66,5 +59,4 @@ with h5py.File(snaps[0][:-4] + ".h5", "r") as f0, h5py.File(last[:-4] + ".h5", "
           "the first and last snapshots differ (the time step read below is the last)")
 reader.UpdatePipeline(want[-1])
 compare(sm.Fetch(reader), last[:-4] + ".h5", "series.xmf at t = %g s" % want[-1])
-print("1..%d" % n)
-sys.exit(1 if fails else 0)
+done()

@@ -7,16 +7,9 @@ import re
 import sqlite3
 import sys
 
+from tap import check, done  # tests/ecosystem/tap.py, beside this file
+
 doc, schema = sys.argv[1], sys.argv[2]
-n = 0
-fails = 0
-
-
-def check(ok, what):
-    global n, fails
-    n += 1
-    fails += 0 if ok else 1
-    print(("ok" if ok else "not ok") + " %d - %s" % (n, what))
 
 
 blocks = re.findall(r"```python\n(.*?)```", open(doc).read(), re.S)
@@ -61,5 +54,4 @@ n_lr = ns.get("n_lr")
 check(n_lr is not None and n_lr.dtype.kind == "i" and int(n_lr[-1]) > 0,
       "h5py: series NumberLR comes as integers")
 check(n_lr is not None and len(ns["t"]) == len(n_lr) > 0, "h5py: a time series with rows")
-print("1..%d" % n)
-sys.exit(1 if fails else 0)
+done()
