@@ -155,6 +155,28 @@ static void test_snapshot(const char *dir, const eng_particles *p)
         "XDMF sidecars written");
 }
 
+/* Files written before the strings became variable-length (pile caches, checkpoints) hold
+ * fixed-length ASCII attributes: they still read back. */
+static void test_fixed_strings(const char *dir)
+{
+  char path[512];
+  snprintf(path, sizeof path, "%s/fixed.h5", dir);
+  const char *text = "pile v3 phys v2 packing=hcp";
+  hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t t = H5Tcopy(H5T_C_S1), s = H5Screate(H5S_SCALAR);
+  H5Tset_size(t, strlen(text) + 1);
+  hid_t a = H5Acreate2(f, "key", t, s, H5P_DEFAULT, H5P_DEFAULT);
+  int wrote = a >= 0 && H5Awrite(a, t, text) >= 0;
+  H5Aclose(a);
+  H5Sclose(s);
+  H5Tclose(t);
+  char *back = wrote ? wrk_h5_attr_read_str(f, "key") : NULL;
+  CHECK(back && strcmp(back, text) == 0, "a fixed-length string attribute reads back: %s",
+        back ? back : "(none)");
+  free(back);
+  H5Fclose(f);
+}
+
 static void test_series(const char *dir)
 {
   char path[512], err[512];
@@ -300,6 +322,7 @@ int main(void)
   make_particles(&p);
   test_snapshot(dir, &p);
   test_series(dir);
+  test_fixed_strings(dir);
   test_checkpoint(dir, &p);
   test_pilecache(dir, &p);
   eng_particles_free(&p);
