@@ -2,8 +2,8 @@
  * |r_i - r_j| <= L (s_i + s_j), L = 1.1).
  *
  * Two touching-sphere clumps whose nearest spheres (radius r) are a surface gap g apart
- * have those spheres' centres 2r + g apart, linked exactly when g <= 0.2 r. The issue's
- * "0.2 r -> two clumps" sits exactly on that threshold (2.2 r = 1.1 * 2r), where rounding
+ * have those spheres' centres 2r + g apart, linked exactly when g <= 0.2 r. A gap of
+ * exactly 0.2 r sits exactly on that threshold (2.2 r = 1.1 * 2r), where rounding
  * decides, so we test g = 0.21 r (two clumps, 5 % beyond the threshold) and g = 0.19 r
  * and 0.05 r (one clump).
  *

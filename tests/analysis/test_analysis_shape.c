@@ -26,7 +26,7 @@
  * the ellipsoid's volume uniformly (one site per Voronoi cell of volume 4 sqrt(2) r^3), with
  * a surface sampling error of relative order (r / C) ~ 5 % at worst on a single moment and
  * much less on average, and each sphere's own 0.4 m r^2 adds r^2 to every a_eq^2
- * (relative (r/C)^2/2 = 0.1 %). The issue's 3 % bound is the acceptance criterion. */
+ * (relative (r/C)^2/2 = 0.1 %). The 3 % bound is the acceptance criterion. */
 #include "../common/check.h"
 
 static void rotation(double R[3][3])

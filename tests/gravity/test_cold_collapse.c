@@ -4,7 +4,7 @@
  * centre at the free-fall time t_ff = sqrt(3 pi/(32 G rho)). With N points the
  * collapse is stopped by the Poisson density fluctuations (the core bounces at a
  * radius ~R N^-1/3, Aarseth, Lin & Papaloizou 1988) and the half-mass radius r50 has
- * its first minimum at t_ff to within a few percent: the issue asks for 10 %.
+ * its first minimum at t_ff to within a few percent: the check asks for 10 %.
  *
  * Why contacts do not matter here: N = 200 spheres of radius s = 2 m in R = 1 km
  * would fill a ball of only ~14 m, against the ~60-200 m bounce radius, so only a few

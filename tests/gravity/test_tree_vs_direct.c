@@ -4,7 +4,7 @@
  * after the quadrupole; the first neglected (octupole) term is ~(b/d)^3 <= theta^3 of
  * the monopole, so the RMS relative error must fall monotonically as theta falls
  * (0.9 -> 0.3 is a factor ~27 in theta^3: far more than sampling noise between
- * thetas), and the issue requires < 2e-3 at theta = 0.5. At theta = 0.01 no cell of a
+ * thetas), and the acceptance bound is < 2e-3 at theta = 0.5. At theta = 0.01 no cell of a
  * 1 km ball passes (it would need d > 100 b), so the tree is the exact softened pair
  * sum in another order: equal to direct summation to the kernels' round-off. With
  * unit round-off eps (eng_tree_kernel_eps: 2^-53, or 2^-24 for the AVX-512 float

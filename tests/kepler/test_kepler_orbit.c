@@ -6,13 +6,13 @@
  * periapse from the elements alone, r = (q, 0, 0), v = (0, sqrt(GM (1+e)/q), 0) (vis-viva
  * at periapse), so it shares no code with engine/kepler.c. Per-step tolerance 1e-17
  * relative: over ~1e3 steps the global error stays ~1e-14, far below the 1e-9 check,
- * which is the issue's accuracy figure for the analytic solver.
+ * which is the accuracy required of the analytic solver.
  *
  * Energy and angular momentum of eng_orbit_state: each of x, y, vx, vy comes from ~10
  * correctly rounded operations on the elements (relative error <= ~10 eps each, the
  * library sinh/cosh/sin/cos adding ~1 ulp), so v^2/2 - GM/r is off by at most
  * ~40 eps (v^2/2 + GM/r) and x vy - y vx by ~40 eps (|x vy| + |y vx|). The check uses
- * 256 eps of those scales: a few hundred ulps, as stated in the issue; an error in the
+ * 256 eps of those scales: a few hundred ulps; an error in the
  * formulas (a wrong sign, a wrong semi-axis) is of order 1 and fails it.
  *
  * Time to periapse: integrating back from periapse for the analytic time_to_peri(r0)

@@ -11,7 +11,7 @@
  * tolerance 1e-14 relative: eng_tide_accel is double, so its round-off ~1e-16 of the tide
  * sets the floor) from the start at 25 R_E through periapse to the same distance out.
  *
- * Tolerance 1e-8 relative to |r| (the issue's figure). Budget: the oracle subtracts two
+ * Tolerance 1e-8 relative to |r| (the required accuracy). Budget: the oracle subtracts two
  * vectors of size |R| <= 1.6e8 m, each accurate to ~1e-15 relative (test 3), so ~2e-7 m
  * absolute on |r| >= 3e3 m: ~1e-10; the integrator's global error ~1e-12. A tide with the
  * frame acceleration left out, or a tidal (quadrupole) expansion in place of the exact

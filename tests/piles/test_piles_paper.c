@@ -3,7 +3,7 @@
  * HCP r = 40 m and 60 m (docs/design.md carving, wholly inside): N from the lattice, packing
  * N (r/R)^3, bulk 3.34 g/cm^3 x packing; settled period within 1 % of P0 (L is conserved
  * through the spin-up and the body barely deforms).
- * RCP r = 40 m: the issue's target packing >= 0.62 (the paper: 0.641 at N = 10,011), so
+ * RCP r = 40 m: the target packing >= 0.62 (the paper: 0.641 at N = 10,011), so
  * N = packing (R/r)^3 >= 9,688; particle density 3.85 g/cm^3, bulk = 3.85 x packing;
  * settled period within 1 % of P0.
  * One hour at P0 with (mu_S, beta) = (0.2, 0.3) at the paper's N (RCP r = 40 m; ~92,000

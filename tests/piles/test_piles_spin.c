@@ -7,7 +7,7 @@
  * cohesionless sphere at phi = 18 deg (Holsapple 2007: ~0.6), so the settled pile is in
  * static equilibrium: nothing flows, the inertia tensor stays put, and L = I w is conserved
  * (the integrator conserves it to rounding plus the tree's small torque errors), so the
- * period stays within the 1 % the issue allows. The thresholds are the issue's.
+ * period stays within the 1 % allowed (the acceptance thresholds).
  * The spin-up itself conserves L from the rigid start, so the settled period must also be
  * within 1 % of P0 (deformation during settling changes I by far less).
  * Reduced N (r = 150 m: N ~ 150-200) keeps the hour at ~14,000 steps of h = t_c/30. */
