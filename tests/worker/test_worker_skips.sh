@@ -4,7 +4,7 @@
 #   reaches f = 0.1 of its surface gravity (d = r (2 M_p/(f M_b))^(1/3) ~ 4.2 R_E for this
 #   6e12 kg, 1.07 km body), then full SSDEM. Same step count as the full run (the skip
 #   advances the step counter), skips = ["approach_rigid"], and the outcome within the
-#   issue-7 tolerance (|d eps| <= 0.02, |dP/P0| <= 0.02) of the full run: the neglected
+#   accuracy-benchmark tolerance (|d eps| <= 0.02, |dP/P0| <= 0.02) of the full run: the neglected
 #   tidal torque changes the spin by <~ (3/4) f (w_b/w)^2 (B-A)/C, under 1e-2 here.
 # - run.end = settled: ends before the cap with end_criterion = settled; SIGTERM + resume
 #   of such a run is bit-identical (the tracker travels in the checkpoint).
@@ -62,7 +62,7 @@ echo "{\"id\":\"se3\",\"encounter\":{\"q\":1.6,\"v_inf\":6,\"start_distance\":2.
 check "settled with a cap before settle_min: runs to the cap, end_criterion fixed" [ "$("$J" get "$T/out_se3" result settings.end_criterion)" = fixed_time_after_periapse ]
 # numerics.departure_f: once the remnant is quiet and the tide below f = 0.01 (~7 R_E
 # here), the body rides to the fixed end (8 h) as a rigid body; same step count and end
-# time as the full run, and the outcome within the issue-7 tolerance of it (it deforms
+# time as the full run, and the outcome within the accuracy-benchmark tolerance of it (it deforms
 # only: a rigid body's eps is exact, its P swings by the wobble it carries)
 de_job() { # ID DEPARTURE_F
   echo "{\"id\":\"$1\",\"encounter\":{\"q\":1.6,\"v_inf\":6,\"start_distance\":2.0},\"body\":{\"packing\":\"hcp\",\"particle_radius\":200},\"numerics\":{\"approach_f\":0,\"gravity_every\":1,\"departure_f\":$2},\"run\":{\"end_after_periapse\":8,\"end\":\"fixed\",\"settle_window\":600,\"settle_min_after_periapse\":0.1,\"series_every\":60,\"checkpoint_every\":0.1},\"output\":{\"dir\":\"$T/runs\"}}"
