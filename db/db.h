@@ -1,4 +1,4 @@
-/* libdb: the only code that speaks SQL (DESIGN section 5). The campaign database:
+/* libdb: the only code that speaks SQL (docs/design.md section 5). The campaign database:
  * schema and migrations, the job queue, results and fragments, and read-only queries
  * of the `outcomes` view. Only the scheduler process opens a database for writing.
  *
@@ -13,8 +13,8 @@
 
 #include <stddef.h>
 
-#define DB_SCHEMA_VERSION 3 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
-                             * 3: and departure_f */
+#define DB_SCHEMA_VERSION 4 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
+                             * 3: and departure_f; 4: defaults from results.settings */
 
 enum {
   DB_OK = 0,

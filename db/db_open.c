@@ -12,8 +12,8 @@
  * schema change, appended here when DB_SCHEMA_VERSION and schemas/schema.sql are bumped
  * together. Views hold no data: after any migration they are made anew from schema.sql
  * (recreate_views), so a change of the outcomes view alone needs no statement here.
- * 1 -> 2 and 2 -> 3: the outcomes view only. */
-static const char *const migrations[] = {NULL, NULL};
+ * 1 -> 2, 2 -> 3 and 3 -> 4: the outcomes view only. */
+static const char *const migrations[] = {NULL, NULL, NULL};
 
 /* DROP and CREATE again the outcomes view, taking its text from the embedded schema. */
 static int recreate_views(db *d, char *err, size_t errlen) {
@@ -115,7 +115,7 @@ int db_open(db **out, const char *path, int create, char *err, size_t errlen) {
   }
   /* WAL: readers (sqlite3, pandas) never block the one writer; busy_timeout waits out
    * a reader's checkpoint instead of failing; FULL makes every commit durable, which
-   * is what "done" needs (DESIGN section 5). */
+   * is what "done" needs (docs/design.md section 5). */
   sqlite3_busy_timeout(d->h, 10000);
   int rc = db_exec(d, "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; "
                       "PRAGMA foreign_keys = ON;", err, errlen);

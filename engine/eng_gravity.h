@@ -1,13 +1,15 @@
-/* Self-gravity: Barnes-Hut tree and direct summation (DESIGN section 3.3), and the
+/* Self-gravity: Barnes-Hut tree and direct summation (docs/design.md section 3.3), and the
  * slow-force interface the integrator calls every K steps (r-RESPA outer force).
  * Included by engine.h after eng_sim.h.
  *
- * Softening (DESIGN section 7, as pkdgrav): the cubic-spline kernel of Monaghan &
+ * Softening (docs/design.md section 7, as pkdgrav): the cubic-spline kernel of Monaghan &
  * Lattanzio (1985) in the force/potential form of Hernquist & Katz (1989) / GADGET-2,
  * with softening length eps_ij = (s_i + s_j)/2 and support h_ij = 2 eps_ij = s_i + s_j.
  * The pair force is exactly Newtonian for r >= s_i + s_j, so touching or separated
  * spheres feel G m_i m_j / r^2 exactly; only overlapping pairs feel softened gravity
  * (at r -> 0 the potential is -1.4 G m_i m_j / eps_ij and the force goes to zero). */
+/* engine.h includes every eng_*.h in the order of their types: start from it */
+#include "engine.h"
 #ifndef RUBBLE_ENG_GRAVITY_H
 #define RUBBLE_ENG_GRAVITY_H
 

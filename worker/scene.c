@@ -1,4 +1,4 @@
-/* The scene: pile -> encounter -> outcome (issue 5 "The scene"). */
+/* The scene: pile -> encounter -> outcome (docs/design.md section 4). */
 #define _GNU_SOURCE
 #include <math.h>
 #include <stdio.h>
@@ -49,7 +49,7 @@ typedef struct run {
   struct { char name[32]; int index; double fraction; } stage; /* pile build, reported */
   int stop;                /* STOP_* requested by the callback */
   long resumed_from;       /* step, or -1 */
-  /* skips (DESIGN 3.7, eng_skip.h); their state travels in the checkpoint */
+  /* skips (docs/design.md 3.7, eng_skip.h); their state travels in the checkpoint */
   int approach_pending;    /* rigid approach still to be tried (before the first step) */
   struct { double skipped, t_switch; } approach; /* steps skipped, switch time (s) */
   int settle_on;           /* run.end = "settled" */
@@ -381,8 +381,8 @@ static int series_row(run *r, char *err, size_t errlen)
   double R[3], t = eng_sim_time(r->sim);
   eng_orbit_state(&r->enc.orbit, t, R, NULL);
   double d = sqrt(pow(R[0] + sh.com[0], 2) + pow(R[1] + sh.com[1], 2) + pow(R[2] + sh.com[2], 2));
-  wrk_series_row row = {t, (double)eng_sim_step_count(r->sim), d, sh.eps, sh.alpha1, sh.alpha2,
-                        sh.period, sh.omega_hat, sh.mass, (double)sh.n, kin};
+  wrk_series_row row = {t, eng_sim_step_count(r->sim), d, sh.eps, sh.alpha1, sh.alpha2,
+                        sh.period, sh.omega_hat, sh.mass, (int64_t)sh.n, kin};
   char path[4200];
   snprintf(path, sizeof path, "%s/series.h5", r->dir);
   int rc = wrk_series_append(path, &row, err, errlen);
@@ -436,6 +436,8 @@ static cJSON *settings_json(const run *r)
   cJSON_AddStringToObject(s, "pile_cache", r->pile.cache_hit ? "hit" : "miss");
   cJSON_AddStringToObject(s, "pile_builder", r->pile.builder);
   cJSON_AddNumberToObject(s, "resumed_from_step", (double)r->resumed_from);
+  /* the job with every default filled in: what it ran with, for the outcomes view */
+  cJSON_AddItemToObject(s, "resolved", cJSON_Parse(r->resolved));
   cJSON *hl = cJSON_AddObjectToObject(s, "health");
   cJSON_AddNumberToObject(hl, "n_steps", (double)r->pile.health_steps);
   cJSON_AddNumberToObject(hl, "t_s", (double)r->pile.health_steps * cfg->h);
@@ -825,7 +827,7 @@ wrk_job_rc wrk_scene_run(const wrk_job *job, wrk_ctx *ctx)
     wrk_proto_error(job->id, kind, err, NULL);
     rc = job_rc(kind);
   } else {
-    /* numerical health (DESIGN 3.6): the settled pile alone under this job's numerics,
+    /* numerical health (docs/design.md 3.6): the settled pile alone under this job's numerics,
      * cached beside the pile per numerics (a hit has the bits of a recomputation) */
     if (wrk_pile_health_cached(eng_sim_config(r.sim), &pile, WRK_HEALTH_STEPS, ctx->packings,
                                &r.pile, &r.health_hit, on_health, &r, err, sizeof err) != 0 &&

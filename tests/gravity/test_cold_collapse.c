@@ -1,10 +1,10 @@
-/* Cold collapse of a uniform sphere through the integrator (issue 3, test 6).
+/* Cold collapse of a uniform sphere through the integrator.
  *
  * A pressureless uniform ball at rest collapses homologously: every shell reaches the
  * centre at the free-fall time t_ff = sqrt(3 pi/(32 G rho)). With N points the
  * collapse is stopped by the Poisson density fluctuations (the core bounces at a
  * radius ~R N^-1/3, Aarseth, Lin & Papaloizou 1988) and the half-mass radius r50 has
- * its first minimum at t_ff to within a few percent: the issue asks for 10 %.
+ * its first minimum at t_ff to within a few percent: the check asks for 10 %.
  *
  * Why contacts do not matter here: N = 200 spheres of radius s = 2 m in R = 1 km
  * would fill a ball of only ~14 m, against the ~60-200 m bounce radius, so only a few
@@ -20,7 +20,7 @@
  * below the integrator's 50 % guard. A 30 m Verlet skin keeps neighbour rebuilds rare
  * at these speeds. Gravity is the tree (theta 0.5), every K = 10 steps (r-RESPA),
  * t_ff = 1000 s; the run stops at 1.2 t_ff (the minimum must come before). */
-#include "gtest.h"
+#include "../common/check.h"
 
 #define NP 200
 
@@ -47,12 +47,12 @@ static double r50(const eng_particles *p)
 
 int main(void)
 {
-  gt_traps();
+  check_traps();
   const double R = 1000.0, s = 2.0, t_ff = 1000.0, G = ENG_G;
   const double rho = 3.0 * M_PI / (32.0 * G * t_ff * t_ff);
   const double M = rho * 4.0 / 3.0 * M_PI * R * R * R;
   eng_particles p;
-  gt_uniform_sphere(&p, NP, R, M, s, 2024);
+  check_uniform_ball(&p, NP, R, M, s, 2024);
   double v = 2.9 * R / t_ff, h = 0.157 * s / (6.0 * v), tc = 10.0 * h;
   eng_config c;
   eng_config_default(&c);
@@ -63,7 +63,7 @@ int main(void)
   c.mat.mu_t = 0.0;
   c.skin = 30.0;
   double mu = 0.5 * p.m[0], le = log(c.mat.eps_n);
-  c.mat.k_n = mu * (M_PI * M_PI + le * le) / (tc * tc);   /* DESIGN section 7: t_c */
+  c.mat.k_n = mu * (M_PI * M_PI + le * le) / (tc * tc);   /* docs/design.md section 7: t_c */
   c.mat.k_s = 2.0 / 7.0 * c.mat.k_n;
   c.h = h;
   c.gravity = ENG_GRAVITY_TREE;
@@ -90,6 +90,6 @@ int main(void)
         tmin / t_ff);
   CHECK(rmin < 0.3 * r0, "the sphere did collapse (r50 %.0f -> %.0f m)", r0, rmin);
   eng_sim_free(sim);
-  gt_free(&p);
-  return g_fail;
+  check_particles_free(&p);
+  return check_done();
 }

@@ -1,4 +1,4 @@
-/* Issue 4 test 4 (HCP part, the paper's sizes; a lattice costs milliseconds).
+/* Rubble piles (HCP part, the paper's sizes; a lattice costs milliseconds).
  *
  * N: HCP fills space at pi/(3 sqrt 2) = 0.74048, one site per 4 sqrt(2) r^3. Keeping the
  * spheres wholly inside R keeps the sites within R - r, so N ~ 0.74048 ((R - r)/r)^3;
@@ -8,13 +8,13 @@
  * 3 * 2 sqrt(2) r / R = 8.5 r/R (51 % at r = 60 m), and cut cells fall in and out in
  * nearly equal measure, so the net term is a small fraction of that band: we allow 2.5 %
  * (1/20 of the band at r = 60 m, 1/14 at 40 m). The exact N is checked against an
- * independent enumeration of the DESIGN section 7 formula (another loop order and bounds).
+ * independent enumeration of the docs/design.md section 7 formula (another loop order and bounds).
  * Packing fraction N (r/R)^3 and bulk density rho_p N (r/R)^3 follow by definition; with a
  * wanted bulk density, the particle density is bulk / packing so that M / (4/3 pi R^3)
  * equals it to rounding.
  * Lattice: every sphere at least 3r inside the surface has the 12 touching neighbours of
  * close packing, at exactly 2r (to rounding), and no pair overlaps. */
-#include "common.h"
+#include "../common/check.h"
 
 static void lattice_checks(const eng_particles *p, double R, double r, const char *name)
 {
@@ -71,7 +71,7 @@ static void one(double r, eng_carve carve, const char *name)
   double reff = carve == ENG_CARVE_WHOLLY ? R - r : R;
   double want = phi * pow(reff / r, 3);
   double pack = (double)p.n * pow(r / R, 3);
-  double bulk = total_mass(&p) / (4.0 / 3.0 * M_PI * R * R * R);
+  double bulk = check_total_mass(&p) / (4.0 / 3.0 * M_PI * R * R * R);
   printf("# %s: N = %zu (volume estimate %.0f), packing %.4f, bulk %.4f g/cm^3\n", name, p.n,
          want, pack, bulk / 1000);
   CHECK(fabs(p.n / want - 1) < 0.025, "%s: N = %zu within 2.5 %% of %.0f", name, p.n, want);
@@ -86,10 +86,10 @@ static void one(double r, eng_carve carve, const char *name)
 
 int main(void)
 {
-  traps();
-  one(40, ENG_CARVE_WHOLLY, "r = 40 m, wholly inside (DESIGN)");
+  check_traps();
+  one(40, ENG_CARVE_WHOLLY, "r = 40 m, wholly inside (docs/design.md)");
   one(40, ENG_CARVE_CENTRE, "r = 40 m, centres inside (paper: 11,577)");
-  one(60, ENG_CARVE_WHOLLY, "r = 60 m, wholly inside (DESIGN)");
+  one(60, ENG_CARVE_WHOLLY, "r = 60 m, wholly inside (docs/design.md)");
   one(60, ENG_CARVE_CENTRE, "r = 60 m, centres inside (paper: 2,953)");
 
   /* particle density from a wanted bulk density */
@@ -100,7 +100,7 @@ int main(void)
   eng_particles p;
   char err[256];
   CHECK(eng_pack_hcp(&pp, &p, err, sizeof err) == ENG_OK, "bulk-density mode built");
-  double bulk = total_mass(&p) / (4.0 / 3.0 * M_PI * pow(pp.body_radius, 3));
+  double bulk = check_total_mass(&p) / (4.0 / 3.0 * M_PI * pow(pp.body_radius, 3));
   CHECK(fabs(bulk / 2470 - 1) < 1e-12, "bulk density 2470 kg/m^3 reproduced (%.6f)", bulk);
   eng_particles_free(&p);
 
@@ -140,5 +140,5 @@ int main(void)
   char want[64];
   snprintf(want, sizeof want, "tree_eps=%.17g", eng_tree_kernel_eps());
   CHECK(strstr(k1, want) != NULL, "key names the tree kernels (%s)", want);
-  return failures ? 1 : 0;
+  return check_done();
 }

@@ -1,15 +1,15 @@
-/* Issue 4 test 4 at the paper's sizes (suite 'slow': the RCP progenitor takes minutes).
+/* Rubble piles at the paper's sizes (suite 'slow': the RCP progenitor takes minutes).
  *
- * HCP r = 40 m and 60 m (DESIGN carving, wholly inside): N from the lattice, packing
+ * HCP r = 40 m and 60 m (docs/design.md carving, wholly inside): N from the lattice, packing
  * N (r/R)^3, bulk 3.34 g/cm^3 x packing; settled period within 1 % of P0 (L is conserved
  * through the spin-up and the body barely deforms).
- * RCP r = 40 m: the issue's target packing >= 0.62 (the paper: 0.641 at N = 10,011), so
+ * RCP r = 40 m: the target packing >= 0.62 (the paper: 0.641 at N = 10,011), so
  * N = packing (R/r)^3 >= 9,688; particle density 3.85 g/cm^3, bulk = 3.85 x packing;
  * settled period within 1 % of P0.
  * One hour at P0 with (mu_S, beta) = (0.2, 0.3) at the paper's N (RCP r = 40 m; ~92,000
  * steps, ~20 min of one core): eps change < 0.01, period change < 1 %, no particle lost
  * (see test_piles_spin.c for why this must hold). */
-#include "common.h"
+#include "../common/check.h"
 
 static int progress(const char *stage, double f, void *user)
 {
@@ -88,7 +88,7 @@ static int want(int argc, char **argv, const char *part)
 
 int main(int argc, char **argv)
 {
-  traps();
+  check_traps();
   eng_particles p;
   eng_pile_report rep;
   if (want(argc, argv, "hcp")) {
@@ -110,5 +110,5 @@ int main(int argc, char **argv)
     hold_hour(&p, "RCP r = 40 m");
     eng_particles_free(&p);
   }
-  return failures ? 1 : 0;
+  return check_done();
 }

@@ -1,4 +1,4 @@
-/* Issue 4 test 4 (spin-up and hold, reduced N): a settled body spinning at P0 = 4.3 h with
+/* Rubble piles (spin-up and hold, reduced N): a settled body spinning at P0 = 4.3 h with
  * (mu_S, beta) = (0.2, 0.3) keeps its shape (eps change < 0.01) and its period (< 1 %)
  * over one hour of simulated time, and loses no particle.
  *
@@ -7,7 +7,7 @@
  * cohesionless sphere at phi = 18 deg (Holsapple 2007: ~0.6), so the settled pile is in
  * static equilibrium: nothing flows, the inertia tensor stays put, and L = I w is conserved
  * (the integrator conserves it to rounding plus the tree's small torque errors), so the
- * period stays within the 1 % the issue allows. The thresholds are the issue's.
+ * period stays within the 1 % allowed (the acceptance thresholds).
  * The spin-up itself conserves L from the rigid start, so the settled period must also be
  * within 1 % of P0 (deformation during settling changes I by far less).
  * Reduced N (r = 150 m: N ~ 150-200) keeps the hour at ~14,000 steps of h = t_c/30.
@@ -15,7 +15,7 @@
  * P0 = 1.5 h, Omega_hat ~ 1.4, above 1 (the surface's orbital rate for a sphere, every
  * friction angle's limit), the pile sheds and never settles: eng_pile_build returns
  * ENG_ERR_PHYSICAL and says "does not hold P0 = 1.5 h". */
-#include "common.h"
+#include "../common/check.h"
 
 static void hold(eng_packing packing, double r, const char *name)
 {
@@ -79,7 +79,7 @@ static void too_fast(void)
   eng_pile_report rep;
   char err[512] = "";
   eng_status st = eng_pile_build(&pp, &p, &rep, NULL, NULL, err, sizeof err);
-  printf("# P0 = 1.5 h: %s: %s\n", eng_status_name(st), err);
+  check_note("P0 = 1.5 h: %s: %s", eng_status_name(st), err);
   CHECK(st == ENG_ERR_PHYSICAL && strstr(err, "does not hold P0 = 1.5 h"),
         "P0 = 1.5 h: a physical outcome that says so");
   if (st == ENG_OK) eng_particles_free(&p);
@@ -87,9 +87,9 @@ static void too_fast(void)
 
 int main(void)
 {
-  traps();
+  check_traps();
   too_fast();
   hold(ENG_PACK_HCP, 150, "HCP r = 150 m");
   hold(ENG_PACK_RCP, 150, "RCP r = 150 m");
-  return failures ? 1 : 0;
+  return check_done();
 }

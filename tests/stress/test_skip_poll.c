@@ -31,7 +31,7 @@ static void body(eng_rigid *rb)
   p.wz[0] = p.wz[1] = 1e-3;
   char err[256];
   if (eng_rigid_init(rb, &p, NULL, 0, err, sizeof err) != ENG_OK) {
-    printf("Bail out! %s\n", err);
+    check_bail("%s", err);
     exit(1);
   }
   eng_particles_free(&p);
@@ -39,7 +39,7 @@ static void body(eng_rigid *rb)
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   eng_rigid a, b, c, d;
   body(&a);
   b = c = d = a;
@@ -49,10 +49,10 @@ int main(void)
   b.poll = poll_fn;
   b.poll_user = &pb;
   eng_rigid_advance(&b, dt);
-  tc_check(memcmp(a.q, b.q, sizeof a.q) == 0 && a.t == b.t && !b.stopped,
+  check(memcmp(a.q, b.q, sizeof a.q) == 0 && a.t == b.t && !b.stopped,
            "a poll that never stops leaves the rotation bit-identical");
   /* the sub-step count comes from a bound on |w| (>= 1e5 here): calls = count / ENG_POLL_EVERY */
-  tc_check(pb.calls >= 6 && pb.calls < 10000,
+  check(pb.calls >= 6 && pb.calls < 10000,
            "the poll was called every %d sub-steps (%d calls, for >= 1e5 sub-steps)", ENG_POLL_EVERY, pb.calls);
   polls pc = {0, 3};
   c.poll = poll_fn;
@@ -60,12 +60,12 @@ int main(void)
   eng_rigid_advance(&c, dt);
   char err[256] = "";
   eng_status st = eng_rigid_status(&c, "test", dt, err, sizeof err);
-  tc_check(c.stopped == 1 && pc.calls == 3 && c.t == 0 && st == ENG_STOPPED,
+  check(c.stopped == 1 && pc.calls == 3 && c.t == 0 && st == ENG_STOPPED,
            "a poll asking to stop at its 3rd call stops the advance (stopped %d, t %g, status %d: %s)",
            c.stopped, c.t, (int)st, err);
   eng_rigid_advance(&d, 1e13); /* 1e13 sub-steps needed */
   st = eng_rigid_status(&d, "test", 1e13, err, sizeof err);
-  tc_check(d.stopped == 2 && st == ENG_ERR_CONFIG && strstr(err, "more than 1e+09 RK4 sub-steps") && d.t == 0,
+  check(d.stopped == 2 && st == ENG_ERR_CONFIG && strstr(err, "more than 1e+09 RK4 sub-steps") && d.t == 0,
            "a rotation needing more than 1e9 sub-steps is refused: %s", err);
-  return tc_done();
+  return check_done();
 }

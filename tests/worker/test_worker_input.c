@@ -11,7 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include "protocol.h"
-#include "tap.h"
+#include "../common/check.h"
 #include "validate.h"
 
 /* Number of errors of the strict parse; the first message in msg. */
@@ -100,5 +100,5 @@ int main(void)
         strcmp(wrk_err_name(WRK_ERR_IO), "io") == 0 && strcmp(wrk_err_name(WRK_ERR_TIMEOUT), "timeout") == 0 &&
         strcmp(wrk_err_name(WRK_ERR_INTERNAL), "internal") == 0 && strcmp(wrk_err_name((wrk_err)99), "unknown") == 0,
         "wrk_err_name pairs every kind with its protocol name");
-  return TAP_DONE();
+  return check_done();
 }
