@@ -1,4 +1,4 @@
-/* SSDEM contact forces (DESIGN section 7; pkdgrav: Schwartz et al. 2012, Zhang et al.
+/* SSDEM contact forces (docs/design.md section 7; pkdgrav: Schwartz et al. 2012, Zhang et al.
  * 2017): normal spring-dashpot, tangential spring-dashpot-slider with the spring carried
  * with the pair, rolling and twisting spring-dashpot-sliders scaled by beta.
  *
@@ -161,7 +161,7 @@ static void kernel(const eng_sim *restrict sim, const kparams *kp, size_t k0, si
     double t2y = cc * ty + (az * tx - ax * tz) + av * ay;
     double t2z = cc * tz + (ax * ty - ay * tx) + av * az;
     /* the two rotations leave a second-order part along n: project S and theta_R back
-     * onto the tangent plane, lengths kept (DESIGN section 7) */
+     * onto the tangent plane, lengths kept (docs/design.md section 7) */
     tangent(nx, ny, nz, &s2x, &s2y, &s2z);
     tangent(nx, ny, nz, &t2x, &t2y, &t2z);
     sx = s2x + utx * h;

@@ -3,7 +3,7 @@
 eng_src = files(
   # core state, contacts, neighbours, integrator
   'status.c', 'particles.c', 'material.c', 'contact.c', 'neighbors.c', 'sfc.c',
-  'integrate.c', 'sim.c', 'history.c',
+  'integrate.c', 'sim.c', 'contact_history.c',
   # gravity and the slow forces of the r-RESPA split
   'gravity_direct.c', 'tree.c', 'tree_walk.c', 'gravity.c', 'slow_forces.c',
   # planet and orbit

@@ -5,8 +5,8 @@ contact_unit = ['restitution', 'unequal', 'oblique', 'rolling', 'slider', 'gas',
 foreach t : contact_unit
   exe = executable('test_contact_' + t, 'test_contact_' + t + '.c',
                    dependencies: [engine_dep, m_dep], c_args: test_c_args)
-  test('contact_' + t, exe, suite: 'unit', timeout: 120)
+  test('contact_' + t, exe, suite: 'unit', timeout: 120, protocol: 'tap')
 endforeach
 test('contact_gas_long', executable('test_contact_gas_long', 'test_contact_gas.c',
      dependencies: [engine_dep, m_dep], c_args: test_c_args + ['-DGAS_LONG']),
-     suite: 'slow', timeout: 1200)
+     suite: 'slow', timeout: 1200, protocol: 'tap')

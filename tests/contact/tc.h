@@ -1,57 +1,19 @@
-/* Shared helpers of the contact tests: traps, checks, a small deterministic RNG and
- * particle set-up. Header-only so that each test stays one program. */
+/* Set-up shared by the contact tests, on the one test harness (tests/common/check.h):
+ * allocation, sim creation and stepping that bail out on failure, lookup by id, a
+ * normal-only material. Header-only so that each test stays one program. */
 #ifndef RUBBLE_TC_H
 #define RUBBLE_TC_H
 
-#define _GNU_SOURCE
-#include <fenv.h>
-#include <math.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-#include "engine.h"
+#include "../common/check.h"
 
-static int tc_fails = 0;
-
-static void tc_traps(void) { feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW); }
-
-__attribute__((format(printf, 2, 3))) static int tc_check(int ok, const char *fmt, ...)
-{
-  va_list ap;
-  va_start(ap, fmt);
-  printf("%s: ", ok ? "ok" : "FAIL");
-  vprintf(fmt, ap);
-  printf("\n");
-  va_end(ap);
-  if (!ok) tc_fails++;
-  return ok;
-}
-
-static int tc_done(void)
-{
-  printf("%s: %d failure(s)\n", tc_fails ? "FAILED" : "passed", tc_fails);
-  return tc_fails ? 1 : 0;
-}
-
-/* splitmix64: deterministic, platform independent */
+/* the contact tests' random inputs: one stream, seeded once (splitmix64) */
 static uint64_t tc_rng_state = 0x1234567887654321ull;
-__attribute__((unused)) static double tc_uniform(void)
-{
-  uint64_t z = (tc_rng_state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  return (double)(z >> 11) * (1.0 / 9007199254740992.0);
-}
+__attribute__((unused)) static double tc_uniform(void) { return check_uniform(&tc_rng_state); }
 
 __attribute__((unused)) static void tc_alloc(eng_particles *p, size_t n)
 {
   char err[256];
-  if (eng_particles_alloc(p, n, err, sizeof err) != ENG_OK) {
-    printf("FAIL: alloc: %s\n", err);
-    exit(1);
-  }
+  if (eng_particles_alloc(p, n, err, sizeof err) != ENG_OK) check_bail("alloc: %s", err);
 }
 
 __attribute__((unused)) static eng_sim *tc_new(const eng_config *cfg, const eng_particles *p)
@@ -59,10 +21,7 @@ __attribute__((unused)) static eng_sim *tc_new(const eng_config *cfg, const eng_
   char err[512];
   eng_sim *sim = NULL;
   eng_status st = eng_sim_new(&sim, cfg, p, err, sizeof err);
-  if (st != ENG_OK) {
-    printf("FAIL: eng_sim_new: %s: %s\n", eng_status_name(st), err);
-    exit(1);
-  }
+  if (st != ENG_OK) check_bail("eng_sim_new: %s: %s", eng_status_name(st), err);
   return sim;
 }
 
@@ -70,10 +29,7 @@ __attribute__((unused)) static void tc_run(eng_sim *sim, long n)
 {
   char err[512];
   eng_status st = eng_sim_run(sim, n, NULL, 0, NULL, err, sizeof err);
-  if (st != ENG_OK) {
-    printf("FAIL: eng_sim_run: %s: %s\n", eng_status_name(st), err);
-    exit(1);
-  }
+  if (st != ENG_OK) check_bail("eng_sim_run: %s: %s", eng_status_name(st), err);
 }
 
 /* index of the particle with this id in the sim's (re-sorted) order */
@@ -81,8 +37,7 @@ __attribute__((unused)) static size_t tc_find(const eng_particles *p, uint64_t i
 {
   for (size_t i = 0; i < p->n; i++)
     if (p->id[i] == id) return i;
-  printf("FAIL: id %llu not found\n", (unsigned long long)id);
-  exit(1);
+  check_bail("id %llu not found", (unsigned long long)id);
 }
 
 /* A material with everything but the normal spring-dashpot off. */

@@ -26,7 +26,7 @@ static void expect(const char *what, eng_status want, const char *needle)
   char err[512] = "";
   eng_sim *sim = NULL;
   eng_status st = eng_sim_new(&sim, &C, &P, err, sizeof err);
-  tc_check(st == want && strstr(err, needle) != NULL && sim == NULL,
+  check(st == want && strstr(err, needle) != NULL && sim == NULL,
            "%s -> %s: \"%s\"", what, eng_status_name(st), err);
   eng_sim_free(sim);
   reset();
@@ -34,11 +34,11 @@ static void expect(const char *what, eng_status want, const char *needle)
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   reset();
   char err[512];
   eng_sim *sim = NULL;
-  tc_check(eng_sim_new(&sim, &C, &P, err, sizeof err) == ENG_OK, "the base scene is valid");
+  check(eng_sim_new(&sim, &C, &P, err, sizeof err) == ENG_OK, "the base scene is valid");
   eng_sim_free(sim);
   reset();
   const double nan = strtod("nan", NULL), inf = strtod("inf", NULL);
@@ -87,16 +87,16 @@ int main(void)
   expect("h > t_c/10", ENG_ERR_TIMESTEP, want);
   C.h = tc / 10.5;
   sim = NULL;
-  tc_check(eng_sim_new(&sim, &C, &P, err, sizeof err) == ENG_OK, "h = t_c/10.5 accepted");
+  check(eng_sim_new(&sim, &C, &P, err, sizeof err) == ENG_OK, "h = t_c/10.5 accepted");
   eng_sim_free(sim);
   reset();
-  tc_check(fabs(eng_sim_default_h(&C.mat, &P) * 30 / eng_contact_time(&C.mat, &P) - 1) < 1e-15,
+  check(fabs(eng_sim_default_h(&C.mat, &P) * 30 / eng_contact_time(&C.mat, &P) - 1) < 1e-15,
            "default h = t_c/30");
   /* the guard: runaway overlap stops the run with the step and the ids */
   P.vx[0] = 3000; /* ~k/m: overlap far above 50 % within a few steps */
   sim = tc_new(&C, &P);
   eng_status st = eng_sim_run(sim, 1000, NULL, 0, NULL, err, sizeof err);
-  tc_check(st == ENG_ERR_NUMERICAL && strstr(err, "overlap") && strstr(err, "id 0"),
+  check(st == ENG_ERR_NUMERICAL && strstr(err, "overlap") && strstr(err, "id 0"),
            "runaway overlap -> %s: \"%s\"", eng_status_name(st), err);
   eng_sim_free(sim);
   reset();
@@ -104,9 +104,9 @@ int main(void)
   P.vx[0] = 10;
   sim = tc_new(&C, &P);
   st = eng_sim_run(sim, 1, NULL, 0, NULL, err, sizeof err);
-  tc_check(st == ENG_ERR_NUMERICAL && strstr(err, "v_max") && strstr(err, "id 0"),
+  check(st == ENG_ERR_NUMERICAL && strstr(err, "v_max") && strstr(err, "id 0"),
            "speed guard -> %s: \"%s\"", eng_status_name(st), err);
   eng_sim_free(sim);
   eng_particles_free(&P);
-  return tc_done();
+  return check_done();
 }

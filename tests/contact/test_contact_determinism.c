@@ -5,7 +5,7 @@
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   eng_particles p;
   eng_config cfg;
   scene_pile(&p, &cfg, 6, 4, 0.02);
@@ -18,10 +18,10 @@ int main(void)
     if (eng_sim_contact_count(a) > maxc) maxc = eng_sim_contact_count(a);
     same &= scene_same(eng_sim_particles(a), eng_sim_particles(b));
   }
-  tc_check(maxc > 50, "the scene has contacts (up to %zu)", maxc);
-  tc_check(same, "two runs of the same scene are bit-identical over 1000 steps");
+  check(maxc > 50, "the scene has contacts (up to %zu)", maxc);
+  check(same, "two runs of the same scene are bit-identical over 1000 steps");
   eng_sim_free(a);
   eng_sim_free(b);
   eng_particles_free(&p);
-  return tc_done();
+  return check_done();
 }

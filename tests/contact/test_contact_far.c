@@ -9,7 +9,7 @@
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   const size_t n = 1001;
   eng_particles p;
   tc_alloc(&p, n);
@@ -31,7 +31,7 @@ int main(void)
   eng_sim *sim = tc_new(&cfg, &p);
   size_t bytes = eng_sim_memory_bytes(sim);
   printf("# %zu bytes for %zu particles (%.0f per particle)\n", bytes, n, (double)bytes / n);
-  tc_check(bytes < 4096 * n, "memory grows with N, not with the 1e7 m box");
+  check(bytes < 4096 * n, "memory grows with N, not with the 1e7 m box");
   /* brute force, by id */
   const eng_particles *q = eng_sim_particles(sim);
   size_t nb = 0;
@@ -45,9 +45,9 @@ int main(void)
   size_t nr = eng_sim_contacts(sim, &r);
   int cross = 0;
   for (size_t k = 0; k < nr; k++) cross |= (r[k].id_a < n / 2) != (r[k].id_b < n / 2);
-  tc_check(nr == nb && nb > 100, "contact count = brute force (%zu vs %zu)", nr, nb);
-  tc_check(!cross, "no contact across the 1e7 m gap");
+  check(nr == nb && nb > 100, "contact count = brute force (%zu vs %zu)", nr, nb);
+  check(!cross, "no contact across the 1e7 m gap");
   eng_sim_free(sim);
   eng_particles_free(&p);
-  return tc_done();
+  return check_done();
 }

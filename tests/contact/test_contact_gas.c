@@ -90,14 +90,14 @@ static void stats(double frac, long nstep, long every, double *rms, double *fluc
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   double r1, f1, d1, m1, r2, f2, d2, m2;
   stats(1.0 / 20, NSTEP, 10, &r1, &f1, &d1, &m1);
   stats(1.0 / 40, 2 * NSTEP, 20, &r2, &f2, &d2, &m2);
   printf("# h = t_c/20: rms %.3e, fluctuation %.3e, moving average %.3e, max %.3e\n", r1, f1, d1, m1);
   printf("# h = t_c/40: rms %.3e, fluctuation %.3e, moving average %.3e, max %.3e\n", r2, f2, d2, m2);
   printf("# ratios: rms %.3f, fluctuation %.3f, moving average %.3f\n", r1 / r2, f1 / f2, d1 / d2);
-  tc_check(m1 < 1e-3, "energy error bounded (max %.2e at h = t_c/20)", m1);
-  tc_check(f1 / f2 > 3 && f1 / f2 < 5.5, "about 4x smaller at h/2 (fluctuation ratio %.2f)", f1 / f2);
-  return tc_done();
+  check(m1 < 1e-3, "energy error bounded (max %.2e at h = t_c/20)", m1);
+  check(f1 / f2 > 3 && f1 / f2 < 5.5, "about 4x smaller at h/2 (fluctuation ratio %.2f)", f1 / f2);
+  return check_done();
 }

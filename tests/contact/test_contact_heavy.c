@@ -13,7 +13,7 @@
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   enum { N = 17 };
   eng_particles p;
   tc_alloc(&p, N);
@@ -34,9 +34,9 @@ int main(void)
   double x = 2 * r - fabs(q->x[b] - q->x[a]), want = 8 * m * c / cfg.mat.k_n;
   printf("# central overlap %.6e m, static %.6e m, contacts %zu\n", x, want,
          eng_sim_contact_count(sim));
-  tc_check(eng_sim_contact_count(sim) == N - 1, "all 16 contacts closed");
-  tc_check(fabs(x / want - 1) < 0.1, "static overlap 8 m c / k_N reached");
+  check(eng_sim_contact_count(sim) == N - 1, "all 16 contacts closed");
+  check(fabs(x / want - 1) < 0.1, "static overlap 8 m c / k_N reached");
   eng_sim_free(sim);
   eng_particles_free(&p);
-  return tc_done();
+  return check_done();
 }

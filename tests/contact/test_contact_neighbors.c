@@ -114,14 +114,14 @@ static void one(const char *name, size_t n, double box, int steps)
   eng_sim *sim = tc_new(&cfg, &p);
   size_t nc = 0;
   int ok = check_list(sim);
-  tc_check(ok, "%s: Verlet list = brute force (%zu pairs)", name, sim->pairs.n);
+  check(ok, "%s: Verlet list = brute force (%zu pairs)", name, sim->pairs.n);
   ok = check_contacts(sim, &nc);
-  tc_check(ok && (steps || nc > 1000), "%s: contacts = brute force (%zu)", name, nc);
+  check(ok && (steps || nc > 1000), "%s: contacts = brute force (%zu)", name, nc);
   if (steps) {
     tc_run(sim, steps);
-    tc_check(eng_sim_rebuilds(sim) > 3, "%s: moved with rebuilds (%ld)", name, eng_sim_rebuilds(sim));
+    check(eng_sim_rebuilds(sim) > 3, "%s: moved with rebuilds (%ld)", name, eng_sim_rebuilds(sim));
     ok = check_contacts(sim, &nc);
-    tc_check(ok && nc > 0, "%s: contacts = brute force after %d steps (%zu)", name, steps, nc);
+    check(ok && nc > 0, "%s: contacts = brute force after %d steps (%zu)", name, steps, nc);
   }
   eng_sim_free(sim);
   eng_particles_free(&p);
@@ -129,8 +129,8 @@ static void one(const char *name, size_t n, double box, int steps)
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   one("dense", 1500, 14, 0);
   one("dilute", 1500, 36, 2000);
-  return tc_done();
+  return check_done();
 }

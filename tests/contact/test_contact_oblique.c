@@ -94,24 +94,24 @@ static void angmom(void)
     for (int a = 0; a < 3; a++) d += (e.l_com[a] - e0.l_com[a]) * (e.l_com[a] - e0.l_com[a]);
     worst = fmax(worst, sqrt(d) / L0);
   }
-  tc_check(maxc == 1, "C: the spheres collided");
-  tc_check(worst < 1e-12, "C: angular momentum about the centre of mass conserved (%.2e)", worst);
+  check(maxc == 1, "C: the spheres collided");
+  check(worst < 1e-12, "C: angular momentum about the centre of mass conserved (%.2e)", worst);
   eng_sim_free(sim);
   eng_particles_free(&p);
 }
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   double jn, jt;
   double ua = impulse(0.2, 3, 0.1, &jn, &jt);
   printf("# A: J_n = %.6f, J_t = %.6f, J_t/J_n = %.6f, u_t after %.4f\n", jn, jt, jt / jn, ua);
-  tc_check(jn > 1.8 && jn < 2.0, "A: normal impulse (1 + e) m v_n ~ 1.9 (%.4f)", jn);
-  tc_check(fabs(jt / jn / 0.2 - 1) < 0.02, "A: sliding J_t = mu_S J_n within 2 %%");
-  tc_check(ua > 0, "A: sliding contact point not reversed");
+  check(jn > 1.8 && jn < 2.0, "A: normal impulse (1 + e) m v_n ~ 1.9 (%.4f)", jn);
+  check(fabs(jt / jn / 0.2 - 1) < 0.02, "A: sliding J_t = mu_S J_n within 2 %%");
+  check(ua > 0, "A: sliding contact point not reversed");
   double ub = impulse(10, 0.3, 0.9, &jn, &jt);
   printf("# B: u_t before 0.3, after %.4f; J_t/J_n = %.4f\n", ub, jt / jn);
-  tc_check(ub < -0.15 && ub > -0.3, "B: sticking contact point reverses its tangential velocity");
+  check(ub < -0.15 && ub > -0.3, "B: sticking contact point reverses its tangential velocity");
   angmom();
-  return tc_done();
+  return check_done();
 }

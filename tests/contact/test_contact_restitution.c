@@ -68,7 +68,7 @@ enum { NPHASE = 16 };
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   const double eps[3] = {0.1, 0.55, 0.9};
   const double frac[4] = {1.0 / 25, 1.0 / 50, 1.0 / 100, 1.0 / 200};
   for (int k = 0; k < 3; k++) {
@@ -88,19 +88,19 @@ int main(void)
       printf("# eps %.2f h = t_c/%.0f: <e> = %.6f (rel err %.2e), worst single %.2e "
              "(bound 2 gamma h = %.2e), <duration>/t_c = %.6f\n",
              eps[k], 1 / frac[f], se, ee[f], worst, bound, st);
-      tc_check(worst <= 1.1 * bound + 1e-3,
+      check(worst <= 1.1 * bound + 1e-3,
                "eps %.2f h = t_c/%.0f: every single collision within the phase bound", eps[k],
                1 / frac[f]);
     }
-    tc_check(ee[1] < 0.01, "eps %.2f: restitution within 1 %% at h = t_c/50 (%.2e)", eps[k], ee[1]);
-    tc_check(et[1] < 0.02, "eps %.2f: duration within 2 %% at h = t_c/50 (%.2e)", eps[k], et[1]);
+    check(ee[1] < 0.01, "eps %.2f: restitution within 1 %% at h = t_c/50 (%.2e)", eps[k], ee[1]);
+    check(et[1] < 0.02, "eps %.2f: duration within 2 %% at h = t_c/50 (%.2e)", eps[k], et[1]);
     for (int f = 1; f < 4; f++) {
-      tc_check(ee[f] < ee[f - 1], "eps %.2f: restitution error shrinks t_c/%.0f -> t_c/%.0f",
+      check(ee[f] < ee[f - 1], "eps %.2f: restitution error shrinks t_c/%.0f -> t_c/%.0f",
                eps[k], 1 / frac[f - 1], 1 / frac[f]);
-      tc_check(et[f] < 0.02, "eps %.2f: duration within 2 %% at t_c/%.0f", eps[k], 1 / frac[f]);
+      check(et[f] < 0.02, "eps %.2f: duration within 2 %% at t_c/%.0f", eps[k], 1 / frac[f]);
     }
-    tc_check(et[3] < et[0] / 4, "eps %.2f: duration error falls >= 4x from t_c/25 to t_c/200 "
+    check(et[3] < et[0] / 4, "eps %.2f: duration error falls >= 4x from t_c/25 to t_c/200 "
              "(%.2e -> %.2e)", eps[k], et[0], et[3]);
   }
-  return tc_done();
+  return check_done();
 }

@@ -21,16 +21,16 @@ static void copy_particles(eng_particles *dst, const eng_particles *src)
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   eng_particles p;
   eng_config cfg;
   scene_pile(&p, &cfg, 6, 4, 0.02);
   eng_sim *a = tc_new(&cfg, &p), *b = tc_new(&cfg, &p);
   long sync = eng_sim_sync_interval(a);
-  tc_check(sync == 50, "sync interval = sort_every (%ld)", sync);
+  check(sync == 50, "sync interval = sort_every (%ld)", sync);
   tc_run(a, 6 * sync);
   tc_run(b, 3 * sync);
-  tc_check(eng_sim_at_sync(b), "at a sync point after 3 intervals");
+  check(eng_sim_at_sync(b), "at a sync point after 3 intervals");
   /* checkpoint b */
   eng_particles ck;
   copy_particles(&ck, eng_sim_particles(b));
@@ -40,28 +40,28 @@ int main(void)
   memcpy(recs, r, nr * sizeof *recs);
   double t = eng_sim_time(b);
   long step = eng_sim_step_count(b);
-  tc_check(nr > 50, "checkpoint holds contact history (%zu records)", nr);
+  check(nr > 50, "checkpoint holds contact history (%zu records)", nr);
   eng_sim_free(b);
 
   char err[256];
   eng_sim *c = tc_new(&cfg, &p);
   eng_status st = eng_sim_restore(c, &ck, t, step + 1, recs, nr, err, sizeof err);
-  tc_check(st == ENG_ERR_STATE, "restore off a sync point refused: %s", err);
+  check(st == ENG_ERR_STATE, "restore off a sync point refused: %s", err);
   eng_contact_rec bad = recs[0];
   bad.id_b = 999999;
   st = eng_sim_restore(c, &ck, t, step, &bad, 1, err, sizeof err);
-  tc_check(st == ENG_ERR_STATE, "record with an unknown id refused: %s", err);
+  check(st == ENG_ERR_STATE, "record with an unknown id refused: %s", err);
   st = eng_sim_restore(c, &ck, t, step, recs, nr, err, sizeof err);
-  tc_check(st == ENG_OK, "restore at the sync point");
+  check(st == ENG_OK, "restore at the sync point");
   tc_run(c, 3 * sync);
-  tc_check(eng_sim_step_count(c) == eng_sim_step_count(a) && eng_sim_time(c) == eng_sim_time(a),
+  check(eng_sim_step_count(c) == eng_sim_step_count(a) && eng_sim_time(c) == eng_sim_time(a),
            "same step count and time");
-  tc_check(scene_same(eng_sim_particles(a), eng_sim_particles(c)),
+  check(scene_same(eng_sim_particles(a), eng_sim_particles(c)),
            "restored run is bit-identical to the uninterrupted one");
   eng_sim_free(a);
   eng_sim_free(c);
   free(recs);
   eng_particles_free(&ck);
   eng_particles_free(&p);
-  return tc_done();
+  return check_done();
 }

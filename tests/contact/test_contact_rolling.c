@@ -73,8 +73,7 @@ static eng_sim *scene(double theta, double beta, double mu_r, double mu_t, doubl
     char err[256];
     eng_status st = eng_sim_restore(sim, &p, 0, 0, &rec, 1, err, sizeof err);
     if (st) {
-      printf("FAIL: restore: %s\n", err);
-      exit(1);
+      check_bail("restore: %s", err);
     }
   }
   eng_particles_free(&p);
@@ -99,9 +98,9 @@ static void statics(double beta)
                     (q->z[b] - z0) * (q->z[b] - z0));
     printf("# beta %.1f tan(theta) = %.2f x limit %.4f: moved %.3e r in 10 s\n", beta, f, lim, d);
     if (side == 0)
-      tc_check(d < 1e-3, "beta %.1f: at rest below the limit (moved %.2e r)", beta, d);
+      check(d < 1e-3, "beta %.1f: at rest below the limit (moved %.2e r)", beta, d);
     else
-      tc_check(d > 0.1, "beta %.1f: rolls or slides 10 %% above the limit (moved %.2e r)", beta, d);
+      check(d > 0.1, "beta %.1f: rolls or slides 10 %% above the limit (moved %.2e r)", beta, d);
     eng_sim_free(sim);
   }
 }
@@ -114,7 +113,7 @@ static void spins(void)
   tc_run(sim, steps_for(sim, 10));
   size_t b = tc_find(q, 1);
   double wn = sqrt(q->wx[b] * q->wx[b] + q->wy[b] * q->wy[b] + q->wz[b] * q->wz[b]);
-  tc_check(wn < 1e-3, "mu_R, mu_T > 0: rolling and twisting stop (|w| = %.2e)", wn);
+  check(wn < 1e-3, "mu_R, mu_T > 0: rolling and twisting stop (|w| = %.2e)", wn);
   eng_sim_free(sim);
 
   sim = scene(0, 0.5, 0, 0, w, 0);
@@ -122,18 +121,18 @@ static void spins(void)
   tc_run(sim, steps_for(sim, 3));
   b = tc_find(q, 1);
   printf("# mu_R = mu_T = 0: w = (%.6f, %.6f, %.9f)\n", q->wx[b], q->wy[b], q->wz[b]);
-  tc_check(fabs(q->wz[b] - 1) < 1e-4, "mu_T = 0: twist spin kept (w_z = %.9f)", q->wz[b]);
-  tc_check(fabs(q->wx[b] / (2.0 / 7.0) - 1) < 0.01,
+  check(fabs(q->wz[b] - 1) < 1e-4, "mu_T = 0: twist spin kept (w_z = %.9f)", q->wz[b]);
+  check(fabs(q->wx[b] / (2.0 / 7.0) - 1) < 0.01,
            "mu_R = 0: rolling spin kept at 2/7 w0 after the slip phase (w_x = %.5f)", q->wx[b]);
   eng_sim_free(sim);
 }
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   (void)STEPS_10S;
   statics(0.3);
   statics(0.8);
   spins();
-  return tc_done();
+  return check_done();
 }

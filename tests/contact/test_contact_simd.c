@@ -9,9 +9,9 @@
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   if (!eng_contact_simd_available()) {
-    printf("skip: no AVX-512 on this CPU\n");
+    printf("1..0 # SKIP no AVX-512 on this CPU\n");
     return 77;
   }
   eng_particles p;
@@ -31,11 +31,11 @@ int main(void)
     if (!s && first_bad < 0) first_bad = eng_sim_step_count(a);
     same &= s;
   }
-  tc_check(maxc > 50, "the scene has contacts (up to %zu)", maxc);
-  tc_check(same, "AVX-512 and scalar kernels agree bit for bit over 1000 steps (first "
+  check(maxc > 50, "the scene has contacts (up to %zu)", maxc);
+  check(same, "AVX-512 and scalar kernels agree bit for bit over 1000 steps (first "
            "difference at step %ld)", first_bad);
   eng_sim_free(a);
   eng_sim_free(b);
   eng_particles_free(&p);
-  return tc_done();
+  return check_done();
 }

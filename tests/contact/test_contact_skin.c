@@ -8,7 +8,7 @@
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   eng_particles p1, p2;
   eng_config c1, c2;
   scene_pile(&p1, &c1, 5, 3, 0.002);
@@ -24,12 +24,12 @@ int main(void)
   }
   printf("# rebuilds: %ld (skin 0.002) vs %ld (skin 0.3); contacts %zu\n", eng_sim_rebuilds(a),
          eng_sim_rebuilds(b), eng_sim_contact_count(a));
-  tc_check(eng_sim_rebuilds(a) > eng_sim_rebuilds(b) + 50, "the small skin rebuilds more often");
-  tc_check(maxc > 30, "the scene has contacts (up to %zu)", maxc);
-  tc_check(same, "small and large skin give bit-identical trajectories over 1500 steps");
+  check(eng_sim_rebuilds(a) > eng_sim_rebuilds(b) + 50, "the small skin rebuilds more often");
+  check(maxc > 30, "the scene has contacts (up to %zu)", maxc);
+  check(same, "small and large skin give bit-identical trajectories over 1500 steps");
   eng_sim_free(a);
   eng_sim_free(b);
   eng_particles_free(&p1);
   eng_particles_free(&p2);
-  return tc_done();
+  return check_done();
 }

@@ -93,8 +93,7 @@ static eng_sim *pair(double x, double un, double utx, const eng_config *cfg)
   rec.theta_t = 3 * c.mat.mu_t * c.mat.mu_s * b * fc / (2 * c.mat.k_s * b * b);
   char err[256];
   if (eng_sim_restore(sim, &p, 0, 0, &rec, 1, err, sizeof err)) {
-    printf("FAIL: restore: %s\n", err);
-    exit(1);
+    check_bail("restore: %s", err);
   }
   eng_particles_free(&p);
   /* the kernel's records: predicted velocities set directly, spins zero */
@@ -136,8 +135,7 @@ static pair_out readout(const eng_sim *sim)
   const eng_contact_rec *recs;
   size_t n = eng_sim_contacts(sim, &recs);
   if (n != 1) {
-    printf("FAIL: %zu contacts, expected 1\n", n);
-    exit(1);
+    check_bail("%zu contacts, expected 1", n);
   }
   o.rec = recs[0];
   return o;
@@ -154,24 +152,24 @@ static void at_limits(void)
   pair_out o = readout(sim);
   /* F_c as the kernel realised it (k_N times the overlap it computed from d) */
   const double fc = o.fn, lim = 0.6 * fc, mrmax = 1.05 * b * fc, mtmax = 1.3 * 0.6 * b * fc;
-  tc_check(fabs(fc / (KN * x) - 1) < 1e-10, "F_c = k_N x (%.17g)", fc);
+  check(fabs(fc / (KN * x) - 1) < 1e-10, "F_c = k_N x (%.17g)", fc);
   /* id 1 sits at +z: the pair frame is id 0 -> id 1, its M_R and M_T act on id 1 as -M;
    * F_T on id 1 is -k_S S (opposite to the loaded +x spring) */
-  tc_check(close_to(norm3(o.ft), lim), "u_t = 0: |F_T| = mu_S F_c (%.17g vs %.17g)",
+  check(close_to(norm3(o.ft), lim), "u_t = 0: |F_T| = mu_S F_c (%.17g vs %.17g)",
            norm3(o.ft), lim);
-  tc_check(o.ft[0] < 0 && o.ft[1] == 0, "F_T along the spring (%.3g, %.3g)", o.ft[0], o.ft[1]);
-  tc_check(close_to(cfg.mat.k_s * norm3(o.rec.s), lim),
+  check(o.ft[0] < 0 && o.ft[1] == 0, "F_T along the spring (%.3g, %.3g)", o.ft[0], o.ft[1]);
+  check(close_to(cfg.mat.k_s * norm3(o.rec.s), lim),
            "spring truncated: k_S |S| = mu_S F_c (%.17g)", cfg.mat.k_s * norm3(o.rec.s));
-  tc_check(close_to(kr * norm3(o.rec.theta_r), mrmax),
+  check(close_to(kr * norm3(o.rec.theta_r), mrmax),
            "rolling angle truncated: k_R |theta_R| = mu_R b F_c (%.17g vs %.17g)",
            kr * norm3(o.rec.theta_r), mrmax);
-  tc_check(close_to(ktw * fabs(o.rec.theta_t), mtmax),
+  check(close_to(ktw * fabs(o.rec.theta_t), mtmax),
            "twist truncated: k_Tw |theta_T| = mu_T mu_S b F_c (%.17g vs %.17g)",
            ktw * fabs(o.rec.theta_t), mtmax);
   /* torque on id 1: l_n n x F_T (about y) minus M_R (about y) minus M_T (about z) */
   double ln = 1 - x / 2, tq_ft = -ln * o.ft[0];
-  tc_check(close_to(fabs(o.tq[2]), mtmax), "|M_T| = mu_T mu_S b F_c (%.17g)", fabs(o.tq[2]));
-  tc_check(close_to(fabs(o.tq[1] - tq_ft), mrmax), "|M_R| = mu_R b F_c (%.17g)",
+  check(close_to(fabs(o.tq[2]), mtmax), "|M_T| = mu_T mu_S b F_c (%.17g)", fabs(o.tq[2]));
+  check(close_to(fabs(o.tq[1] - tq_ft), mrmax), "|M_R| = mu_R b F_c (%.17g)",
            fabs(o.tq[1] - tq_ft));
   eng_sim_free(sim);
 
@@ -179,20 +177,20 @@ static void at_limits(void)
   double cs = sim_cs(&cfg);
   sim = pair(x, 0, 5 * lim / cs, &cfg);
   o = readout(sim);
-  tc_check(close_to(norm3(o.ft), lim), "dashpot over the limit: |F_T| = mu_S F_c (%.17g)",
+  check(close_to(norm3(o.ft), lim), "dashpot over the limit: |F_T| = mu_S F_c (%.17g)",
            norm3(o.ft));
-  tc_check(norm3(o.rec.s) == 0, "dashpot over the limit: S = 0 (|S| = %g)", norm3(o.rec.s));
+  check(norm3(o.rec.s) == 0, "dashpot over the limit: S = 0 (|S| = %g)", norm3(o.rec.s));
   eng_sim_free(sim);
 
   /* net tension: separating with C_N u_n = 2 k_N x */
   double cn = sim_cn(&cfg);
   sim = pair(x, 2 * fc / cn, 0, &cfg);
   o = readout(sim);
-  tc_check(o.fn < 0, "tension: the normal force pulls id 1 back (F_z = %.3g < 0)", o.fn);
-  tc_check(norm3(o.ft) == 0 && norm3(o.tq) == 0,
+  check(o.fn < 0, "tension: the normal force pulls id 1 back (F_z = %.3g < 0)", o.fn);
+  check(norm3(o.ft) == 0 && norm3(o.tq) == 0,
            "tension: no friction force or torque (|F_T| = %g, |tau| = %g)", norm3(o.ft),
            norm3(o.tq));
-  tc_check(norm3(o.rec.s) == 0 && norm3(o.rec.theta_r) == 0 && o.rec.theta_t == 0,
+  check(norm3(o.rec.s) == 0 && norm3(o.rec.theta_r) == 0 && o.rec.theta_t == 0,
            "tension: springs released (%g %g %g)", norm3(o.rec.s), norm3(o.rec.theta_r),
            o.rec.theta_t);
   eng_sim_free(sim);
@@ -262,8 +260,8 @@ static void sliding(void)
   double v1 = 0, v2 = 0, creep = 0;
   slope s = on_slope(atan(0.9 * mu), &cfg);
   double d = travel(s.sim, 100000, 50000, &v1, &v2, &creep);
-  tc_check(d < 1e-6, "tan(a) = 0.9 mu_S, springs from zero: held (moved %.2e r)", d);
-  tc_check(creep < 1e-9, "tan(a) = 0.9 mu_S: no creep after the load (%.2e r)", creep);
+  check(d < 1e-6, "tan(a) = 0.9 mu_S, springs from zero: held (moved %.2e r)", d);
+  check(creep < 1e-9, "tan(a) = 0.9 mu_S: no creep after the load (%.2e r)", creep);
   eng_sim_free(s.sim);
 
   double a = atan(1.1 * mu);
@@ -272,7 +270,7 @@ static void sliding(void)
   travel(s.sim, 100000, 50000, &v1, &v2, &creep);
   double acc = (v2 - v1) / (50000 * h), want = sin(a) - mu * cos(a);
   printf("# sliding: a = %.6e, Coulomb g (sin a - mu cos a) = %.6e\n", acc, want);
-  tc_check(fabs(acc / want - 1) < 0.02, "tan(a) = 1.1 mu_S: Coulomb acceleration within 2 %% "
+  check(fabs(acc / want - 1) < 0.02, "tan(a) = 1.1 mu_S: Coulomb acceleration within 2 %% "
            "(%.4f of it)", acc / want);
   eng_sim_free(s.sim);
 }
@@ -290,8 +288,8 @@ static void rolling(double beta)
   double lim = mu_r * b / l;
   s = on_slope(atan(0.9 * lim), &cfg);
   double d = travel(s.sim, 100000, 50000, &v1, &v2, &creep);
-  tc_check(d < 1e-6, "beta %.1f, tan(a) = 0.9 mu_R b/l: held (moved %.2e r)", beta, d);
-  tc_check(creep < 1e-9, "beta %.1f: no creep after the load (%.2e r)", beta, creep);
+  check(d < 1e-6, "beta %.1f, tan(a) = 0.9 mu_R b/l: held (moved %.2e r)", beta, d);
+  check(creep < 1e-9, "beta %.1f: no creep after the load (%.2e r)", beta, creep);
   eng_sim_free(s.sim);
 
   double a = atan(1.1 * lim);
@@ -301,7 +299,7 @@ static void rolling(double beta)
   double acc = (v2 - v1) / (50000 * h);
   double want = (sin(a) - mu_r * b * cos(a) / s.l) / (1 + 0.4 * r * r / (s.l * s.l));
   printf("# rolling beta %.1f: a = %.6e, expected %.6e\n", beta, acc, want);
-  tc_check(fabs(acc / want - 1) < 0.02, "beta %.1f, tan(a) = 1.1 mu_R b/l: rolls with the "
+  check(fabs(acc / want - 1) < 0.02, "beta %.1f, tan(a) = 1.1 mu_R b/l: rolls with the "
            "limit moment, acceleration within 2 %% (%.4f of it)", beta, acc / want);
   eng_sim_free(s.sim);
 }
@@ -346,19 +344,19 @@ static void projection(void)
   double turned = atan2(q->y[b], q->x[b]);
   printf("# projection: normal turned %.3f rad, min |S| %.3e, max |S.n|/|S| %.3e\n", turned,
          smin, worst);
-  tc_check(nc == 3000 && smin > 0 && turned > 0.1,
+  check(nc == 3000 && smin > 0 && turned > 0.1,
            "the contact lasts, S is loaded and n turns (%ld samples, %.2f rad)", nc, turned);
-  tc_check(worst < 1e-13, "|S.n| / |S| stays at round-off (%.2e)", worst);
+  check(worst < 1e-13, "|S.n| / |S| stays at round-off (%.2e)", worst);
   eng_sim_free(sim);
 }
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   at_limits();
   sliding();
   rolling(0.3);
   rolling(0.5);
   projection();
-  return tc_done();
+  return check_done();
 }

@@ -40,12 +40,12 @@ static double run(double phase, double *pdrift)
 
 int main(void)
 {
-  tc_traps();
+  check_traps();
   double drift = 0, sum = 0;
   enum { NPH = 16 };
   for (int ph = 0; ph < NPH; ph++) sum += run((ph + 0.5) / NPH, &drift) / NPH;
   printf("# <e> = %.6f, momentum drift %.2e\n", sum, drift);
-  tc_check(drift < 1e-13, "momentum conserved to round-off (%.2e of m_a v_a)", drift);
-  tc_check(fabs(sum / 0.55 - 1) < 0.01, "restitution eps_N = 0.55 within 1 %% (%.6f)", sum);
-  return tc_done();
+  check(drift < 1e-13, "momentum conserved to round-off (%.2e of m_a v_a)", drift);
+  check(fabs(sum / 0.55 - 1) < 0.01, "restitution eps_N = 0.55 within 1 %% (%.6f)", sum);
+  return check_done();
 }

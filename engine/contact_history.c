@@ -1,4 +1,4 @@
-/* Contact history across neighbour-list rebuilds and re-sorts (DESIGN section 3.2): the
+/* Contact history across neighbour-list rebuilds and re-sorts (docs/design.md section 3.2): the
  * springs of the live contacts move from the old list to the new one, matched by pair. */
 #include <stdlib.h>
 #include <string.h>
@@ -24,7 +24,7 @@ static int live(const eng_pairs *pr, size_t k)
 }
 
 /* The history is stored in the frame p -> n of the pair (p the lower index). When the
- * re-sort swaps which of the two comes first, n, u and dW flip sign (DESIGN section 7),
+ * re-sort swaps which of the two comes first, n, u and dW flip sign (docs/design.md section 7),
  * so n_old, S and theta_R flip; the twist rate n.dW does not, nor does theta_T. */
 void eng_history_copy(const eng_pairs *old, size_t ko, eng_pairs *nw, size_t kn, int swap)
 {
