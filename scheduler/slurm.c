@@ -1,4 +1,4 @@
-/* The Slurm backend of `rubble run` (issue 14; DESIGN section 6): the job JSON and its
+/* The Slurm backend of `rubble run` (docs/design.md section 6): the job JSON and its
  * result line are the unit of work, files in the run directory (the database's
  * directory, on a file system the nodes share) carry them:
  *   jobs/<id>.json         the job, as a worker reads it

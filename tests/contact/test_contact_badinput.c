@@ -1,4 +1,4 @@
-/* Bad input (issue 2): every checked field, set to a bad value on an otherwise valid
+/* Bad input: every checked field, set to a bad value on an otherwise valid
  * scene, must be refused by eng_sim_new with the expected status and a message naming
  * the field; never a silent run. */
 #include "tc.h"

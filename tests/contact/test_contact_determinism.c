@@ -1,4 +1,4 @@
-/* Determinism (issue 2, test 7): the same scene run twice gives the same bits. The
+/* Determinism: the same scene run twice gives the same bits. The
  * engine has no hidden state (no time, no addresses, no threads in the physics), so any
  * difference is a defect: compared bitwise, in the same order, every 100 steps. */
 #include "scene.h"

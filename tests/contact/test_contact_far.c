@@ -1,4 +1,4 @@
-/* Far-apart clusters (issue 2): after a disruption fragments spread over thousands of km,
+/* Far-apart clusters: after a disruption fragments spread over thousands of km,
  * so the cell grid must be hashed: memory grows with N, never with the bounding box. Two
  * dense clusters of 500 spheres (r ~ 1 m) 1e7 m apart: a dense grid of 2 m cells would
  * need (5e6)^1 cells along the line joining them even in 1-D; the sim must hold less than

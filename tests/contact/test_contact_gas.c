@@ -1,4 +1,4 @@
-/* Elastic gas (issue 2, test 5): 1000 spheres (r = 1, m = 1, eps = 1, no friction) around
+/* Elastic gas: 1000 spheres (r = 1, m = 1, eps = 1, no friction) around
  * a fixed central sphere (r = 10) under a central pull of 0.05 m/s^2 (potential m c |r|;
  * the fixed sphere keeps everyone off the origin, where the pull is not smooth). The total
  * energy (kinetic + contact springs + pull potential) is conserved by the dynamics.
@@ -11,7 +11,7 @@
  * behind: a random walk of rare large terms, whose ratio between two chaotic runs is not a
  * stable statistic; printed, not checked). The fluctuation ratio is checked within
  * [3, 5.5] (4 for a second-order method; the band covers the spread of collision phases). Default suite: 3000 steps at h = t_c/20 against
- * 6000 at h/2; the slow suite (-DGAS_LONG) runs the issue's 1e5 steps. Bounded: the
+ * 6000 at h/2; the slow suite (-DGAS_LONG) runs 1e5 steps. Bounded: the
  * largest error stays below 1e-3 (each collision leaves an O((w h)^2) ~ 1e-3 residual of
  * its own energy, of random sign, and one collision carries ~1e-3 of the total). */
 #include "tc.h"

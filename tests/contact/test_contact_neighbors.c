@@ -1,4 +1,4 @@
-/* Neighbour search against O(N^2) brute force (issue 2, test 6a), as SWIFT tests its
+/* Neighbour search against O(N^2) brute force, as SWIFT tests its
  * kernels: random configurations with polydisperse radii (0.5 to 1.5), dense (many
  * overlaps, packing fraction ~0.5) and dilute (~0.05), some particles fixed.
  * 1) The Verlet list (sim internals) must equal exactly the set of pairs with

@@ -1,4 +1,4 @@
-/* Oblique collisions with friction (issue 2, test 3).
+/* Oblique collisions with friction.
  *
  * A) Sliding throughout. A sphere (r = 1, m = 1) hits a fixed sphere 1000x larger (locally
  * a plane, normal fixed to 1e-5 rad during the contact) with v = (3, 0, -1). The contact
@@ -11,7 +11,7 @@
  * the two differ by the tension phase at the end of the contact (the dashpot pulls when
  * C_N |x'| > k_N x, F_c = 0 there): for a damped oscillator that phase carries a fraction
  * 2 (g/w0)^2 e/(1 + e) = 0.1 % of J_n at eps_N = 0.9 (g/w0 = 0.0335), so
- * J_t/J_n = mu_S (1 + 0.1 %). Tolerance 2 % (issue). (Before the limits used |F_N|, the
+ * J_t/J_n = mu_S (1 + 0.1 %). Tolerance 2 %. (Before the limits used |F_N|, the
  * tension phase counted with its sign reversed: 1 + 0.2 %.)
  * B) Sticking. With v = (0.3, 0, -1), eps_S = 0.9 and mu_S = 10 the tangential spring holds
  * the contact point. The stuck contact point is a tangential oscillator of effective mass
@@ -27,7 +27,7 @@
  * (rolling and twisting on): pair forces are equal and opposite, torques l_p n x F_T and
  * l_n n x F_T plus +-M make sum (r x F) + tau = 0 exactly in exact arithmetic (l_p + l_n =
  * d), and a kick at fixed positions or a drift at fixed velocities leaves L unchanged, so
- * L about the centre of mass is conserved to rounding: 1e-12 relative (issue). */
+ * L about the centre of mass is conserved to rounding: 1e-12 relative. */
 #include "tc.h"
 
 /* returns the contact point's tangential velocity (x) after the collision */

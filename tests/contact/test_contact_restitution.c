@@ -1,6 +1,6 @@
-/* Head-on collision of two equal spheres (issue 2, test 1).
+/* Head-on collision of two equal spheres.
  *
- * Oracle (DESIGN section 7): the overlap x obeys mu x'' + C_N x' + k_N x = 0 with
+ * Oracle (docs/design.md section 7): the overlap x obeys mu x'' + C_N x' + k_N x = 0 with
  * x(0) = 0, x'(0) = v0 (mu = m/2). Its solution x = (v0/w) e^{-g t} sin(w t), g = C_N/(2 mu),
  * w = sqrt(k_N/mu - g^2), returns to x = 0 at t_c = pi/w with x' = -v0 e^{-g pi/w}. With
  * C_N = -2 ln(eps) sqrt(k_N mu/(pi^2 + ln^2 eps)) one finds g pi/w = -ln eps, so the

@@ -1,4 +1,4 @@
-/* Rolling and twisting friction (issue 2, test 4): a sphere (r = 1, m = 1) resting on a
+/* Rolling and twisting friction: a sphere (r = 1, m = 1) resting on a
  * fixed sphere 1000x larger, under a uniform g of 1 m/s^2.
  *
  * Static limit. Tilt g by theta from the line of centres: locally the sphere sits on a

@@ -1,4 +1,4 @@
-/* Skin independence (issue 2, test 6b): the contact sum runs over the Verlet list in (i, j)
+/* Skin independence: the contact sum runs over the Verlet list in (i, j)
  * order and listed pairs that do not touch add exactly +0 (forces start at a non-negative
  * zero), so a small and a large skin must give bit-identical trajectories, although the
  * small skin rebuilds the list far more often. Scene: spheres falling onto and sliding

@@ -1,4 +1,4 @@
-/* The spring-dashpot-slider at its limits (tangential, rolling, twisting; DESIGN section 7).
+/* The spring-dashpot-slider at its limits (tangential, rolling, twisting; docs/design.md section 7).
  *
  * A) One force evaluation, oracles exact to rounding. Two spheres (r = 1, m = 1) at rest
  * (u = 0, w = 0) with overlap x, so F_c = k_N x; a contact record loads the tangential
@@ -20,12 +20,12 @@
  * above the friction torque mu_S F_c l). At tan(a) = 0.9 mu_S the slider holds at its
  * limit through the overshoot and the spring unloads elastically: the sphere moves only
  * by the spring stretch F/k_S ~ 6e-9 r (k_N = 1e7): displacement < 1e-6 r over 1e5 steps
- * (the issue's bound; the earlier rule, S = 0 on slip, dropped F_T to the dashpot's force
+ * (the earlier rule, S = 0 on slip, dropped F_T to the dashpot's force
  * and crept down the slope at every overshoot). At tan(a) = 1.1 mu_S it slides with the
  * Coulomb acceleration g (sin a - mu_S cos a): F_T = mu_S F_c exactly while slipping and
  * F_c = m g cos a once the normal transient has damped (eps_N = 0.55, ~10 t_c); the
  * leapfrog's error is O((h w)^2) of the spring modes, ~1e-2 of their amplitude, and they
- * average out; tolerance 2 % (the issue).
+ * average out; tolerance 2 %.
  * C) The same pair for rolling, at beta = 0.3 and 0.5 (mu_R = 1.05, mu_S = 1 so that the
  * tangential spring sticks). At 0.9 of tan(a) = mu_R b/l (l the sphere's lever to the
  * contact point) it stays: displacement < 1e-6 r (stretches M/k_R ~ 1e-7). At 1.1 it rolls
@@ -56,7 +56,7 @@ static void material(eng_config *cfg, double mu_s, double beta, double mu_r, dou
 
 static double norm3(const double *v) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
-/* C_N, C_S of two unit masses (reduced mass 1/2; DESIGN section 7) */
+/* C_N, C_S of two unit masses (reduced mass 1/2; docs/design.md section 7) */
 static double damp(double k, double eps)
 {
   double le = log(eps);

@@ -1,4 +1,4 @@
-/* Head-on collision of unequal spheres (issue 2, test 2): m = 1 and 3, radii 1 and 2.
+/* Head-on collision of unequal spheres: m = 1 and 3, radii 1 and 2.
  *
  * Momentum: the pair force enters particle a as +F and b as -F in the same step, so
  * m_a v_a + m_b v_b changes only by rounding, ~1e-16 per kick and particle: over the

@@ -67,7 +67,7 @@ refused() { # refused NAME TEXT BASE
   elif grep -qF -- "$2" err.txt; then ok "$1: $(head -c 200 err.txt)"
   else not_ok "$1: '$(cat err.txt)' lacks '$2'"; fi
 }
-refused "theta 2 (the bug of issue 17)" "numerics.theta" '{"encounter": {"q": 1.6}, "numerics": {"theta": 2}}'
+refused "theta 2 (a range init once copied wrong)" "numerics.theta" '{"encounter": {"q": 1.6}, "numerics": {"theta": 2}}'
 refused "q = 0.3" "encounter.q" '{"encounter": {"q": 0.3}}'
 refused "N and particle_radius" "body.N: give N or particle_radius, not both" '{"encounter": {"q": 1.6}, "body": {"N": 100, "particle_radius": 40}}'
 refused "settled end without series rows" "run.series_every: must be > 0" '{"encounter": {"q": 1.6}, "run": {"end": "settled", "series_every": 0}}'

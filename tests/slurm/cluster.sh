@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A private single-node Slurm for the slurm suite and benchmark (issue 14), all state
+# A private single-node Slurm for the slurm suite and benchmark, all state
 # under one directory: munged with its own key and socket, slurmctld and slurmd from a
 # generated slurm.conf (no accounting, unprivileged ports, no cgroups).
 #   cluster.sh up DIR     start it (exit 77 with the reason if it cannot run here)

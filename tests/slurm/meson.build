@@ -1,4 +1,4 @@
-# Slurm backend tests (issue 14): each test starts a private single-node Slurm
+# Slurm backend tests: each test starts a private single-node Slurm
 # (cluster.sh: munged, slurmctld, slurmd, all state in its scratch directory) and stops it
 # at the end; skipped (77) when not root or Slurm is not installed (tools/test.sh installs
 # slurm-wlm and munge as root). Suite 'slurm', part of the default `meson test`.

@@ -4,7 +4,7 @@
  * each a rigid increment of the spin about +z added to every particle (v += dw z x r,
  * w += dw z), then held for `hold` dynamical times t_dyn = 1/sqrt(G rho_bulk) with full
  * SSDEM and self-gravity (the project's default numerics: h = t_c/30, tree theta 0.7,
- * gravity every 20 steps). After each hold the body is analysed (FoF, DESIGN section 7):
+ * gravity every 20 steps). After each hold the body is analysed (FoF, docs/design.md section 7):
  * it has failed when a particle has left the largest remnant, when its elongation or
  * its oblateness 1 - c/a (equivalent-ellipsoid axes, smooth in the particle positions)
  * has moved by more than 0.02 from the first level's, or when its spin has fallen by more
