@@ -19,16 +19,18 @@
  * Rolling is held (beta = 0.8, mu_R = 1.05: the rolling limit mu_R b F_c = 0.84 F_c r is
  * above the friction torque mu_S F_c l). At tan(a) = 0.9 mu_S the slider holds at its
  * limit through the overshoot and the spring unloads elastically: the sphere moves only
- * by the spring stretch F/k_S ~ 6e-9 r (k_N = 1e7): displacement < 1e-6 r over 1e5 steps
- * (the earlier rule, S = 0 on slip, dropped F_T to the dashpot's force
- * and crept down the slope at every overshoot). At tan(a) = 1.1 mu_S it slides with the
+ * by the springs' stretch and the one slip of the overshoot, a few F/k_S ~ 1e-9 r
+ * (k_N = 1e8), within the first 1000 steps: displacement < 1e-6 r over 1e5 steps, and
+ * < 1e-9 r between step 1e4 and 1e5 (no creep; the earlier rule, S = 0 on slip, dropped
+ * F_T to the dashpot's force and crept down the slope at every overshoot). At tan(a) = 1.1 mu_S it slides with the
  * Coulomb acceleration g (sin a - mu_S cos a): F_T = mu_S F_c exactly while slipping and
  * F_c = m g cos a once the normal transient has damped (eps_N = 0.55, ~10 t_c); the
  * leapfrog's error is O((h w)^2) of the spring modes, ~1e-2 of their amplitude, and they
  * average out; tolerance 2 %.
  * C) The same pair for rolling, at beta = 0.3 and 0.5 (mu_R = 1.05, mu_S = 1 so that the
  * tangential spring sticks). At 0.9 of tan(a) = mu_R b/l (l the sphere's lever to the
- * contact point) it stays: displacement < 1e-6 r (stretches M/k_R ~ 1e-7). At 1.1 it rolls
+ * contact point) it stays: displacement < 1e-6 r (stretches M/k_R ~ 3e-8), none after
+ * step 1e4. At 1.1 it rolls
  * without slipping with the rolling moment at its limit: m a = m g sin a - F,
  * I a/l = F l - mu_R b F_c, so a = (g sin a - mu_R b g cos a/l)/(1 + I/(m l^2)),
  * I = 0.4 m r^2; tolerance 2 %.
