@@ -6,7 +6,7 @@
 export FAKE_STEPS=8 FAKE_STEP_MS=100 RUBBLE_PROGRESS_EVERY=0.1
 spec eta "1.2, 1.6" "3" > e.json
 check "init" "$RUBBLE" init e.json --db e.db
-"$RUBBLE" run --db e.db --workers 1 --worker "$FAKE_WORKER" --json 2> progress.jsonl
+"$RUBBLE" run --db e.db --workers 1 --worker "$FAKE_WORKER" --json 2> progress.jsonl > /dev/null
 eq "run exits 0" "$?" 0
 grep '"type":"progress"' progress.jsonl > p.jsonl
 field() { sed -n "s/.*\"$1\":\\(-\\{0,1\\}[0-9.]*\\).*/\\1/p"; }
