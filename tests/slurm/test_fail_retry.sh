@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 14 test: failing jobs through Slurm (the fake worker: abort in jobs with q = 1.6,
+# failing jobs through Slurm (the fake worker: abort in jobs with q = 1.6,
 # silence in jobs with q = 2.0, whose tasks this test kills with SIGKILL, so they leave
 # the queue without publishing anything). Each is retried up to the campaign's `retries`
 # (1: two attempts, two submissions of it), then failed with the reason: the crash's

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 14 test: a 2 x 3 campaign through the Slurm backend gives the same results as the
+# a 2 x 3 campaign through the Slurm backend gives the same results as the
 # local backend, bit for bit (final_state_hash, with the real rubble-worker on a tiny HCP
 # pile; the whole result line with the fake one). Each job is one array task, attempted
 # once; the task never opens the database (it is not in the task's environment, and the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 14 test: --jobs-per-task 3 packs a 6-job campaign into 2 array tasks, each running
+# --jobs-per-task 3 packs a 6-job campaign into 2 array tasks, each running
 # its 3 jobs one after another; --sbatch-arg reaches sbatch (--hold: the tasks wait, shown
 # as queued by `rubble status`, until released); a rerun collects them without
 # resubmitting, even when the database lost the submission (a scheduler killed between
@@ -32,7 +32,8 @@ array=$(q1 p.db "select substr(worker, 7, instr(worker, '_') - 7) from jobs limi
 check "the array limit reached sbatch" sh -c "scontrol show job $array | grep -q 'ArrayTaskThrottle=1'"
 q1 p.db "update jobs set state = 'pending', worker = NULL, worker_start = NULL" # the lost commit
 check "release the held tasks" scontrol release "$array"
-check "rerun collects them" slurm_run p.db --worker "$FAKE_WORKER" --jobs-per-task 3 2> run2.err
+slurm_run p.db --worker "$FAKE_WORKER" --jobs-per-task 3 2> run2.err # check would take its stderr
+eq "rerun collects them (exit status)" "$?" 0
 eq "jobs found in their tasks by the manifest" "$(grep -c 'found in Slurm task' run2.err)" 6
 eq "all done" "$(q1 p.db "select count(*) from jobs where state = 'done'")" 6
 eq "one submission" "$(ls slurm/sub-*.json | wc -l)" 1

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 14 test: Ctrl-C of the scheduler leaves the Slurm task running and a rerun picks
+# Ctrl-C of the scheduler leaves the Slurm task running and a rerun picks
 # it up without resubmitting it; scancel of the running task (SIGTERM: the worker
 # checkpoints) gets the job requeued, without a failure, and the next run resubmits it;
 # it resumes from its checkpoint and ends bit-identical (final_state_hash) to an
