@@ -86,7 +86,7 @@ static int build_where(db *d, sqlbuf *b, binds *p, const char *prefix, const db_
   for (size_t i = 0; i < nf; i++) {
     if (!db_is_outcome_column(d, f[i].column))
       return db_errf(DB_ERR_ARG, err, errlen,
-                     "--where %s: no such parameter or result column (see `rubble query --columns`)",
+                     "--where %s: no such parameter or result column (see `rubble query --list-columns`)",
                      f[i].column);
     sb_add(b, " AND (");
     char col[256];

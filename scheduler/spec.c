@@ -13,6 +13,7 @@
 #include "sch.h"
 
 #define MAX_POINTS 1000000
+#define SCH_NAME_MAX 128 /* campaign name length */
 
 static int fail(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 static int fail(char *err, size_t errlen, const char *fmt, ...) {
@@ -51,16 +52,22 @@ static void axes_free(axis *ax, size_t na) {
   free(ax);
 }
 
-/* JSON has no NaN or Infinity; people write them anyway. Turn such bare tokens into
- * strings so that the validator can name the path ("must be a finite number"). */
-static char *quote_nonfinite(const char *t) {
+/* JSON has no NaN or Infinity; people write them anyway. Such bare tokens become strings
+ * that start with NONFINITE (a control character no spec string may hold), so that
+ * nonfinite_check can name their path instead of a string field taking "NaN" as text.
+ * *nul gets the first "\u0000" escape inside a string (cJSON would cut the string there),
+ * or NULL. */
+#define NONFINITE '\x01'
+static char *quote_nonfinite(const char *t, const char **nul) {
   size_t n = strlen(t);
-  char *o = malloc(3 * n + 1), *w = o;
+  char *o = malloc(9 * n + 1), *w = o;
   if (!o) return NULL;
   int in_str = 0;
+  *nul = NULL;
   for (size_t i = 0; i < n;) {
     char c = t[i];
     if (in_str) {
+      if (c == '\\' && !*nul && !strncmp(t + i + 1, "u0000", 5)) *nul = t + i;
       *w++ = c;
       if (c == '\\' && i + 1 < n) *w++ = t[++i];
       else if (c == '"') in_str = 0;
@@ -74,7 +81,8 @@ static char *quote_nonfinite(const char *t) {
       size_t l = strlen(*k);
       if (!strncmp(t + i, *k, l) && !isalnum((unsigned char)t[i + l]) &&
           (i == 0 || !isalnum((unsigned char)t[i - 1]))) {
-        *w++ = '"';
+        memcpy(w, "\"\\u0001", 7);
+        w += 7;
         memcpy(w, *k, l);
         w += l;
         *w++ = '"';
@@ -86,6 +94,21 @@ static char *quote_nonfinite(const char *t) {
   }
   *w = '\0';
   return o;
+}
+
+/* The first bare NaN or Infinity in the tree, by its JSON path. */
+static int nonfinite_check(const cJSON *v, const char *where, char *err, size_t errlen) {
+  if (cJSON_IsString(v) && v->valuestring[0] == NONFINITE)
+    return fail(err, errlen, "%s: must be a finite number, got %s (JSON has no NaN or Infinity)",
+                *where ? where : "(top level)", v->valuestring + 1);
+  int i = 0;
+  for (const cJSON *c = v->child; c; c = c->next, i++) {
+    char w[512];
+    if (cJSON_IsArray(v)) sch_snprintf(w, sizeof w, "%s[%d]", where, i);
+    else sch_snprintf(w, sizeof w, "%s%s%s", where, *where ? "." : "", c->string);
+    if (nonfinite_check(c, w, err, errlen)) return -1;
+  }
+  return 0;
 }
 
 static int syntax_error(const char *text, const char *source, const char *at, char *err,
@@ -521,6 +544,12 @@ static int parse_tree(const cJSON *root, sch_campaign *c, char *err, size_t errl
     if (!isalnum((unsigned char)*p) && !strchr("_.-", *p))
       return fail(err, errlen, "name: use letters, digits, '_', '.' and '-' only, got \"%s\"",
                   name->valuestring);
+  if (name->valuestring[strspn(name->valuestring, ".")] == '\0')
+    return fail(err, errlen, "name: \"%s\" is not a name (give at least one letter or digit)",
+                name->valuestring);
+  if (strlen(name->valuestring) > SCH_NAME_MAX)
+    return fail(err, errlen, "name: at most %d characters, got %zu", SCH_NAME_MAX,
+                strlen(name->valuestring));
   const cJSON *desc = cJSON_GetObjectItemCaseSensitive(root, "description");
   if (desc && !cJSON_IsString(desc)) return fail(err, errlen, "description: expected a string");
   const cJSON *ret = cJSON_GetObjectItemCaseSensitive(root, "retries");
@@ -581,8 +610,16 @@ static int parse_tree(const cJSON *root, sch_campaign *c, char *err, size_t errl
 int sch_spec_parse(const char *text, const char *source, int reference, sch_campaign *c, char *err,
                    size_t errlen) {
   memset(c, 0, sizeof *c);
-  char *t = quote_nonfinite(text);
+  const char *nul;
+  char *t = quote_nonfinite(text, &nul);
   if (!t) return fail(err, errlen, "out of memory");
+  if (nul) {
+    syntax_error(text, source, nul, err, errlen);
+    char *colon = strstr(err, ": invalid JSON");
+    if (colon) sch_snprintf(colon, errlen - (size_t)(colon - err), ": \\u0000 (NUL) in a string would cut it short");
+    free(t);
+    return -1;
+  }
   const char *end = NULL;
   cJSON *root = cJSON_ParseWithOpts(t, &end, 1);
   if (!root) {
@@ -590,7 +627,8 @@ int sch_spec_parse(const char *text, const char *source, int reference, sch_camp
     free(t);
     return rc;
   }
-  int rc = reference ? sch_spec_reference(root, err, errlen) : 0;
+  int rc = nonfinite_check(root, "", err, errlen);
+  if (!rc && reference) rc = sch_spec_reference(root, err, errlen);
   if (!rc) rc = parse_tree(root, c, err, errlen);
   cJSON_Delete(root);
   free(t);

@@ -40,18 +40,27 @@ int sch_where_add(sch_where *w, const char *arg, char *err, size_t errlen) {
   w->store[w->n] = s;
   f->column = sch_column_name(s);
   f->values = w->vals[w->n];
+  if (!*val) {
+    snprintf(err, errlen, "--where %s: empty value (give %s=VALUE, %s=LO:HI or %s=A,B)", arg, s, s, s);
+    free(s);
+    return -1;
+  }
+  /* a colon always means a range: no parameter or result value holds one */
   char *colon = strchr(val, ':');
   if (colon) {
     *colon = '\0';
-    if (is_number(val) && is_number(colon + 1)) {
-      f->kind = DB_F_RANGE;
-      f->n = 2;
-      w->vals[w->n][0] = val;
-      w->vals[w->n][1] = colon + 1;
-      w->n++;
-      return 0;
+    if (!is_number(val) || !is_number(colon + 1)) {
+      snprintf(err, errlen, "--where %s: a range LO:HI needs two finite numbers, got '%s' and '%s'",
+               arg, val, colon + 1);
+      free(s);
+      return -1;
     }
-    *colon = ':';
+    f->kind = DB_F_RANGE;
+    f->n = 2;
+    w->vals[w->n][0] = val;
+    w->vals[w->n][1] = colon + 1;
+    w->n++;
+    return 0;
   }
   f->kind = strchr(val, ',') ? DB_F_IN : DB_F_EQ;
   f->n = 0;
@@ -63,6 +72,11 @@ int sch_where_add(sch_where *w, const char *arg, char *err, size_t errlen) {
     }
     char *comma = strchr(p, ',');
     if (comma) *comma = '\0';
+    if (!*p) {
+      snprintf(err, errlen, "--where %s: an empty value in the list A,B,...", arg);
+      free(s);
+      return -1;
+    }
     w->vals[w->n][f->n++] = p;
     if (!comma) break;
     p = comma + 1;
