@@ -27,9 +27,13 @@ enum {
 
 typedef struct db db;
 
-/* Opens (create != 0: creates) the database, sets WAL, busy_timeout, foreign keys and
- * applies or migrates the schema. A missing file with create == 0 is DB_ERR_OPEN. */
-int db_open(db **out, const char *path, int create, char *err, size_t errlen);
+/* DB_WRITE opens an existing database, DB_CREATE creates it if missing; both set WAL,
+ * busy_timeout, foreign keys and apply or migrate the schema. DB_READ is for readers:
+ * on a file this user cannot write it opens read-only (no pragma, no migration; the
+ * schema must be this version), else as DB_WRITE. A missing file is DB_ERR_OPEN unless
+ * DB_CREATE. */
+enum { DB_READ = 0, DB_WRITE = 1, DB_CREATE = 2 };
+int db_open(db **out, const char *path, int mode, char *err, size_t errlen);
 void db_close(db *d);
 int db_schema_version(db *d);
 

@@ -98,28 +98,64 @@ static int load_columns(db *d, char *err, size_t errlen) {
   return DB_OK;
 }
 
-int db_open(db **out, const char *path, int create, char *err, size_t errlen) {
-  *out = NULL;
-  if (!create && access(path, F_OK) != 0)
-    return db_errf(DB_ERR_OPEN, err, errlen,
-                   "database %s does not exist (create it with `rubble init SPEC --db %s`)",
-                   path, path);
-  db *d = calloc(1, sizeof *d);
-  if (!d) return db_errf(DB_ERR_OPEN, err, errlen, "database: out of memory");
-  int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
-  if (sqlite3_open_v2(path, &d->h, flags, NULL) != SQLITE_OK) {
-    db_errf(DB_ERR_OPEN, err, errlen, "database %s: %s", path,
-            d->h ? sqlite3_errmsg(d->h) : "cannot open");
-    db_close(d);
-    return DB_ERR_OPEN;
+/* A reader needs no write access: no pragmas that write, no migration. A WAL database in
+ * a folder the reader cannot write (no -shm to create) opens as immutable: it is read
+ * as it stands. */
+static int open_read(db *d, const char *path, char *err, size_t errlen) {
+  int flags = SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
+  int rc = sqlite3_open_v2(path, &d->h, flags, NULL);
+  if (rc == SQLITE_OK) rc = sqlite3_exec(d->h, "SELECT count(*) FROM sqlite_master", NULL, NULL, NULL);
+  if (rc != SQLITE_OK) {
+    sqlite3_close_v2(d->h);
+    d->h = NULL;
+    /* '?' and '#' would end a URI's path; '%' would start an escape */
+    char *uri = strpbrk(path, "?#%") ? NULL : sqlite3_mprintf("file:%s?immutable=1", path);
+    rc = uri ? sqlite3_open_v2(uri, &d->h, flags, NULL) : SQLITE_CANTOPEN;
+    sqlite3_free(uri);
   }
+  if (rc != SQLITE_OK)
+    return db_errf(DB_ERR_OPEN, err, errlen, "database %s: %s", path,
+                   d->h ? sqlite3_errmsg(d->h) : "cannot open");
+  sqlite3_busy_timeout(d->h, 10000);
+  int version = 0;
+  if ((rc = read_version(d, &version, err, errlen))) return rc;
+  if (version != DB_SCHEMA_VERSION)
+    return db_errf(DB_ERR_SCHEMA, err, errlen,
+                   "database %s has schema version %d, this rubble reads %d%s", path, version,
+                   DB_SCHEMA_VERSION, version < DB_SCHEMA_VERSION ?
+                   " (a writing command such as `rubble run`, by a user who may write the file, "
+                   "migrates it)" : ": upgrade rubble");
+  return DB_OK;
+}
+
+static int open_write(db *d, const char *path, int create, char *err, size_t errlen) {
+  int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
+  if (sqlite3_open_v2(path, &d->h, flags, NULL) != SQLITE_OK)
+    return db_errf(DB_ERR_OPEN, err, errlen, "database %s: %s", path,
+                   d->h ? sqlite3_errmsg(d->h) : "cannot open");
+  if (sqlite3_db_readonly(d->h, "main") == 1)
+    return db_errf(DB_ERR_OPEN, err, errlen, "database %s: no write access (status, query, "
+                   "show, export and map read it without)", path);
   /* WAL: readers (sqlite3, pandas) never block the one writer; busy_timeout waits out
    * a reader's checkpoint instead of failing; FULL makes every commit durable, which
    * is what "done" needs (DESIGN section 5). */
   sqlite3_busy_timeout(d->h, 10000);
   int rc = db_exec(d, "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; "
                       "PRAGMA foreign_keys = ON;", err, errlen);
-  if (!rc) rc = migrate(d, err, errlen);
+  return rc ? rc : migrate(d, err, errlen);
+}
+
+int db_open(db **out, const char *path, int mode, char *err, size_t errlen) {
+  *out = NULL;
+  if (mode != DB_CREATE && access(path, F_OK) != 0)
+    return db_errf(DB_ERR_OPEN, err, errlen,
+                   "database %s does not exist (create it with `rubble init SPEC --db %s`)",
+                   path, path);
+  db *d = calloc(1, sizeof *d);
+  if (!d) return db_errf(DB_ERR_OPEN, err, errlen, "database: out of memory");
+  /* a reader that may write opens for writing, so that an older schema is migrated */
+  int read = mode == DB_READ && access(path, W_OK) != 0;
+  int rc = read ? open_read(d, path, err, errlen) : open_write(d, path, mode == DB_CREATE, err, errlen);
   if (!rc) rc = load_columns(d, err, errlen);
   if (rc) {
     db_close(d);

@@ -1,10 +1,13 @@
 /* Pieces every subcommand shares: the database path, the worker path, output helpers. */
 #define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include "sch.h"
@@ -78,9 +81,9 @@ int sch_find_worker(const char *given, char *out, size_t outlen, char *err, size
   return -1;
 }
 
-int sch_open_db(const char *path, int create, db **d) {
+int sch_open_db(const char *path, int mode, db **d) {
   char err[512];
-  if (db_open(d, path, create, err, sizeof err)) {
+  if (db_open(d, path, mode, err, sizeof err)) {
     fprintf(stderr, "rubble: %s\n", err);
     return -1;
   }
@@ -104,4 +107,48 @@ const char *sch_cell(const char *v, int type, char *buf, size_t buflen) {
     return buf;
   }
   return v;
+}
+
+int sch_lock_db(const char *dbp, const char *who) {
+  /* the lock is beside the file itself: a symlink or another spelling of the path to the
+   * same database takes the same lock */
+  char real[PATH_MAX], p[PATH_MAX + 8];
+  if (!realpath(dbp, real)) {
+    fprintf(stderr, "%s: %s: %s\n", who, dbp, strerror(errno));
+    return -1;
+  }
+  snprintf(p, sizeof p, "%s.lock", real);
+  int fd = open(p, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    fprintf(stderr, "%s: %s: %s\n", who, p, strerror(errno));
+    return -1;
+  }
+  /* one writer of job states per database; the kernel drops the lock when it dies, even by -9 */
+  if (flock(fd, LOCK_EX | LOCK_NB)) {
+    fprintf(stderr, "%s: a `rubble run` is using %s\n", who, real);
+    close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+typedef struct left_ud {
+  long long n;
+} left_ud;
+
+static int add_left(void *ud, const db_campaign_info *c) {
+  ((left_ud *)ud)->n += c->n_pending + c->n_running;
+  return 0;
+}
+
+int sch_jobs_left(const char *dbp, const char *campaign, long long *n) {
+  db *d;
+  char err[512];
+  left_ud u = {0};
+  *n = 0;
+  if (db_open(&d, dbp, DB_READ, err, sizeof err)) return -1;
+  int rc = db_campaigns(d, campaign, add_left, &u, err, sizeof err);
+  db_close(d);
+  *n = u.n;
+  return rc ? -1 : 0;
 }

@@ -55,7 +55,7 @@ int sch_cli_export(int argc, char **argv) {
     goto out;
   }
   db *d;
-  if (sch_open_db(dbp, 0, &d)) goto out;
+  if (sch_open_db(dbp, DB_READ, &d)) goto out;
   FILE *f = outp ? fopen(outp, "w") : stdout;
   if (!f) {
     fprintf(stderr, "rubble export: %s: %s\n", outp, strerror(errno));

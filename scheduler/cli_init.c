@@ -71,7 +71,7 @@ int sch_cli_init(int argc, char **argv) {
     return 0;
   }
   db *d;
-  if (sch_open_db(dbp, 1, &d)) {
+  if (sch_open_db(dbp, DB_CREATE, &d)) {
     sch_campaign_free(&camp);
     return 1;
   }

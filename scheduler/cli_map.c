@@ -44,7 +44,7 @@ int sch_cli_map(int argc, char **argv) {
     }
   }
   db *d;
-  if (sch_open_db(dbp, 0, &d)) return 1;
+  if (sch_open_db(dbp, DB_READ, &d)) return 1;
   char err[1024];
   if (!o.out) {
     snprintf(outbuf, sizeof outbuf, "%s-map.png", o.campaign ? o.campaign : "rubble");

@@ -88,7 +88,7 @@ int sch_cli_query(int argc, char **argv) {
     goto out_w;
   }
   db *d;
-  if (sch_open_db(dbp, 0, &d)) goto out_w;
+  if (sch_open_db(dbp, DB_READ, &d)) goto out_w;
   if (list) {
     for (const char *const *n = db_outcome_columns(d); *n; n++) puts(*n);
     rc = 0;

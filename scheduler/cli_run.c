@@ -31,23 +31,6 @@ static void help(FILE *f) {
       "Worker stderr is appended to FILE.workers.log; files go to runs/<job-id>/ beside FILE.\n");
 }
 
-static int lock_db(const char *dbp) {
-  char p[4096];
-  snprintf(p, sizeof p, "%s.lock", dbp);
-  int fd = open(p, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    fprintf(stderr, "rubble run: %s: %s\n", p, strerror(errno));
-    return -1;
-  }
-  /* one scheduler per database; the kernel drops the lock when it dies, even by -9 */
-  if (flock(fd, LOCK_EX | LOCK_NB)) {
-    fprintf(stderr, "rubble run: another `rubble run` is using %s\n", dbp);
-    close(fd);
-    return -1;
-  }
-  return fd;
-}
-
 int sch_cli_run(int argc, char **argv) {
   static const struct option opts[] = {
       {"db", required_argument, NULL, 'd'},       {"workers", required_argument, NULL, 'k'},
@@ -110,8 +93,8 @@ int sch_cli_run(int argc, char **argv) {
   o.worker = wpath;
   signal(SIGPIPE, SIG_IGN); /* a dying worker's pipe must not kill the scheduler */
   db *d;
-  if (sch_open_db(o.db_path, 0, &d)) return 1;
-  int lock = lock_db(o.db_path);
+  if (sch_open_db(o.db_path, DB_WRITE, &d)) return 1;
+  int lock = sch_lock_db(o.db_path, "rubble run");
   if (lock < 0) {
     db_close(d);
     return 1;
@@ -134,6 +117,13 @@ int sch_cli_run(int argc, char **argv) {
     fprintf(stderr, "rubble run: %s\n", err);
     return 1;
   }
+  long long left = 0;
+  if (rc == 0 && !st.interrupted && sch_jobs_left(o.db_path, o.campaign, &left) == 0 && left > 0) {
+    /* never a success line while jobs wait: jobs added meanwhile, or taken by another run */
+    fprintf(stderr, "rubble run: %lld job(s) of %s are still pending or running: run `rubble run` "
+            "again\n", left, o.campaign ? o.campaign : "the database");
+    rc = 3;
+  }
   if (o.json)
     printf("{\"type\":\"summary\",\"total\":%lld,\"done\":%lld,\"failed\":%lld,\"retried\":%lld,"
            "\"requeued\":%lld,\"interrupted\":%s,\"wall_s\":%.3f}\n", st.total, st.done, st.failed,
@@ -141,5 +131,5 @@ int sch_cli_run(int argc, char **argv) {
   else
     printf("rubble run: %lld of %lld jobs done, %lld failed, %lld retried%s in %.1f s\n", st.done,
            st.total, st.failed, st.retried, st.interrupted ? " (interrupted)" : "", st.wall_s);
-  return st.interrupted ? 130 : 0;
+  return st.interrupted ? 130 : rc;
 }

@@ -88,7 +88,7 @@ int sch_cli_show(int argc, char **argv) {
     return 2;
   }
   db *d;
-  if (sch_open_db(dbp, 0, &d)) return 1;
+  if (sch_open_db(dbp, DB_READ, &d)) return 1;
   char err[1024];
   show s = {NULL, NULL, cJSON_CreateArray(), cJSON_CreateArray()};
   int rc = db_job_show(d, argv[optind], job_row, result_row, frag_row, event_row, &s, err,

@@ -55,7 +55,7 @@ int sch_cli_status(int argc, char **argv) {
     }
   }
   db *d;
-  if (sch_open_db(dbp, 0, &d)) return 1;
+  if (sch_open_db(dbp, DB_READ, &d)) return 1;
   char err[1024];
   st_ud s = {json, cJSON_CreateArray()};
   int rc = db_campaigns(d, camp, one, &s, err, sizeof err);

@@ -177,7 +177,13 @@ const char *sch_default_db(void);
 /* The worker: --worker, then RUBBLE_WORKER, then beside this binary (build tree
  * ../worker/rubble-worker, installed ./rubble-worker), then PATH. */
 int sch_find_worker(const char *given, char *out, size_t outlen, char *err, size_t errlen);
-int sch_open_db(const char *path, int create, db **d);
+/* mode: DB_READ (status, query: works on a read-only file), DB_WRITE or DB_CREATE. */
+int sch_open_db(const char *path, int mode, db **d);
+/* Takes the per-database lock (FILE.lock beside the resolved path) that one `rubble run`,
+ * retry or remove holds; returns the fd to close, or -1 after printing why (who: prefix). */
+int sch_lock_db(const char *dbp, const char *who);
+/* Jobs pending or running in one campaign (NULL: all; a job of two campaigns counts twice). */
+int sch_jobs_left(const char *dbp, const char *campaign, long long *n);
 void sch_json_print(const cJSON *v); /* formatted JSON to stdout */
 /* Formats a row value for text output */
 const char *sch_cell(const char *v, int type, char *buf, size_t buflen);
