@@ -103,8 +103,27 @@ int wrk_input_next(wrk_input *in, char **line)
   }
 }
 
+/* A "shutdown" request among the lines not yet handed out: the sender asked for the end
+ * after the current job, so its EOF that follows does not stop that job. */
+static int shutdown_queued(const wrk_input *in)
+{
+  const char *p = in->buf + in->consumed, *end = in->buf + in->len;
+  while (p < end) {
+    const char *nl = memchr(p, '\n', (size_t)(end - p));
+    if (!nl) break; /* an unterminated last line is no request yet */
+    cJSON *j = cJSON_ParseWithLength(p, (size_t)(nl - p));
+    const cJSON *t = j ? cJSON_GetObjectItemCaseSensitive(j, "type") : NULL;
+    int hit = cJSON_IsString(t) && strcmp(t->valuestring, "shutdown") == 0;
+    cJSON_Delete(j);
+    if (hit) return 1;
+    p = nl + 1;
+  }
+  return 0;
+}
+
 int wrk_input_poll(wrk_input *in)
 {
+  if (in->drain) return 0;
   while (!in->eof) {
     struct pollfd pfd = {.fd = in->fd, .events = POLLIN};
     if (poll(&pfd, 1, 0) <= 0 || !(pfd.revents & (POLLIN | POLLHUP | POLLERR))) break;
@@ -112,5 +131,6 @@ int wrk_input_poll(wrk_input *in)
     if (r < 0 && r != -2) { in->eof = 1; break; }
     if (r == 0) break;
   }
-  return in->eof;
+  if (in->eof && shutdown_queued(in)) in->drain = 1;
+  return in->eof && !in->drain;
 }

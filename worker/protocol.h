@@ -33,6 +33,7 @@ typedef struct wrk_input {
   size_t len, cap;
   size_t consumed;  /* bytes of the line handed out last */
   int eof;
+  int drain;        /* EOF came after a "shutdown" line: the current job finishes */
 } wrk_input;
 
 void wrk_input_init(wrk_input *in, int fd);
@@ -42,7 +43,8 @@ void wrk_input_free(wrk_input *in);
  * first), -1 on a read error, -2 when interrupted by a signal (the caller checks its
  * flags and calls again). */
 int wrk_input_next(wrk_input *in, char **line);
-/* Reads whatever is available without blocking; returns 1 once EOF has been seen. */
+/* Reads whatever is available without blocking; returns 1 once EOF has been seen, unless
+ * a "shutdown" line came before it (then the current job is finished first). */
 int wrk_input_poll(wrk_input *in);
 
 #endif
