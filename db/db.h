@@ -106,6 +106,19 @@ int db_job_fail(db *d, const char *id, const char *reason, int retries, int perm
 /* An interrupted attempt (Ctrl-C, worker asked to stop): back to pending, no failure. */
 int db_job_requeue(db *d, const char *id, const char *reason, char *err, size_t errlen);
 
+/* ---- editing the queue by hand (db_edit.c); each call all or nothing, an event per job ---- */
+/* Failed jobs back to pending with failures = 0: ids (full or unique prefixes; each must
+ * be failed), or ids == NULL: every failed job (of campaign, NULL: all). */
+int db_jobs_retry(db *d, const char *campaign, const char *const *ids, size_t n, size_t *n_reset,
+                  char *err, size_t errlen);
+/* Jobs (not running) out of the database with their results, fragments and links. */
+int db_jobs_remove(db *d, const char *const *ids, size_t n, size_t *n_removed, char *err,
+                   size_t errlen);
+/* A campaign out: its jobs that no other campaign holds are removed (*n_removed), the
+ * shared ones stay (*n_kept). Refused while one of its jobs is running. */
+int db_campaign_remove(db *d, const char *name, size_t *n_removed, size_t *n_kept, char *err,
+                       size_t errlen);
+
 /* ---- reading (db_query.c) ---- */
 enum { DB_NULL = 0, DB_INT = 1, DB_REAL = 2, DB_TEXT = 3 };
 typedef int (*db_row_cb)(void *ud, int ncol, const char *const *names,

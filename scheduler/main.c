@@ -18,6 +18,8 @@ static const struct {
     {"show", sch_cli_show, "one job: parameters, state, result, fragments, files"},
     {"map", sch_cli_map, "the outcome-map figure (PNG or SVG) of a campaign"},
     {"theory", sch_cli_theory, "Holsapple limits: tidal d_limit and spin limits"},
+    {"retry", sch_cli_retry, "failed jobs back to pending (--failed or JOB ids)"},
+    {"remove", sch_cli_remove, "jobs, or a campaign with its own jobs, out of the database"},
 };
 #define N_CMDS (sizeof cmds / sizeof cmds[0])
 

@@ -196,5 +196,7 @@ int sch_cli_export(int argc, char **argv);
 int sch_cli_show(int argc, char **argv);
 int sch_cli_map(int argc, char **argv);
 int sch_cli_theory(int argc, char **argv);
+int sch_cli_retry(int argc, char **argv);  /* cli_edit.c */
+int sch_cli_remove(int argc, char **argv);
 
 #endif

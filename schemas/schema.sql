@@ -115,7 +115,8 @@ CREATE TABLE events (
   id      INTEGER PRIMARY KEY,
   job_id  TEXT NOT NULL,
   at      REAL NOT NULL,
-  kind    TEXT NOT NULL,                -- 'failure', 'interrupted', 'recovered'
+  kind    TEXT NOT NULL,                -- 'failure', 'interrupted', 'recovered', 'retry',
+                                        -- 'removed', 'unlinked', 'disk_full'
   message TEXT
 );
 
