@@ -22,7 +22,9 @@ enum {
   DB_ERR_SCHEMA = -2,  /* schema too new, or migration failed */
   DB_ERR_SQL = -3,     /* SQLite reported an error (message included) */
   DB_ERR_ARG = -4,     /* bad argument: unknown column, bad filter */
-  DB_ERR_NOTFOUND = -5 /* no such job or campaign */
+  DB_ERR_NOTFOUND = -5, /* no such job or campaign */
+  DB_ERR_FULL = -6      /* the disk refused a write (full, quota, I/O error): nothing of
+                         * the transaction was kept; the same writes can be made again */
 };
 
 typedef struct db db;

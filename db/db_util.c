@@ -17,16 +17,24 @@ int db_errf(int code, char *err, size_t errlen, const char *fmt, ...) {
   return code;
 }
 
+/* A write the disk refused (full, quota, file size limit, I/O error): the caller can stop
+ * cleanly and write again once there is room, where other errors are bugs. */
+static int sql_code(db *d) {
+  int c = sqlite3_errcode(d->h) & 0xff;
+  return c == SQLITE_FULL || c == SQLITE_IOERR ? DB_ERR_FULL : DB_ERR_SQL;
+}
+
 int db_sql_err(db *d, char *err, size_t errlen, const char *what) {
-  return db_errf(DB_ERR_SQL, err, errlen, "%s: %s", what, sqlite3_errmsg(d->h));
+  return db_errf(sql_code(d), err, errlen, "%s: %s", what, sqlite3_errmsg(d->h));
 }
 
 int db_exec(db *d, const char *sql, char *err, size_t errlen) {
   char *msg = NULL;
   if (sqlite3_exec(d->h, sql, NULL, NULL, &msg) != SQLITE_OK) {
-    db_errf(DB_ERR_SQL, err, errlen, "database: %s", msg ? msg : "unknown error");
+    int code = sql_code(d);
+    db_errf(code, err, errlen, "database: %s", msg ? msg : "unknown error");
     sqlite3_free(msg);
-    return DB_ERR_SQL;
+    return code;
   }
   return DB_OK;
 }

@@ -92,6 +92,7 @@ int sch_cli_run(int argc, char **argv) {
   }
   o.worker = wpath;
   signal(SIGPIPE, SIG_IGN); /* a dying worker's pipe must not kill the scheduler */
+  signal(SIGXFSZ, SIG_IGN); /* past a file size limit a write fails (a full disk) instead */
   db *d;
   if (sch_open_db(o.db_path, DB_WRITE, &d)) return 1;
   int lock = sch_lock_db(o.db_path, "rubble run");
@@ -115,7 +116,7 @@ int sch_cli_run(int argc, char **argv) {
   close(lock);
   if (rc) {
     fprintf(stderr, "rubble run: %s\n", err);
-    return 1;
+    return rc == -2 ? 75 : 1;
   }
   long long left = 0;
   if (rc == 0 && !st.interrupted && sch_jobs_left(o.db_path, o.campaign, &left) == 0 && left > 0) {

@@ -15,6 +15,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/statvfs.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -25,6 +26,20 @@
 #define ERRTAIL 1536
 
 typedef struct pool pool;
+
+/* One write of the current transaction, kept until it is committed: when the disk refuses
+ * the commit, the writes are made again once there is room, so no event is lost. */
+typedef enum op_kind { OP_START, OP_DONE, OP_FAIL, OP_REQUEUE } op_kind;
+typedef struct op {
+  op_kind kind;
+  long j;
+  char *text;          /* result line or reason */
+  double run_s;
+  int retries, permanent;
+  char name[64];
+  long long pid;
+  char pstart[32];
+} op;
 
 typedef struct worker {
   pool *pl;
@@ -75,6 +90,12 @@ struct pool {
   double t0, last_flush;
   int fatal;
   char fatal_err[1024];
+  op *ops;            /* writes not yet committed */
+  size_t nops, capops;
+  int full;           /* the disk refused a write: stopping; ops are kept to write again */
+  int full_seen;
+  char full_err[600];
+  char reserve[PATH_MAX + 16]; /* FILE.reserve: room for the last writes on a full disk */
   char worker_path[PATH_MAX];
   char cwd[PATH_MAX];
   FILE *log;
@@ -113,6 +134,32 @@ void sch_proc_start(long long pid, char *out, size_t outlen) {
 static void fatal(pool *pl, const char *fmt, const char *a) {
   if (!pl->fatal) sch_snprintf(pl->fatal_err, sizeof pl->fatal_err, fmt, a);
   pl->fatal = 1;
+}
+
+static void stop_workers(pool *pl);
+
+/* The disk refused a write: no more dispatch, workers checkpoint and stop, the writes
+ * not committed are kept (op_do) and made again once there is room (the reserve file
+ * beside the database is given up for them). */
+static void disk_full(pool *pl, const char *why) {
+  if (!pl->full_seen) sch_snprintf(pl->full_err, sizeof pl->full_err, "%s", why);
+  pl->full = pl->full_seen = 1;
+  if (pl->tx_open) { /* its writes are kept in ops: made again all together */
+    pl->tx_open = 0;
+    db_tx_rollback(pl->d);
+  }
+  if (*pl->reserve) {
+    unlink(pl->reserve);
+    *pl->reserve = '\0';
+  }
+  stop_workers(pl);
+}
+
+/* Free space where the workers write, below which a worker's I/O error is the disk's. */
+#define SCH_DISK_LOW (4.0 * 1024 * 1024)
+static int disk_low(const pool *pl) {
+  struct statvfs v;
+  return statvfs(pl->cwd, &v) == 0 && (double)v.f_bavail * (double)v.f_frsize < SCH_DISK_LOW;
 }
 
 /* ---- the FIFO of jobs to dispatch ---- */
@@ -214,33 +261,110 @@ static void log_line(pool *pl, const char *fmt, const char *a, const char *b) {
 static int tx_join(pool *pl) {
   char err[512];
   if (pl->tx_open) return 0;
-  if (db_tx_begin(pl->d, err, sizeof err)) {
-    fatal(pl, "%s", err);
+  int rc = db_tx_begin(pl->d, err, sizeof err);
+  if (rc) {
+    if (rc == DB_ERR_FULL) disk_full(pl, err);
+    else fatal(pl, "%s", err);
     return -1;
   }
   pl->tx_open = 1;
   return 0;
 }
 
+static void ops_clear(pool *pl) {
+  for (size_t i = 0; i < pl->nops; i++) free(pl->ops[i].text);
+  pl->nops = 0;
+}
+
 static void tx_flush(pool *pl) {
   char err[512];
   if (!pl->tx_open) return;
   pl->tx_open = 0;
-  if (db_tx_commit(pl->d, err, sizeof err)) {
+  int rc = db_tx_commit(pl->d, err, sizeof err);
+  if (rc) {
     db_tx_rollback(pl->d);
-    fatal(pl, "%s", err);
+    if (rc == DB_ERR_FULL) disk_full(pl, err);
+    else fatal(pl, "%s", err);
+    return;
   }
+  ops_clear(pl);
 }
 
 static void commit_cb(uv_check_t *c) {
-  tx_flush(c->data);
+  pool *pl = c->data;
+  if (!pl->full) tx_flush(pl);
+}
+
+/* Makes one write; *ns gets a failed attempt's new state. */
+static int op_exec(pool *pl, const op *o, const char **ns, char *err, size_t errlen) {
+  const char *id = pl->q[o->j].id;
+  int recorded = 0;
+  *ns = "failed";
+  switch (o->kind) {
+  case OP_START: return db_job_start(pl->d, id, o->name, o->pid, o->pstart, err, errlen);
+  case OP_DONE: {
+    int rc = db_job_done(pl->d, id, o->text, o->run_s, &recorded, err, errlen);
+    return rc ? rc : recorded ? DB_OK : DB_ERR_NOTFOUND; /* a duplicate: nothing written */
+  }
+  case OP_FAIL:
+    return db_job_fail(pl->d, id, o->text, o->retries, o->permanent, ns, err, errlen);
+  case OP_REQUEUE: return db_job_requeue(pl->d, id, o->text, err, errlen);
+  }
+  return DB_ERR_ARG;
+}
+
+/* Records a write in the open transaction (kept for a replay); while the disk is full it
+ * is only kept. Returns the db code (DB_ERR_FULL when kept for later). */
+static int op_do(pool *pl, op o, const char **ns) {
+  char err[512];
+  *ns = o.kind == OP_FAIL ? "failed" : "pending";
+  if (pl->nops == pl->capops) {
+    pl->capops = pl->capops * 2 + 16;
+    pl->ops = realloc(pl->ops, pl->capops * sizeof *pl->ops);
+    if (!pl->ops) abort();
+  }
+  o.text = o.text ? strdup(o.text) : NULL;
+  pl->ops[pl->nops++] = o;
+  if (pl->full) return DB_ERR_FULL;
+  if (tx_join(pl)) return pl->full ? DB_ERR_FULL : DB_ERR_SQL;
+  int rc = op_exec(pl, &o, ns, err, sizeof err);
+  if (rc == DB_ERR_FULL) {
+    pl->tx_open = 0;
+    db_tx_rollback(pl->d);
+    disk_full(pl, err);
+  } else if (rc && rc != DB_ERR_NOTFOUND) {
+    fatal(pl, "%s", err);
+  }
+  if (rc == DB_ERR_NOTFOUND) pl->nops--, free(o.text); /* nothing was written */
+  return rc;
+}
+
+/* Every kept write again in one transaction (after the disk refused them). */
+static int ops_replay(pool *pl) {
+  char err[512];
+  const char *ns;
+  if (!pl->nops) return 0;
+  int rc = db_tx_begin(pl->d, err, sizeof err);
+  for (size_t i = 0; !rc && i < pl->nops; i++) {
+    rc = op_exec(pl, &pl->ops[i], &ns, err, sizeof err);
+    if (rc == DB_ERR_NOTFOUND) rc = 0; /* already so */
+  }
+  if (!rc) rc = db_tx_commit(pl->d, err, sizeof err);
+  if (rc) {
+    db_tx_rollback(pl->d);
+    if (rc != DB_ERR_FULL) fatal(pl, "%s", err);
+    return -1;
+  }
+  ops_clear(pl);
+  pl->full = 0; /* written; the run still stops */
+  return 0;
 }
 
 static void flush_progress(pool *pl) {
   char err[512];
   int any = 0;
   for (int i = 0; i < pl->nw; i++) any |= pl->w[i].progress_dirty && pl->w[i].job >= 0;
-  if (!any || tx_join(pl)) return;
+  if (!any || pl->full || tx_join(pl)) return;
   for (int i = 0; i < pl->nw; i++) {
     worker *w = &pl->w[i];
     if (w->progress_dirty && w->job >= 0)
@@ -253,17 +377,21 @@ static void flush_progress(pool *pl) {
  * transaction when there is one. */
 static void dispatch(worker *w) {
   pool *pl = w->pl;
-  char err[512], name[64];
   size_t j;
   w->job = -1;
-  if (pl->stopping || pl->fatal) return;
-  if (pl->fhead < pl->ftail && tx_join(pl)) return;
+  if (pl->stopping || pl->fatal || pl->full) return;
   while (fifo_pop(pl, &j)) {
-    snprintf(name, sizeof name, "w%d:%lld", w->slot, w->pid);
-    int rc = db_job_start(pl->d, pl->q[j].id, name, w->pid, w->pstart, err, sizeof err);
+    op o = {.kind = OP_START, .j = (long)j, .pid = w->pid};
+    snprintf(o.name, sizeof o.name, "w%d:%lld", w->slot, w->pid);
+    snprintf(o.pstart, sizeof o.pstart, "%s", w->pstart);
+    const char *ns;
+    int rc = op_do(pl, o, &ns);
     if (rc == DB_ERR_NOTFOUND) continue; /* done or failed meanwhile (another campaign) */
     if (rc) {
-      fatal(pl, "%s", err);
+      if (rc == DB_ERR_FULL) {
+        pl->nops--; /* the job was not handed out: it stays pending */
+        free(pl->ops[pl->nops].text);
+      }
       return;
     }
     cJSON *job = cJSON_Parse(pl->q[j].params);
@@ -295,14 +423,13 @@ static void job_finished(worker *w) {
 
 static void fail_job(worker *w, const char *reason, int permanent) {
   pool *pl = w->pl;
-  char err[512];
   const char *ns = "failed";
   long j = w->job;
-  if (j < 0 || tx_join(pl)) return;
-  if (db_job_fail(pl->d, pl->q[j].id, reason, job_retries(pl, j), permanent, &ns, err, sizeof err)) {
-    fatal(pl, "%s", err);
-    return;
-  }
+  if (j < 0) return;
+  op o = {.kind = OP_FAIL, .j = j, .text = (char *)reason, .retries = job_retries(pl, j),
+          .permanent = permanent};
+  int rc = op_do(pl, o, &ns);
+  if (rc && rc != DB_ERR_FULL) return;
   log_line(pl, "job %s: %s", pl->q[j].id, reason);
   if (!strcmp(ns, "pending")) {
     pl->st->retried++;
@@ -315,10 +442,13 @@ static void fail_job(worker *w, const char *reason, int permanent) {
 
 static void requeue_job(worker *w, const char *reason) {
   pool *pl = w->pl;
-  char err[512];
+  const char *ns;
   long j = w->job;
-  if (j < 0 || tx_join(pl)) return;
-  if (db_job_requeue(pl->d, pl->q[j].id, reason, err, sizeof err)) fatal(pl, "%s", err);
+  if (j < 0) return;
+  op o = {.kind = OP_REQUEUE, .j = j, .text = (char *)reason};
+  int rc = op_do(pl, o, &ns);
+  if (rc && rc != DB_ERR_FULL) return;
+  log_line(pl, "job %s: %s", pl->q[j].id, reason);
   pl->st->requeued++;
   fifo_push(pl, (size_t)j); /* pending again (dispatched by the next `rubble run`) */
   job_finished(w);
@@ -332,15 +462,11 @@ static double num(const cJSON *o, const char *k, double dflt) {
 
 static void on_result(worker *w, const char *line) {
   pool *pl = w->pl;
-  char err[512];
-  int recorded = 0;
-  long j = w->job;
-  if (tx_join(pl)) return;
-  if (db_job_done(pl->d, pl->q[j].id, line, now_s() - w->job_start, &recorded, err, sizeof err)) {
-    fatal(pl, "%s", err);
-    return;
-  }
-  if (recorded) pl->st->done++;
+  const char *ns;
+  op o = {.kind = OP_DONE, .j = w->job, .text = (char *)line, .run_s = now_s() - w->job_start};
+  int rc = op_do(pl, o, &ns);
+  if (rc && rc != DB_ERR_FULL && rc != DB_ERR_NOTFOUND) return;
+  if (rc != DB_ERR_NOTFOUND) pl->st->done++;
   job_finished(w);
   dispatch(w);
 }
@@ -376,8 +502,17 @@ static void on_line(worker *w, char *line) {
     snprintf(reason, sizeof reason, "worker error (%s): %s", kind,
              cJSON_IsString(msg) ? msg->valuestring : "(no message)");
     /* bad input and a numerical failure repeat identically (the run is deterministic):
-     * no retry. io, internal and timeout (max_wall spent, checkpointed) are retried. */
-    fail_job(w, reason, !strcmp(kind, "bad_input") || !strcmp(kind, "numerical"));
+     * no retry. io, internal and timeout (max_wall spent, checkpointed) are retried; an
+     * io error on a full disk is the disk's, not the job's: it waits, the run stops. */
+    int full = !strcmp(kind, "io") && (pl->full || disk_low(pl) || strstr(reason, strerror(ENOSPC)));
+    if (full) {
+      char r2[1100];
+      sch_snprintf(r2, sizeof r2, "disk full: %s", reason);
+      requeue_job(w, r2);
+      disk_full(pl, reason);
+    } else {
+      fail_job(w, reason, !strcmp(kind, "bad_input") || !strcmp(kind, "numerical"));
+    }
     w->after_error = 1;
     dispatch(w);
   } else if (strcmp(t, "progress")) {
@@ -452,7 +587,7 @@ static int spawn_worker(worker *w);
 
 static void maybe_done(pool *pl) {
   if (pl->alive > 0) return;
-  tx_flush(pl);
+  if (!pl->full) tx_flush(pl);
   uv_timer_stop(&pl->tick);
   uv_close((uv_handle_t *)&pl->tick, NULL);
   uv_check_stop(&pl->commit);
@@ -497,6 +632,11 @@ static void finish_worker(worker *w) {
     if (pl->stopping && w->stop_sent) {
       snprintf(reason, sizeof reason, "interrupted (rubble run stopped); worker %s", how);
       requeue_job(w, reason);
+    } else if (w->term_signal == SIGXFSZ) {
+      /* a file grew past the size limit (ulimit -f): the disk's limit, not the job's */
+      snprintf(reason, sizeof reason, "disk full: worker %s (file size limit)", how);
+      requeue_job(w, reason);
+      disk_full(pl, reason + 11);
     } else if (w->after_error && w->job_lines == 0) {
       /* a worker that reported an error and then exited never started the job it was
        * handed meanwhile: that job is not to blame */
@@ -609,15 +749,19 @@ static void tick_cb(uv_timer_t *t) {
   }
   long long pending = (long long)(pl->ftail - pl->fhead);
   sch_progress_update(pl->prog, pl->st->done, pl->running, pl->st->failed, pending, frac, 0);
-  if (pl->fatal && !pl->stopping) {
-    pl->stopping = 1;
-    for (int i = 0; i < pl->nw; i++)
-      if (pl->w[i].spawned && !pl->w[i].exited) {
-        pl->w[i].stop_sent = 1;
-        uv_process_kill(&pl->w[i].proc, SIGTERM);
-        close_stdin(&pl->w[i]);
-      }
-  }
+  if (pl->fatal) stop_workers(pl);
+  if (pl->full) ops_replay(pl);
+}
+
+static void stop_workers(pool *pl) {
+  if (pl->stopping) return;
+  pl->stopping = 1;
+  for (int i = 0; i < pl->nw; i++)
+    if (pl->w[i].spawned && !pl->w[i].exited) {
+      pl->w[i].stop_sent = 1;
+      uv_process_kill(&pl->w[i].proc, SIGTERM);
+      close_stdin(&pl->w[i]);
+    }
 }
 
 static void grace_cb(uv_timer_t *t) {
@@ -702,6 +846,34 @@ int sch_pool_recover(db *d, double wait_s, size_t *n, char *err, size_t errlen) 
   return db_queue_recover(d, n, err, errlen) ? -1 : 0;
 }
 
+/* FILE.reserve: 256 KiB taken at the start and given back when the disk fills, so that
+ * the last events and state changes of the run can still be written. */
+#define SCH_RESERVE (256 * 1024)
+static void make_reserve(pool *pl) {
+  sch_snprintf(pl->reserve, sizeof pl->reserve, "%s.reserve", pl->o->db_path);
+  int fd = open(pl->reserve, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd >= 0 && posix_fallocate(fd, 0, SCH_RESERVE) == 0) {
+    close(fd);
+    return;
+  }
+  if (fd >= 0) close(fd);
+  unlink(pl->reserve); /* no room even for that: go on without */
+  *pl->reserve = '\0';
+}
+
+/* After a full disk: what was kept, or every write that could not be made (the jobs they
+ * name stay running in the database and go back to pending on the next run). */
+static int full_report(pool *pl, char *err, size_t errlen) {
+  static const char *const kinds[] = {"start", "done", "failure", "interrupted"};
+  for (size_t i = 0; i < pl->nops; i++)
+    fprintf(stderr, "rubble run: not recorded (disk full): job %s %s%s%.300s\n", pl->q[pl->ops[i].j].id,
+            kinds[pl->ops[i].kind], pl->ops[i].text ? ": " : "", pl->ops[i].text ? pl->ops[i].text : "");
+  sch_snprintf(err, errlen, "disk full (%s): stopped cleanly, %s; make room and run "
+               "`rubble run` again to finish the jobs", pl->full_err,
+               pl->nops ? "the writes listed above could not be made" : "every event was recorded");
+  return -2;
+}
+
 int sch_pool_run(db *d, const sch_run_opts *o, sch_run_stats *st, char *err, size_t errlen) {
   pool pl = {0};
   memset(st, 0, sizeof *st);
@@ -725,6 +897,7 @@ int sch_pool_run(db *d, const sch_run_opts *o, sch_run_stats *st, char *err, siz
   char logp[PATH_MAX + 32];
   snprintf(logp, sizeof logp, "%s.workers.log", o->db_path);
   pl.log = fopen(logp, "a");
+  make_reserve(&pl);
   if (db_queue_pending(d, o->campaign, &pl.q, &pl.nq, err, errlen)) {
     if (pl.log) fclose(pl.log);
     return -1;
@@ -755,8 +928,12 @@ int sch_pool_run(db *d, const sch_run_opts *o, sch_run_stats *st, char *err, siz
     }
     if (pl.alive == 0) maybe_done(&pl);
     uv_run(pl.loop, UV_RUN_DEFAULT);
-    flush_progress(&pl);
-    tx_flush(&pl);
+    if (!pl.full) {
+      flush_progress(&pl);
+      tx_flush(&pl);
+    }
+    /* the disk was full: the workers are gone, so their checkpoints' space is back */
+    for (int i = 0; i < 50 && pl.full && !pl.fatal && ops_replay(&pl); i++) usleep(100000);
     for (int i = 0; i < pl.nw; i++) free(pl.w[i].line);
     free(pl.w);
     uv_loop_close(pl.loop);
@@ -768,9 +945,15 @@ int sch_pool_run(db *d, const sch_run_opts *o, sch_run_stats *st, char *err, siz
   db_queued_free(pl.q, pl.nq);
   free(pl.fifo);
   if (pl.log) fclose(pl.log);
+  if (*pl.reserve) unlink(pl.reserve);
+  int rc = 0;
   if (pl.fatal) {
     snprintf(err, errlen, "%s", pl.fatal_err);
-    return -1;
+    rc = -1;
+  } else if (pl.full_seen) {
+    rc = full_report(&pl, err, errlen);
   }
-  return 0;
+  ops_clear(&pl);
+  free(pl.ops);
+  return rc;
 }
