@@ -119,16 +119,16 @@ int sch_cli_run(int argc, char **argv) {
     return rc == -2 ? 75 : 1;
   }
   long long left = 0;
-  if (rc == 0 && !st.interrupted && sch_jobs_left(o.db_path, o.campaign, &left) == 0 && left > 0) {
-    /* never a success line while jobs wait: jobs added meanwhile, or taken by another run */
-    fprintf(stderr, "rubble run: %lld job(s) of %s are still pending or running: run `rubble run` "
-            "again\n", left, o.campaign ? o.campaign : "the database");
-    rc = 3;
-  }
+  if (rc == 0 && !st.interrupted && sch_jobs_left(o.db_path, o.campaign, &left) == 0 && left > 0)
+    rc = 3; /* never a success line while jobs wait: added meanwhile, or taken by another run */
   if (o.json)
     printf("{\"type\":\"summary\",\"total\":%lld,\"done\":%lld,\"failed\":%lld,\"retried\":%lld,"
-           "\"requeued\":%lld,\"interrupted\":%s,\"wall_s\":%.3f}\n", st.total, st.done, st.failed,
-           st.retried, st.requeued, st.interrupted ? "true" : "false", st.wall_s);
+           "\"requeued\":%lld,\"interrupted\":%s,\"left\":%lld,\"wall_s\":%.3f}\n", st.total, st.done,
+           st.failed, st.retried, st.requeued, st.interrupted ? "true" : "false", left, st.wall_s);
+  else if (left > 0)
+    printf("rubble run: not finished: %lld job(s) of %s still pending or running (this run: %lld "
+           "done, %lld failed in %.1f s); run `rubble run` again\n", left,
+           o.campaign ? o.campaign : "the database", st.done, st.failed, st.wall_s);
   else
     printf("rubble run: %lld of %lld jobs done, %lld failed, %lld retried%s in %.1f s\n", st.done,
            st.total, st.failed, st.retried, st.interrupted ? " (interrupted)" : "", st.wall_s);

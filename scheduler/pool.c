@@ -634,7 +634,7 @@ static void finish_worker(worker *w) {
       requeue_job(w, reason);
     } else if (w->term_signal == SIGXFSZ) {
       /* a file grew past the size limit (ulimit -f): the disk's limit, not the job's */
-      snprintf(reason, sizeof reason, "disk full: worker %s (file size limit)", how);
+      snprintf(reason, sizeof reason, "disk full: worker %s", how);
       requeue_job(w, reason);
       disk_full(pl, reason + 11);
     } else if (w->after_error && w->job_lines == 0) {

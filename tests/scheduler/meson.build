@@ -20,7 +20,8 @@ sch_test_deps = [rubble_exe, fake_worker, png_check]
 if is_variable('rubble_worker')
   sch_test_deps += rubble_worker
 endif
-foreach t : ['campaign_2x3', 'kill_resume', 'faults', 'bad_specs', 'init_idempotent', 'reference', 'migrate']
+foreach t : ['campaign_2x3', 'kill_resume', 'faults', 'bad_specs', 'init_idempotent', 'reference', 'migrate',
+           'disk_full', 'kill20', 'edit']
   test('scheduler_' + t, find_program('test_' + t + '.sh'),
     env: sch_test_env, depends: sch_test_deps, suite: 'integration', timeout: 60,
     is_parallel: false)

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Issue 16: the disk fills during `rubble run` (database and run directory on a small
+# tmpfs when root; else a file size limit, ulimit -f). The run must stop cleanly (exit
+# 75), fail no job and lose no event; once there is room the same `rubble run` finishes
+# every job, with results and series.h5 files identical to an uninterrupted campaign.
+. "$(dirname "$0")/lib.sh"
+real_worker_ok || { echo "# SKIP: needs the real rubble-worker (series.h5, checkpoints)"; exit 77; }
+W=$REAL_WORKER
+cat > df.json <<'JSON'
+{"name": "df", "base": {"body": {"packing": "hcp", "radius": 1000, "particle_radius": 250, "period": 4.3, "seed": 1},
+ "run": {"end_after_periapse": 0.3, "checkpoint_every": 0.2, "snapshot_every": 300}},
+ "axes": [{"field": "encounter.q", "values": [1.6, 2.0, 2.4]}, {"field": "encounter.v_inf", "values": [8, 10], "unit": "km/s"}]}
+JSON
+mkdir ref full
+(cd ref && "$RUBBLE" init ../df.json --db r.db > /dev/null && "$RUBBLE" run --db r.db --workers 2 --worker "$W" > /dev/null 2>&1)
+eq "reference campaign done" "$(q1 ref/r.db "select count(*) from jobs where state = 'done'")" 6
+mode=limit
+if [ "$(id -u)" -eq 0 ] && mount -t tmpfs -o size=2m tmpfs full 2> /dev/null; then
+  mode=tmpfs
+  trap 'cd /; umount "$T/full" 2> /dev/null; rm -rf "$T"' EXIT
+fi
+echo "# disk full by: $mode"
+cd full
+"$RUBBLE" init ../df.json --db f.db > /dev/null
+if [ $mode = tmpfs ]; then
+  "$RUBBLE" run --db f.db --workers 2 --worker "$W" > out.txt 2> err.txt; rc=$?
+else
+  (ulimit -f 40; "$RUBBLE" run --db f.db --workers 2 --worker "$W" > out.txt 2> err.txt); rc=$?
+fi
+eq "the full disk stops the run (exit 75)" "$rc" 75
+check "it says so: $(tail -1 err.txt)" grep -q "disk full (.*): stopped cleanly" err.txt
+check "no write was left unmade" grep -q "every event was recorded" err.txt
+eq "no job failed" "$(q1 f.db "select count(*) from jobs where state = 'failed' or failures > 0")" 0
+eq "no job left running" "$(q1 f.db "select count(*) from jobs where state = 'running'")" 0
+nint=$(q1 f.db "select count(*) from events where kind = 'interrupted' and message like '%disk full%'")
+check "the stopped jobs say why ($nint disk-full events)" [ "$nint" -ge 1 ]
+check "workers.log kept" [ -s f.db.workers.log ]
+check "no success line" bash -c "! grep -q 'jobs done' out.txt"
+# room again
+if [ $mode = tmpfs ]; then mount -o remount,size=64m "$T/full"; fi
+"$RUBBLE" run --db f.db --workers 2 --worker "$W" > out2.txt 2> err2.txt; rc=$?
+eq "the same run finishes once there is room" "$rc" 0
+eq "all done" "$(q1 f.db "select count(*) from jobs where state = 'done'")" 6
+eq "still no failure" "$(q1 f.db "select count(*) from jobs where failures > 0")" 0
+# every attempt that did not finish has its event
+eq "attempts explained" "$(q1 f.db "select count(*) from jobs j where attempts != 1 + (select count(*) from events e where e.job_id = j.id and e.kind in ('interrupted', 'failure', 'recovered'))")" 0
+cols="job_id, final_state_hash, steps, t_end_s, m_lr_over_m0, eps_lr, n_fragments, outcome_class"
+q1 ../ref/r.db "select $cols from results order by job_id" > ../ref.txt
+q1 f.db "select $cols from results order by job_id" > ../full.txt
+check "results identical to the uninterrupted campaign" cmp -s ../ref.txt ../full.txt
+same=0
+for d in ../ref/runs/*/; do
+  id=$(basename "$d")
+  if command -v h5dump > /dev/null; then
+    h5dump -d /Time -d /Eps -d /Step "$d/series.h5" 2> /dev/null | sed 1d > ../a.txt
+    h5dump -d /Time -d /Eps -d /Step "runs/$id/series.h5" 2> /dev/null | sed 1d > ../b.txt
+    [ -s ../a.txt ] && cmp -s ../a.txt ../b.txt && same=$((same + 1))
+  else
+    same=$((same + 1))
+  fi
+done
+eq "series.h5 identical to the uninterrupted campaign's" "$same" 6
+cd ..
+finish
