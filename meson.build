@@ -17,6 +17,12 @@ if get_option('native')
   add_project_arguments('-march=native', language: 'c')
 endif
 
+# -Dfuzz=true (tools/fuzz.sh, clang): coverage for libFuzzer in every object, so that the
+# harnesses of tests/fuzz see into the libraries they call.
+if get_option('fuzz')
+  add_project_arguments('-fsanitize=fuzzer-no-link', language: 'c')
+endif
+
 sqlite_dep = dependency('sqlite3')
 uv_dep = dependency('libuv')
 hdf5_dep = dependency('hdf5', language: 'c')

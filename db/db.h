@@ -98,7 +98,8 @@ int db_job_progress(db *d, const char *id, double fraction, double sim_t, double
                     char *err, size_t errlen);
 /* running -> done with the result line (every scalar becomes a column, fragments rows),
  * committed with synchronous = FULL. A job that is not running is left alone and
- * *recorded = 0 (a duplicate result). */
+ * *recorded = 0 (a duplicate result). A line that cannot be stored changes nothing
+ * (DB_ERR_SQL; the job stays running). */
 int db_job_done(db *d, const char *id, const char *result_json, double run_s, int *recorded,
                 char *err, size_t errlen);
 /* A failed attempt: failures + 1 and the reason; back to pending while failures <= retries

@@ -197,6 +197,9 @@ int db_job_done(db *d, const char *id, const char *result_json, double run_s, in
   int mine, rc;
   *recorded = 0;
   if ((rc = db_tx_enter(d, &mine, err, errlen))) return rc;
+  /* all or nothing inside the caller's transaction: a result line SQLite cannot store
+   * (malformed JSON, two fragments with one index) leaves the job running */
+  if ((rc = db_exec(d, "SAVEPOINT job_done", err, errlen))) return db_tx_leave(d, mine, rc, err, errlen);
   rc = db_stmt(d, "UPDATE jobs SET state = 'done', finished_at = ?2, run_s = ?3, progress = 1, "
                   "eta_s = 0 WHERE id = ?1 AND state = 'running'", &st, err, errlen);
   if (!rc) {
@@ -208,7 +211,11 @@ int db_job_done(db *d, const char *id, const char *result_json, double run_s, in
     db_release(st);
   }
   if (!rc && *recorded) rc = insert_result(d, id, result_json, err, errlen);
-  if (rc) *recorded = 0;
+  if (rc) {
+    *recorded = 0;
+    sqlite3_exec(d->h, "ROLLBACK TO job_done", NULL, NULL, NULL);
+  }
+  sqlite3_exec(d->h, "RELEASE job_done", NULL, NULL, NULL);
   return db_tx_leave(d, mine, rc, err, errlen);
 }
 

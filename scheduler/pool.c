@@ -24,6 +24,9 @@
 #include "sch.h"
 
 #define ERRTAIL 1536
+/* The longest line read from a worker: a result with 1e5 fragments is ~25 MB. A worker
+ * that writes more without a newline is killed and its job failed for good. */
+#define SCH_LINE_MAX (64u << 20)
 
 typedef struct pool pool;
 
@@ -63,6 +66,7 @@ typedef struct worker {
   int after_error;    /* the last job ended with an error line */
   char kill_reason[512];
   int stop_sent;
+  int line_over;      /* a line passed SCH_LINE_MAX: the worker is being killed */
   long long pid;
   char pstart[32];
 } worker;
@@ -95,6 +99,7 @@ struct pool {
   int full;           /* the disk refused a write: stopping; ops are kept to write again */
   int full_seen;
   char full_err[600];
+  char done_err[600];  /* why the last result line could not be stored */
   char reserve[PATH_MAX + 16]; /* FILE.reserve: room for the last writes on a full disk */
   char worker_path[PATH_MAX];
   char cwd[PATH_MAX];
@@ -332,10 +337,14 @@ static int op_do(pool *pl, op o, const char **ns) {
     pl->tx_open = 0;
     db_tx_rollback(pl->d);
     disk_full(pl, err);
-  } else if (rc && rc != DB_ERR_NOTFOUND) {
+  } else if (rc && rc != DB_ERR_NOTFOUND && o.kind != OP_DONE) {
     fatal(pl, "%s", err);
   }
-  if (rc == DB_ERR_NOTFOUND) pl->nops--, free(o.text); /* nothing was written */
+  if (rc && rc != DB_ERR_FULL) {
+    pl->nops--; /* nothing was written */
+    free(o.text);
+  }
+  if (rc && o.kind == OP_DONE) sch_snprintf(pl->done_err, sizeof pl->done_err, "%s", err);
   return rc;
 }
 
@@ -465,8 +474,15 @@ static void on_result(worker *w, const char *line) {
   const char *ns;
   op o = {.kind = OP_DONE, .j = w->job, .text = (char *)line, .run_s = now_s() - w->job_start};
   int rc = op_do(pl, o, &ns);
-  if (rc && rc != DB_ERR_FULL && rc != DB_ERR_NOTFOUND) return;
-  if (rc != DB_ERR_NOTFOUND) pl->st->done++;
+  if (rc && rc != DB_ERR_FULL && rc != DB_ERR_NOTFOUND) {
+    /* the line cannot be stored (SQLite reads it otherwise than cJSON did): it would be
+     * the same next time */
+    char reason[800];
+    sch_snprintf(reason, sizeof reason, "result line not stored: %s", pl->done_err);
+    fail_job(w, reason, 1);
+  } else if (rc != DB_ERR_NOTFOUND) {
+    pl->st->done++;
+  }
   job_finished(w);
   dispatch(w);
 }
@@ -541,9 +557,19 @@ static void out_read(uv_stream_t *s, ssize_t n, const uv_buf_t *buf) {
           if (!w->line) abort();
         }
         w->line[w->len] = '\0';
-        if (w->len) on_line(w, w->line);
+        if (w->len && !w->line_over) on_line(w, w->line);
         w->len = 0;
         continue;
+      }
+      if (w->len >= SCH_LINE_MAX) {
+        if (!w->line_over) {
+          w->line_over = 1;
+          snprintf(w->kill_reason, sizeof w->kill_reason,
+                   "the worker wrote a line longer than %u MiB (the protocol's limit): killed",
+                   SCH_LINE_MAX >> 20);
+          uv_process_kill(&w->proc, SIGKILL);
+        }
+        continue; /* the rest of the line is dropped */
       }
       if (w->len + 2 > w->cap) {
         w->cap = w->cap * 2 + 256;
@@ -654,7 +680,7 @@ static void finish_worker(worker *w) {
       }
       sch_snprintf(reason, sizeof reason, "%s%sworker pid %lld %s%s", w->kill_reason,
                *w->kill_reason ? "; " : "", w->pid, how, tail);
-      fail_job(w, reason, w->exit_status == 65 && !w->term_signal);
+      fail_job(w, reason, (w->exit_status == 65 && !w->term_signal) || w->line_over);
     }
   }
   /* a worker that dies at once, again and again, will not get better */
@@ -704,6 +730,7 @@ static int spawn_worker(worker *w) {
   w->lines = 0;
   w->after_error = 0;
   w->stop_sent = 0;
+  w->line_over = 0;
   w->job = -1;
   w->kill_reason[0] = '\0';
   int rc = uv_spawn(pl->loop, &w->proc, &po);

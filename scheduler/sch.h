@@ -92,6 +92,9 @@ int sch_spec_parse(const char *text, const char *source, int reference, sch_camp
 /* Rewrites a parsed spec tree for --accuracy reference; -1 (err set) if it sweeps a fixed field. */
 int sch_spec_reference(cJSON *root, char *err, size_t errlen);
 void sch_campaign_free(sch_campaign *c);
+/* Lowers the grid size limit (1e6 points) for this process: the fuzz harness's inputs
+ * must not spend seconds enumerating a legal million-point grid. */
+void sch_spec_set_max_points(size_t n);
 /* Interleaved order: returns the order of n points with index tuples idx[n][na] over axes of
  * sizes dims[na] so that coarse sub-grids come first (grid.c). perm gets point indices. */
 void sch_grid_interleave(size_t n, size_t na, const size_t *idx, const size_t *dims, size_t *perm);

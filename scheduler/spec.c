@@ -13,6 +13,11 @@
 #include "sch.h"
 
 #define MAX_POINTS 1000000
+static size_t max_points = MAX_POINTS;
+
+void sch_spec_set_max_points(size_t n) {
+  max_points = n && n < MAX_POINTS ? n : MAX_POINTS;
+}
 #define SCH_NAME_MAX 128 /* campaign name length */
 
 static int fail(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
@@ -242,7 +247,7 @@ static int parse_range(const cJSON *r, const sch_field *f, const char *unit, con
   if (x[1] < x[0])
     return fail(err, errlen, "%s: empty axis: stop %.17g < start %.17g", where, x[1], x[0]);
   double span = (x[1] - x[0]) / x[2];
-  if (span > MAX_POINTS) return fail(err, errlen, "%s: more than %d values", where, MAX_POINTS);
+  if (span > (double)max_points) return fail(err, errlen, "%s: more than %zu values", where, max_points);
   /* inclusive of stop up to rounding: 1.1:2.5:0.2 has 8 values */
   size_t n = (size_t)floor(span + 1e-9) + 1;
   for (size_t i = 0; i < n; i++) {
@@ -462,9 +467,9 @@ static int enumerate(const cJSON *base, axis *ax, size_t na, int interleaved, sc
   size_t *dims = calloc(na + 1, sizeof *dims);
   for (size_t a = 0; a < na; a++) {
     dims[a] = ax[a].n;
-    if (n > MAX_POINTS / ax[a].n) {
+    if (n > max_points / ax[a].n) {
       free(dims);
-      return fail(err, errlen, "axes: the grid has more than %d points", MAX_POINTS);
+      return fail(err, errlen, "axes: the grid has more than %zu points", max_points);
     }
     n *= ax[a].n;
   }

@@ -3,7 +3,7 @@
 # integration (see tools/test.sh); 'slow' is opt-in.
 test_c_args = []
 foreach d : ['contact', 'gravity', 'kepler', 'analysis', 'piles', 'theory', 'worker',
-             'scheduler', 'stress', 'style']
+             'scheduler', 'stress', 'style', 'fuzz']
   if fs.exists(d / 'meson.build')
     subdir(d)
   endif

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, runs the default test suites, then the unit suite
-# again under AddressSanitizer + UndefinedBehaviorSanitizer. Non-zero on any failure.
+# again under AddressSanitizer + UndefinedBehaviorSanitizer, then the fuzz harnesses for
+# RUBBLE_FUZZ_SECONDS (15) each (tools/fuzz.sh). Non-zero on any failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 . tools/setup.sh
@@ -11,4 +12,9 @@ rubble_build build-asan -Db_sanitize=address,undefined -Dbuildtype=debugoptimize
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   meson test -C build-asan --suite unit --print-errorlogs --num-processes "${RUBBLE_TEST_JOBS:-2}" \
   --timeout-multiplier 4
+# the fuzz suite (tests/fuzz): each libFuzzer harness a short fixed time under ASan +
+# UBSan; 77 (clang with libFuzzer cannot be had) is a skip, not a failure
+fuzz_rc=0
+tools/fuzz.sh "${RUBBLE_FUZZ_SECONDS:-15}" || fuzz_rc=$?
+[ "$fuzz_rc" -eq 0 ] || [ "$fuzz_rc" -eq 77 ] || exit "$fuzz_rc"
 echo "rubble: all tests passed"
