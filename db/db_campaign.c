@@ -51,6 +51,9 @@ int db_campaign_upsert(db *d, const db_campaign_def *c, const db_job_new *jobs, 
   double now = db_now();
   sqlite3_stmt *ins = NULL, *link = NULL;
   *n_new = *n_linked = 0;
+  /* a large grid inserts ids (hashes) at random places of two indexes: with the pages of
+   * those indexes in memory instead of spilled and read back, 1e5 jobs insert ~2x faster */
+  if (n > 10000) db_exec(d, "PRAGMA cache_size = -262144", NULL, 0);
   if ((rc = db_tx_enter(d, &mine, err, errlen))) return rc;
   if ((rc = upsert_campaign(d, c, now, &cid, err, errlen))) goto out;
   if ((rc = count_links(d, cid, &before, err, errlen))) goto out;
@@ -87,7 +90,9 @@ int db_campaign_upsert(db *d, const db_campaign_def *c, const db_job_new *jobs, 
 out:
   sqlite3_finalize(ins);
   sqlite3_finalize(link);
-  return db_tx_leave(d, mine, rc, err, errlen);
+  rc = db_tx_leave(d, mine, rc, err, errlen);
+  if (n > 10000) db_exec(d, "PRAGMA cache_size = -2000", NULL, 0);
+  return rc;
 }
 
 int db_campaigns(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen) {

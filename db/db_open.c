@@ -156,6 +156,9 @@ int db_open(db **out, const char *path, int mode, char *err, size_t errlen) {
   /* a reader that may write opens for writing, so that an older schema is migrated */
   int read = mode == DB_READ && access(path, W_OK) != 0;
   int rc = read ? open_read(d, path, err, errlen) : open_write(d, path, mode == DB_CREATE, err, errlen);
+  /* a query or status joins every job of a large grid by its hash id: with the file
+   * mapped and a larger page cache those lookups are memory reads, not pread calls */
+  if (!rc) rc = db_exec(d, "PRAGMA mmap_size = 1073741824; PRAGMA cache_size = -65536;", err, errlen);
   if (!rc) rc = load_columns(d, err, errlen);
   if (rc) {
     db_close(d);
