@@ -13,8 +13,8 @@
 
 #include <stddef.h>
 
-#define DB_SCHEMA_VERSION 3 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
-                             * 3: and departure_f */
+#define DB_SCHEMA_VERSION 4 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
+                             * 3: and departure_f; 4: it scans jobs first (speed) */
 
 enum {
   DB_OK = 0,
@@ -70,6 +70,8 @@ typedef struct db_campaign_info {
 } db_campaign_info;
 typedef int (*db_campaign_cb)(void *ud, const db_campaign_info *c);
 int db_campaigns(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen);
+/* The same without the counts (n_* = -1): no pass over the jobs of a large grid. */
+int db_campaign_list(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen);
 
 /* ---- the queue (db_queue.c) ---- */
 typedef struct db_queued {

@@ -95,14 +95,17 @@ out:
   return rc;
 }
 
-int db_campaigns(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen) {
+static int campaigns(db *d, const char *name, int counts, db_campaign_cb cb, void *ud, char *err,
+                     size_t errlen) {
   sqlite3_stmt *st;
-  int rc = db_prep(d,
+  int rc = db_prep(d, counts ?
       "SELECT c.name, c.axes, c.spec, count(j.id), "
       "sum(j.state = 'pending'), sum(j.state = 'running'), sum(j.state = 'done'), "
       "sum(j.state = 'failed') FROM campaigns c "
       "LEFT JOIN campaign_jobs cj ON cj.campaign_id = c.id LEFT JOIN jobs j ON j.id = cj.job_id "
-      "WHERE ?1 IS NULL OR c.name = ?1 GROUP BY c.id ORDER BY c.id", &st, err, errlen);
+      "WHERE ?1 IS NULL OR c.name = ?1 GROUP BY c.id ORDER BY c.id" :
+      "SELECT c.name, c.axes, c.spec, -1, -1, -1, -1, -1 FROM campaigns c "
+      "WHERE ?1 IS NULL OR c.name = ?1 ORDER BY c.id", &st, err, errlen);
   if (rc) return rc;
   sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
   int found = 0;
@@ -130,4 +133,12 @@ int db_campaigns(db *d, const char *name, db_campaign_cb cb, void *ud, char *err
   if (!rc && name && !found)
     rc = db_errf(DB_ERR_NOTFOUND, err, errlen, "campaign '%s' is not in this database", name);
   return rc;
+}
+
+int db_campaigns(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen) {
+  return campaigns(d, name, 1, cb, ud, err, errlen);
+}
+
+int db_campaign_list(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen) {
+  return campaigns(d, name, 0, cb, ud, err, errlen);
 }

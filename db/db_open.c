@@ -12,8 +12,8 @@
  * schema change, appended here when DB_SCHEMA_VERSION and schemas/schema.sql are bumped
  * together. Views hold no data: after any migration they are made anew from schema.sql
  * (recreate_views), so a change of the outcomes view alone needs no statement here.
- * 1 -> 2 and 2 -> 3: the outcomes view only. */
-static const char *const migrations[] = {NULL, NULL};
+ * 1 -> 2, 2 -> 3 and 3 -> 4: the outcomes view only. */
+static const char *const migrations[] = {NULL, NULL, NULL};
 
 /* DROP and CREATE again the outcomes view, taking its text from the embedded schema. */
 static int recreate_views(db *d, char *err, size_t errlen) {

@@ -106,7 +106,7 @@ int sch_cli_query(int argc, char **argv) {
     add_col(&cl, "job");
     add_col(&cl, "state");
     axes_ud a = {&cl, keep};
-    if (db_campaigns(d, camp, add_axes, &a, err, sizeof err)) {
+    if (db_campaign_list(d, camp, add_axes, &a, err, sizeof err)) {
       fprintf(stderr, "rubble query: %s\n", err);
       goto out_cols;
     }

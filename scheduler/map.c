@@ -319,7 +319,7 @@ static int draw(const mapdata *m, const sch_map_opts *o, const char *campaign, s
 
 int sch_map_draw(db *d, const sch_map_opts *o, sch_map_info *info, char *err, size_t errlen) {
   camp_ud cu = {0};
-  if (db_campaigns(d, o->campaign, camp_cb, &cu, err, errlen)) return -1;
+  if (db_campaign_list(d, o->campaign, camp_cb, &cu, err, errlen)) return -1;
   if (cu.n == 0) {
     snprintf(err, errlen, "the database holds no campaign");
     return -1;

@@ -651,6 +651,11 @@ wrk_job_rc wrk_scene_run(const wrk_job *job, wrk_ctx *ctx)
       fprintf(stderr, "rubble-worker: job %s: health check of the pile failed (%s); energy_err and angmom_err are null\n",
               job->id, err);
     try_resume(&r);
+    if (r.series_rows == 0) { /* a fresh start: no rows of an earlier attempt stay */
+      char sp[4200];
+      snprintf(sp, sizeof sp, "%s/series.h5", r.dir);
+      if (wrk_series_truncate(sp, 0, err, sizeof err) != 0) fprintf(stderr, "rubble-worker: job %s: %s\n", job->id, err);
+    }
     r.step0 = eng_sim_step_count(r.sim);
     r.wall0 = wrk_now();
     rc = advance(&r);

@@ -1,9 +1,11 @@
-/* series.h5 writer: extendible, chunked one-dimensional datasets, one per quantity. Every
- * change writes the whole file anew and renames it into place (a few kB per hundred
- * rows), so the file on disk is always complete: a full disk or a kill mid-append
- * leaves the previous rows, which a resumed run cuts to its checkpoint's count. */
+/* series.h5 writer: extendible, chunked one-dimensional datasets, one per quantity,
+ * appended in place. Beside it, series.h5.rows journals the same rows append-only (one
+ * record of WRK_SERIES_COLUMNS doubles each), so that a series.h5 a full disk or a kill
+ * left half-written is rebuilt on resume from the journal's first rows (the checkpoint's
+ * row count): the series is as recoverable as the checkpoint. */
 #define _GNU_SOURCE
 #include <errno.h>
+#include <fcntl.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -59,80 +61,67 @@ static hid_t create(const char *path)
   return f;
 }
 
-/* The rows of an existing file, column by column (cols[c] gets n doubles; free cols[0]). */
-static int read_all(const char *path, long *n_out, double **data, char *err, size_t errlen)
+#define REC (WRK_SERIES_COLUMNS * sizeof(double))
+
+static void journal_path(const char *path, char *out, size_t n)
 {
-  *data = NULL;
-  *n_out = 0;
-  if (access(path, F_OK) != 0) return 0;
-  hid_t fa = fapl_nolock();
-  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, fa);
-  H5Pclose(fa);
-  long n = f < 0 ? -1 : wrk_h5_rows(f, cols[0].name);
-  double *v = n >= 0 ? malloc(((size_t)n * WRK_SERIES_COLUMNS + 1) * sizeof *v) : NULL;
-  int r = v ? 0 : -1;
-  for (int c = 0; c < WRK_SERIES_COLUMNS && r == 0; c++)
-    r = wrk_h5_read(f, cols[c].name, H5T_NATIVE_DOUBLE, v + (size_t)c * (size_t)n, (size_t)n, 1);
-  if (f >= 0) H5Fclose(f);
-  if (r) {
-    free(v);
-    snprintf(err, errlen, "%s: not a readable series file (%s)", path,
-             n < 0 ? "cannot open it" : "a column is missing or of another length");
+  snprintf(out, n, "%s.rows", path);
+}
+
+/* One record at the journal's end (a short write is cut off again on resume). */
+static int journal_append(const char *path, const wrk_series_row *row, char *err, size_t errlen)
+{
+  char jp[4200];
+  double rec[WRK_SERIES_COLUMNS];
+  for (int c = 0; c < WRK_SERIES_COLUMNS; c++)
+    rec[c] = *(const double *)((const char *)row + cols[c].off);
+  journal_path(path, jp, sizeof jp);
+  int fd = open(jp, O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+  ssize_t w = fd < 0 ? -1 : write(fd, rec, REC);
+  int e = errno;
+  if (fd >= 0 && close(fd) != 0 && w == (ssize_t)REC) w = -1, e = errno;
+  if (w != (ssize_t)REC) {
+    snprintf(err, errlen, "%s: cannot append a row (%s)", jp, w < 0 ? strerror(e) : "short write");
     return -1;
   }
-  *data = v;
-  *n_out = n;
   return 0;
 }
 
-/* A complete file of n rows written beside path, synced, then renamed over it: a full
- * disk or a kill leaves the previous file whole (the checkpoint's way). */
-static int write_all(const char *path, const double *v, long n, char *err, size_t errlen)
+static int append_h5(const char *path, const wrk_series_row *row, char *err, size_t errlen)
 {
-  char tmp[4200];
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  hid_t f = create(tmp);
-  int r = f < 0 ? -1 : 0;
-  for (int c = 0; c < WRK_SERIES_COLUMNS && r == 0 && n > 0; c++) {
+  hid_t fa = fapl_nolock();
+  hid_t f = access(path, F_OK) == 0 ? H5Fopen(path, H5F_ACC_RDWR, fa) : create(path);
+  H5Pclose(fa);
+  if (f < 0) { snprintf(err, errlen, "%s: cannot open the series file", path); return -1; }
+  int r = 0;
+  for (int c = 0; c < WRK_SERIES_COLUMNS && r == 0; c++) {
     hid_t d = H5Dopen2(f, cols[c].name, H5P_DEFAULT);
-    hsize_t nn = (hsize_t)n;
-    if (d < 0 || H5Dset_extent(d, &nn) < 0 ||
-        H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v + (size_t)c * (size_t)n) < 0)
-      r = -1;
-    if (d >= 0) H5Dclose(d);
+    if (d < 0) { r = -1; break; }
+    hid_t s = H5Dget_space(d);
+    hsize_t n = 0, one = 1;
+    H5Sget_simple_extent_dims(s, &n, NULL);
+    H5Sclose(s);
+    hsize_t nn = n + 1;
+    if (H5Dset_extent(d, &nn) < 0) r = -1;
+    hid_t fs = H5Dget_space(d), ms = H5Screate_simple(1, &one, NULL);
+    H5Sselect_hyperslab(fs, H5S_SELECT_SET, &n, NULL, &one, NULL);
+    const double *v = (const double *)((const char *)row + cols[c].off);
+    if (r == 0 && H5Dwrite(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, v) < 0) r = -1;
+    H5Sclose(ms);
+    H5Sclose(fs);
+    H5Dclose(d);
   }
-  if (f >= 0 && H5Fclose(f) < 0) r = -1;
-  if (r == 0 && wrk_fsync_path(tmp) != 0) r = -1;
-  if (r == 0 && rename(tmp, path) != 0) r = -1;
-  if (r) {
-    snprintf(err, errlen, "%s: cannot write the series file (%s)", path,
-             errno ? strerror(errno) : "HDF5 write failed");
-    unlink(tmp);
-  }
+  if (H5Fclose(f) < 0) r = -1;
+  if (r) snprintf(err, errlen, "%s: cannot append a row", path);
   return r;
 }
 
 int wrk_series_append(const char *path, const wrk_series_row *row, char *err, size_t errlen)
 {
   wrk_h5_quiet();
-  long n;
-  double *old;
-  if (read_all(path, &n, &old, err, errlen)) return -1;
-  double *v = malloc(((size_t)(n + 1) * WRK_SERIES_COLUMNS) * sizeof *v);
-  if (!v) {
-    free(old);
-    snprintf(err, errlen, "%s: out of memory", path);
-    return -1;
-  }
-  for (int c = 0; c < WRK_SERIES_COLUMNS; c++) {
-    if (n) memcpy(v + (size_t)c * (size_t)(n + 1), old + (size_t)c * (size_t)n, (size_t)n * sizeof *v);
-    v[(size_t)c * (size_t)(n + 1) + (size_t)n] = *(const double *)((const char *)row + cols[c].off);
-  }
-  free(old);
-  errno = 0;
-  int r = write_all(path, v, n + 1, err, errlen);
-  free(v);
-  return r;
+  /* journal first: a row the checkpoint counts is always in the journal */
+  if (journal_append(path, row, err, errlen) != 0) return -1;
+  return append_h5(path, row, err, errlen);
 }
 
 long wrk_series_rows(const char *path)
@@ -146,25 +135,85 @@ long wrk_series_rows(const char *path)
   return n;
 }
 
+/* Cuts series.h5 in place: -1 when it cannot (unreadable, fewer rows, a failed write). */
+static int truncate_h5(const char *path, long rows)
+{
+  hid_t fa = fapl_nolock();
+  hid_t f = H5Fopen(path, H5F_ACC_RDWR, fa);
+  H5Pclose(fa);
+  int r = f < 0 ? -1 : 0;
+  for (int c = 0; c < WRK_SERIES_COLUMNS && r == 0; c++) {
+    hid_t d = H5Dopen2(f, cols[c].name, H5P_DEFAULT);
+    hsize_t n = (hsize_t)rows;
+    if (d < 0 || wrk_h5_rows(f, cols[c].name) < rows || H5Dset_extent(d, &n) < 0) r = -1;
+    if (d >= 0) H5Dclose(d);
+  }
+  if (f >= 0 && H5Fclose(f) < 0) r = -1;
+  return r;
+}
+
+/* series.h5 anew from the journal's first `rows` records: written beside, renamed over. */
+static int rebuild_h5(const char *path, FILE *jf, long rows, char *err, size_t errlen)
+{
+  double *v = malloc(((size_t)rows * REC) + 1);
+  double *colv = malloc(((size_t)rows * sizeof(double)) + 1);
+  char tmp[4200];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  int r = v && colv && fseek(jf, 0, SEEK_SET) == 0 &&
+          fread(v, REC, (size_t)rows, jf) == (size_t)rows ? 0 : -1;
+  hid_t f = r == 0 ? create(tmp) : -1;
+  if (f < 0) r = -1;
+  for (int c = 0; c < WRK_SERIES_COLUMNS && r == 0 && rows > 0; c++) {
+    for (long i = 0; i < rows; i++) colv[i] = v[(size_t)i * WRK_SERIES_COLUMNS + (size_t)c];
+    hid_t d = H5Dopen2(f, cols[c].name, H5P_DEFAULT);
+    hsize_t nn = (hsize_t)rows;
+    if (d < 0 || H5Dset_extent(d, &nn) < 0 ||
+        H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, colv) < 0)
+      r = -1;
+    if (d >= 0) H5Dclose(d);
+  }
+  if (f >= 0 && H5Fclose(f) < 0) r = -1;
+  if (r == 0 && rename(tmp, path) != 0) r = -1;
+  if (r) {
+    unlink(tmp);
+    snprintf(err, errlen, "%s: cannot rebuild the series file from its journal", path);
+  }
+  free(v);
+  free(colv);
+  return r;
+}
+
 int wrk_series_truncate(const char *path, long rows, char *err, size_t errlen)
 {
   wrk_h5_quiet();
-  long n;
-  double *v;
-  if (read_all(path, &n, &v, err, errlen)) return -1;
-  if (n < rows) {
-    free(v);
-    snprintf(err, errlen, "%s: %ld rows, fewer than the checkpoint's %ld", path, n, rows);
+  char jp[4200];
+  journal_path(path, jp, sizeof jp);
+  FILE *jf = fopen(jp, "r+b");
+  long have = 0;
+  if (jf && fseek(jf, 0, SEEK_END) == 0) have = ftell(jf) / (long)REC; /* whole records only */
+  if (!jf || have < rows) {
+    /* no journal for these rows (a file of an older worker): cut series.h5 alone */
+    if (jf) fclose(jf);
+    if (rows == 0) {
+      unlink(jp);
+      unlink(path);
+      return 0;
+    }
+    if (access(path, F_OK) == 0 && truncate_h5(path, rows) == 0) return 0;
+    snprintf(err, errlen, "%s: cannot truncate to %ld rows, and its journal %s holds %ld", path,
+             rows, jp, have);
     return -1;
   }
   int r = 0;
-  if (n > rows) {
-    /* columns are stored one after another: keep the first `rows` of each */
-    for (int c = 1; c < WRK_SERIES_COLUMNS; c++)
-      memmove(v + (size_t)c * (size_t)rows, v + (size_t)c * (size_t)n, (size_t)rows * sizeof *v);
-    errno = 0;
-    r = write_all(path, v, rows, err, errlen);
+  if (ftruncate(fileno(jf), (off_t)rows * (off_t)REC) != 0) {
+    snprintf(err, errlen, "%s: %s", jp, strerror(errno));
+    r = -1;
   }
-  free(v);
+  if (r == 0 && (access(path, F_OK) != 0 || truncate_h5(path, rows) != 0)) {
+    fprintf(stderr, "rubble-worker: %s: unreadable or short, rebuilt from %s (%ld rows)\n", path,
+            jp, rows);
+    r = rebuild_h5(path, jf, rows, err, errlen);
+  }
+  fclose(jf);
   return r;
 }

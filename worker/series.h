@@ -24,7 +24,10 @@ typedef struct wrk_series_row {
 int wrk_series_append(const char *path, const wrk_series_row *row, char *err, size_t errlen);
 /* Rows in the file (0 when it does not exist, -1 when unreadable). */
 long wrk_series_rows(const char *path);
-/* Drops rows beyond `rows` (a resumed run rewrites what followed its checkpoint). */
+/* Drops rows beyond `rows` (a resumed run rewrites what followed its checkpoint), in
+ * series.h5 and its journal series.h5.rows; a series.h5 that cannot be cut (left
+ * half-written by a full disk or a kill) is rebuilt from the journal. rows = 0 removes
+ * both (a fresh start). */
 int wrk_series_truncate(const char *path, long rows, char *err, size_t errlen);
 
 #endif

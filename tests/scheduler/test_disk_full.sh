@@ -3,6 +3,7 @@
 # tmpfs when root; else a file size limit, ulimit -f). The run must stop cleanly (exit
 # 75), fail no job and lose no event; once there is room the same `rubble run` finishes
 # every job, with results and series.h5 files identical to an uninterrupted campaign.
+# Then a series.h5 broken behind the worker's back is rebuilt on resume from its journal.
 . "$(dirname "$0")/lib.sh"
 real_worker_ok || { echo "# SKIP: needs the real rubble-worker (series.h5, checkpoints)"; exit 77; }
 W=$REAL_WORKER
@@ -60,5 +61,25 @@ for d in ../ref/runs/*/; do
   fi
 done
 eq "series.h5 identical to the uninterrupted campaign's" "$same" 6
+cd ..
+# a series.h5 left broken (as by a write cut short) is rebuilt on resume from its journal
+mkdir sr && cd sr
+echo '{"id":"sr","encounter":{"q":2.0,"v_inf":10},"body":{"packing":"hcp","particle_radius":250},"run":{"end_after_periapse":0.3,"series_every":5,"checkpoint_every":0.05}}' > j.json
+mkdir ref && (cd ref && "$W" run ../j.json > /dev/null 2>&1)
+"$W" run j.json > /dev/null 2> err1.txt &
+pid=$!
+for _ in $(seq 400); do [ -f runs/sr/checkpoint.h5 ] && [ -s runs/sr/series.h5.rows ] && break; sleep 0.02; done
+sleep 0.3
+kill -TERM "$pid"; wait "$pid"; rc=$?
+eq "the job stops with a checkpoint (exit 75)" "$rc" 75
+truncate -s 2000 runs/sr/series.h5
+"$W" run j.json > out2.txt 2> err2.txt
+eq "the resumed job ends" "$?" 0
+check "it says the series was rebuilt" grep -q "rebuilt from" err2.txt
+if command -v h5dump > /dev/null; then
+  h5dump -d /Time -d /Eps -d /Distance ref/runs/sr/series.h5 | sed 1d > a.txt
+  h5dump -d /Time -d /Eps -d /Distance runs/sr/series.h5 | sed 1d > b.txt
+  check "rebuilt series identical to an uninterrupted run's ($(grep -m1 -o 'DATASPACE.*' a.txt))" cmp -s a.txt b.txt
+fi
 cd ..
 finish
