@@ -352,7 +352,10 @@ static int op_do(pool *pl, op o, const char **ns) {
 static int ops_replay(pool *pl) {
   char err[512];
   const char *ns;
-  if (!pl->nops) return 0;
+  if (!pl->nops) {
+    pl->full = 0;
+    return 0;
+  }
   int rc = db_tx_begin(pl->d, err, sizeof err);
   for (size_t i = 0; !rc && i < pl->nops; i++) {
     rc = op_exec(pl, &pl->ops[i], &ns, err, sizeof err);
