@@ -62,6 +62,31 @@ for d in ../ref/runs/*/; do
 done
 eq "series.h5 identical to the uninterrupted campaign's" "$same" 6
 cd ..
+# the database is the first to hit the full disk (the fake worker writes next to nothing):
+# the commit fails, the reserve is given up, the kept writes are made, the run stops
+if [ $mode = tmpfs ] && mkdir full2 && mount -t tmpfs -o size=1m tmpfs full2; then
+  trap 'cd /; umount "$T/full" "$T/full2" 2> /dev/null; rm -rf "$T"' EXIT
+  spec dbf "1.2, 1.4, 1.6, 1.8" "1, 3, 5" > dbf.json
+  cd full2
+  "$RUBBLE" init ../dbf.json --db d.db > /dev/null
+  FAKE_STEPS=4 FAKE_STEP_MS=50 FAKE_LOG=$T/dbf.log "$RUBBLE" run --db d.db --workers 2 \
+    --worker "$FAKE_WORKER" > out.txt 2> err.txt &
+  pid=$!
+  for _ in $(seq 200); do [ "$(q1 d.db "select count(*) from jobs where state = 'done'")" -ge 2 ] && break; sleep 0.05; done
+  dd if=/dev/zero of=filler bs=4k 2> /dev/null
+  wait "$pid"; rc=$?
+  eq "database full: the run stops (exit 75)" "$rc" 75
+  check "it says so: $(tail -1 err.txt)" grep -q "disk full (database.*): stopped cleanly, every event was recorded" err.txt
+  rm filler
+  FAKE_STEPS=4 FAKE_STEP_MS=50 FAKE_LOG=$T/dbf.log "$RUBBLE" run --db d.db --workers 2 --worker "$FAKE_WORKER" > /dev/null 2>&1
+  eq "then the same run finishes" "$?" 0
+  eq "all 12 done, none failed" "$(q1 d.db "select count(*) from jobs where state = 'done' and failures = 0")" 12
+  eq "each result recorded once (computed once)" "$(sort "$T/dbf.log" | uniq -c | awk '$1 != 1' | wc -l) $(sort -u "$T/dbf.log" | wc -l)" "0 12"
+  eq "attempts explained" "$(q1 d.db "select count(*) from jobs j where attempts != 1 + (select count(*) from events e where e.job_id = j.id and e.kind in ('interrupted', 'failure', 'recovered'))")" 0
+  cd ..
+else
+  echo "# database-full case: needs root (tmpfs); not checked"
+fi
 # a series.h5 left broken (as by a write cut short) is rebuilt on resume from its journal
 mkdir sr && cd sr
 echo '{"id":"sr","encounter":{"q":2.0,"v_inf":10},"body":{"packing":"hcp","particle_radius":250},"run":{"end_after_periapse":0.3,"series_every":5,"checkpoint_every":0.05}}' > j.json
