@@ -1,6 +1,7 @@
 /* Campaigns and their jobs: idempotent, additive insertion; campaign summaries. */
 #define _GNU_SOURCE
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "db_int.h"
@@ -44,6 +45,11 @@ static int count_links(db *d, long long cid, long long *n, char *err, size_t err
   return rc;
 }
 
+static const db_job_new *sort_base;
+static int by_id(const void *a, const void *b) {
+  return strcmp(sort_base[*(const size_t *)a].id, sort_base[*(const size_t *)b].id);
+}
+
 int db_campaign_upsert(db *d, const db_campaign_def *c, const db_job_new *jobs, size_t n,
                        size_t *n_new, size_t *n_linked, char *err, size_t errlen) {
   int mine, rc;
@@ -65,14 +71,25 @@ int db_campaign_upsert(db *d, const db_campaign_def *c, const db_job_new *jobs, 
                        "ON CONFLICT (campaign_id, job_id) DO UPDATE SET ord = excluded.ord "
                        "WHERE ord IS NOT excluded.ord", &link, err, errlen)))
     goto out;
-  for (size_t i = 0; i < n; i++) {
+  /* inserted in id order, so that every index grows at its end (ids are hashes: in
+   * dispatch order each insert lands at a random page); ord keeps the dispatch order */
+  size_t *order = malloc((n + 1) * sizeof *order);
+  if (!order) {
+    rc = db_errf(DB_ERR_SQL, err, errlen, "campaign: out of memory");
+    goto out;
+  }
+  for (size_t k = 0; k < n; k++) order[k] = k;
+  sort_base = jobs;
+  qsort(order, n, sizeof *order, by_id);
+  for (size_t k = 0; k < n; k++) {
+    size_t i = order[k];
     sqlite3_bind_text(ins, 1, jobs[i].id, -1, SQLITE_STATIC);
     sqlite3_bind_text(ins, 2, jobs[i].params, -1, SQLITE_STATIC);
     sqlite3_bind_text(ins, 3, c->physics_version, -1, SQLITE_STATIC);
     sqlite3_bind_double(ins, 4, now);
     if (sqlite3_step(ins) != SQLITE_DONE) {
       rc = db_sql_err(d, err, errlen, "job insert");
-      goto out;
+      break;
     }
     *n_new += (size_t)sqlite3_changes(d->h);
     sqlite3_reset(ins);
@@ -81,11 +98,12 @@ int db_campaign_upsert(db *d, const db_campaign_def *c, const db_job_new *jobs, 
     sqlite3_bind_int64(link, 3, (long long)i);
     if (sqlite3_step(link) != SQLITE_DONE) {
       rc = db_sql_err(d, err, errlen, "campaign job link");
-      goto out;
+      break;
     }
     sqlite3_reset(link);
   }
-  rc = count_links(d, cid, &after, err, errlen);
+  free(order);
+  if (!rc) rc = count_links(d, cid, &after, err, errlen);
   *n_linked = (size_t)(after - before);
 out:
   sqlite3_finalize(ins);
