@@ -490,6 +490,12 @@ static void on_result(worker *w, const char *line) {
   dispatch(w);
 }
 
+/* bad input and a numerical failure repeat identically (the run is deterministic): no
+ * retry. io, internal and timeout (max_wall spent, checkpointed) are retried. */
+int sch_error_permanent(const char *kind) {
+  return !strcmp(kind, "bad_input") || !strcmp(kind, "numerical") || !strcmp(kind, "physical");
+}
+
 static void on_line(worker *w, char *line) {
   pool *pl = w->pl;
   w->last_seen = now_s();
@@ -530,7 +536,7 @@ static void on_line(worker *w, char *line) {
       requeue_job(w, r2);
       disk_full(pl, reason);
     } else {
-      fail_job(w, reason, !strcmp(kind, "bad_input") || !strcmp(kind, "numerical"));
+      fail_job(w, reason, sch_error_permanent(kind));
     }
     w->after_error = 1;
     dispatch(w);

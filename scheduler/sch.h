@@ -15,7 +15,7 @@
 /* snprintf that may cut: paths and messages are bounded for display, not for truth. */
 int sch_snprintf(char *dst, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
-/* ---- fields.c: every job JSON field the scheduler knows (notes/jobjson.md) ---- */
+/* ---- fields.c: every job JSON field the scheduler knows (schemas/job.schema.json) ---- */
 typedef enum sch_kind {
   SCH_NUM,   /* finite number in the field's unit */
   SCH_INT,   /* integer */
@@ -34,9 +34,6 @@ typedef struct sch_field {
   sch_kind kind;
   const char *unit;        /* the field's unit as written in the schema, "" = none */
   const sch_unit *units;   /* accepted units (NULL-name terminated), NULL = none */
-  const char *const *enums;/* SCH_ENUM: NULL-terminated */
-  double lo, hi;           /* allowed range */
-  int lo_open;             /* 1: value must be > lo (else >= lo) */
   int identity;            /* 0: does not change results (not part of the job id) */
   const char *column;      /* outcomes view column, NULL = none */
 } sch_field;
@@ -53,8 +50,15 @@ cJSON *sch_field_value(const sch_field *f, const cJSON *v, const char *axis_unit
 /* A number, or "<number> <unit>", converted to the field's unit; no range check. */
 int sch_field_number(const sch_field *f, const cJSON *v, const char *axis_unit,
                      const char *where, double *x, char *err, size_t errlen);
-/* Integer and range check of a value in the field's unit. */
+/* Integer and range check of a value in the field's unit, by the job schema's validator
+ * (the field's range is the schema's, nowhere else). */
 int sch_field_check(const sch_field *f, double x, const char *where, char *err, size_t errlen);
+/* The job schema's subschema of a field path ("encounter.q"), or NULL. */
+const cJSON *sch_field_schema(const char *path);
+/* Every enumerated job checked by the worker's own validator (wrk_job_check), so that
+ * `rubble init` refuses what the worker would refuse; also an absolute output.dir (a
+ * campaign's files stay in the run tree beside its database). 0, or -1 with err. */
+int sch_job_check(const cJSON *job, char *err, size_t errlen);
 /* Rounds to 12 significant digits: grid arithmetic (1.1 + 2 * 0.2) and unit conversion
  * give the value a person would write. */
 double sch_round12(double x);
@@ -122,6 +126,29 @@ int sch_pool_run(db *d, const sch_run_opts *o, sch_run_stats *st, char *err, siz
 int sch_pool_recover(db *d, double wait_s, size_t *n, char *err, size_t errlen);
 /* /proc start time of a process, "" if unknown (pid reuse guard). */
 void sch_proc_start(long long pid, char *out, size_t outlen);
+
+/* Worker error kinds that repeat identically (the run is deterministic): no retry. */
+int sch_error_permanent(const char *kind);
+
+/* ---- slurm.c: the Slurm backend of `rubble run`; slurm_task.c: one array task ---- */
+#define SCH_SLURM_EXTRA 32
+typedef struct sch_slurm_opts {
+  const char *partition, *account, *time; /* NULL: Slurm's defaults */
+  int cpus_per_task;                      /* 0: Slurm's default */
+  int array_limit;                        /* 0: no %K limit */
+  int jobs_per_task;                      /* >= 1 */
+  double poll_s;                          /* squeue and results/ every poll_s (5) */
+  const char *extra[SCH_SLURM_EXTRA];     /* --sbatch-arg, one argv element each */
+  int n_extra;
+} sch_slurm_opts;
+/* One option (name without "--") of `rubble run --backend slurm`; -1 and err if bad. */
+int sch_slurm_opt(sch_slurm_opts *so, const char *name, const char *arg, char *err, size_t errlen);
+/* Submits the pending jobs (o->campaign, o->worker, o->retries apply) and polls until
+ * every job is done or failed, or Ctrl-C (the Slurm jobs keep running: st->interrupted). */
+int sch_slurm_run(db *d, const sch_run_opts *o, const sch_slurm_opts *so, sch_run_stats *st,
+                  char *err, size_t errlen);
+/* Writes text to path through a temporary file, fsync and rename (and fsyncs the folder). */
+int sch_write_atomic(const char *path, const char *text, char *err, size_t errlen);
 
 /* ---- progress.c ---- */
 typedef struct sch_progress sch_progress;
@@ -201,5 +228,6 @@ int sch_cli_map(int argc, char **argv);
 int sch_cli_theory(int argc, char **argv);
 int sch_cli_retry(int argc, char **argv);  /* cli_edit.c */
 int sch_cli_remove(int argc, char **argv);
+int sch_cli_slurm_task(int argc, char **argv);
 
 #endif

@@ -4,6 +4,9 @@ test_worker_validate = executable('test_worker_validate', 'test_worker_validate.
   dependencies: [wrk_dep])
 test('worker_validate', test_worker_validate, args: [meson.project_source_root()],
   suite: 'unit', protocol: 'tap')
+test_worker_input = executable('test_worker_input', 'test_worker_input.c',
+  dependencies: [wrk_dep])
+test('worker_input', test_worker_input, suite: 'unit', protocol: 'tap')
 test_worker_files = executable('test_worker_files', 'test_worker_files.c',
   dependencies: [wrk_dep])
 test('worker_files', test_worker_files, suite: 'unit', protocol: 'tap')
@@ -11,10 +14,16 @@ test('worker_files', test_worker_files, suite: 'unit', protocol: 'tap')
 # Process-level tests: bash drives the real rubble-worker (issue 5 tests 1-5).
 wrk_jtool = executable('jtool', 'jtool.c', dependencies: [wrk_dep])
 wrk_test_args = [rubble_worker.full_path(), wrk_jtool.full_path(), meson.project_source_root()]
-foreach t : ['roundtrip', 'badjobs', 'checkpoint', 'snapshots', 'corrupt', 'skips', 'stop']
+foreach t : ['roundtrip', 'badjobs', 'checkpoint', 'snapshots', 'corrupt', 'skips', 'stop', 'bounds']
   test('worker_' + t, find_program('test_worker_' + t + '.sh'), args: wrk_test_args,
     depends: [rubble_worker, wrk_jtool], suite: 'integration', timeout: 60)
 endforeach
+
+# Strict resume: a checkpoint of another build or layout is refused (ckpt_tool forges one).
+wrk_ckpt_tool = executable('ckpt_tool', 'ckpt_tool.c', dependencies: [wrk_dep])
+test('worker_strict_resume', find_program('test_worker_strict_resume.sh'),
+  args: wrk_test_args + [wrk_ckpt_tool.full_path()],
+  depends: [rubble_worker, wrk_jtool, wrk_ckpt_tool], suite: 'integration', timeout: 60)
 
 # Numerical health of the progenitor (DESIGN 3.6; engineer H).
 test_worker_health = executable('test_worker_health', 'test_worker_health.c',
