@@ -17,11 +17,11 @@ fake=$build/tests/scheduler/fake_worker
 [ -x "$rubble" ] && [ -x "$fake" ] || { echo "bench_scheduler: build $rubble and $fake first" >&2; exit 2; }
 dir=$(mktemp -d "${TMPDIR:-/tmp}/rubble-bench.XXXXXX")
 trap 'rm -rf "$dir"' EXIT
-stop=$(awk -v n="$n" 'BEGIN { printf "%.3f", 1 + (n - 1) * 0.001 }')
+stop=$(awk -v n="$n" 'BEGIN { printf "%.3f", 1.1 + (n - 1) * 0.001 }')
 cat > "$dir/bench.json" <<JSON
 {"name": "bench", "order": "nested",
  "base": {"body": {"packing": "rcp", "N": 300}, "encounter": {"v_inf": 1}},
- "axes": [{"field": "encounter.q", "range": {"start": 1, "stop": $stop, "step": 0.001}}]}
+ "axes": [{"field": "encounter.q", "range": {"start": 1.1, "stop": $stop, "step": 0.001}}]}
 JSON
 t0=$(date +%s.%N)
 "$rubble" init "$dir/bench.json" --db "$dir/b.db" > /dev/null
@@ -32,7 +32,7 @@ done_n=$(sqlite3 "$dir/b.db" "select count(*) from jobs where state = 'done'")
 wall=$(sed -n 's/.*"wall_s":\([0-9.]*\).*/\1/p' "$dir/summary.json")
 lat=$(sqlite3 "$dir/b.db" "select run_s from jobs where state = 'done' order by run_s limit 1 offset (select count(*) / 2 from jobs where state = 'done')")
 p90=$(sqlite3 "$dir/b.db" "select run_s from jobs where state = 'done' order by run_s limit 1 offset (select count(*) * 9 / 10 from jobs where state = 'done')")
-# large grids: q (1000 values) x v_inf (P / 1000 values)
+# large grids: q (1000 values) x v_inf (P / 1000 values in (0, 100] km/s)
 median3() { # median3 COMMAND...: median wall seconds of three runs
   local a=() m0 m1
   for _ in 1 2 3; do
@@ -43,12 +43,12 @@ median3() { # median3 COMMAND...: median wall seconds of three runs
 }
 grid_rows="" grid_keys=""
 for p in ${BENCH_GRID:-100000 1000000}; do
-  nv=$((p / 1000))
+  vs=$(awk -v p="$p" 'BEGIN { print 100000 / p }') # v_inf step: P / 1000 values up to 100 km/s
   cat > "$dir/grid.json" <<JSON
 {"name": "grid", "order": "nested",
  "base": {"body": {"packing": "rcp", "N": 300, "period": 4.3}, "material": {"mu_s": 0.2}},
- "axes": [{"field": "encounter.q", "range": {"start": 1, "stop": 1.999, "step": 0.001}},
-          {"field": "encounter.v_inf", "range": {"start": 1, "stop": $nv, "step": 1}, "unit": "km/s"}]}
+ "axes": [{"field": "encounter.q", "range": {"start": 1.1, "stop": 2.099, "step": 0.001}},
+          {"field": "encounter.v_inf", "range": {"start": $vs, "stop": 100, "step": $vs}, "unit": "km/s"}]}
 JSON
   rm -f "$dir"/g.db*
   g0=$(date +%s.%N)
