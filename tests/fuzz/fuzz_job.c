@@ -17,7 +17,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   wrk_job job;
   wrk_errlist errs;
   wrk_errlist_init(&errs);
-  if (wrk_job_parse(text, &job, &errs) != 0) free(wrk_errlist_message(&errs));
+  if (wrk_job_parse(text, size, &job, &errs) != 0) free(wrk_errlist_message(&errs));
   wrk_errlist_free(&errs);
   wrk_job_free(&job);
   free(text);
