@@ -6,6 +6,7 @@
  *   FAKE_STEP_MS=M   wall time per step, ms (default 0); a progress line after each step
  *   FAKE_CRASH_Q=q   jobs with encounter.q == q abort() (SIGABRT) after their first step
  *   FAKE_HANG_Q=q    jobs with encounter.q == q fall silent forever
+ *   FAKE_HUGE_Q=q    jobs with encounter.q == q write 65 MiB without a newline, then hang
  *   FAKE_LOG=FILE    appends "computed ID" when a job's result is computed (not replayed)
  * Checkpoint: <output.dir>/<id>/ckpt holds the next step (temporary file + rename);
  * <id>/result.json holds a finished result, which a rerun replays instead of recomputing.
@@ -190,6 +191,14 @@ static int run_job(cJSON *job) {
   }
   if (env_match("FAKE_HANG_Q", q))
     for (;;) pause();
+  if (env_match("FAKE_HUGE_Q", q)) {
+    static char chunk[1 << 20];
+    memset(chunk, 'x', sizeof chunk);
+    for (int i = 0; i < 65; i++)
+      if (fwrite(chunk, 1, sizeof chunk, stdout) != sizeof chunk) break;
+    fflush(stdout);
+    for (;;) pause();
+  }
   char *r = make_result(job, id, steps);
   write_atomic(res, r);
   const char *log = getenv("FAKE_LOG");

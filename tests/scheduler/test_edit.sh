@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Issue 16: rubble retry / rubble remove (recorded as events, all or nothing), the run
 # lock through a symlink, no success line with jobs left, readers of a read-only
-# database, --where errors that name the filter, bare NaN and bad campaign names, and
-# the worker finishing its job when shutdown comes before EOF.
+# database, --where errors that name the filter, bare NaN and bad campaign names, the
+# 64 MiB cap on a worker's line, and the worker finishing its job when shutdown comes
+# before EOF.
 . "$(dirname "$0")/lib.sh"
 refused() { # refused DESCRIPTION EXPECTED_TEXT COMMAND...
   local d=$1 want=$2; shift 2
@@ -83,6 +84,15 @@ refused "campaign name .." 'name: ".." is not a name' "$RUBBLE" init dotdot.json
 spec 'a\u0000b' "1.2" "1" > nul.json
 refused "NUL-cut campaign name" '\u0000 (NUL) in a string' "$RUBBLE" init nul.json --db x.db
 check "no database made by refused specs" [ ! -e x.db ]
+# a worker line over the protocol's 64 MiB: the worker is killed, its job failed for good
+mkdir huge && cd huge # its own runs/: the same jobs ran above
+spec huge "1.2, 1.4" "1" > huge.json
+"$RUBBLE" init huge.json --db h.db > /dev/null
+FAKE_HUGE_Q=1.4 "$RUBBLE" run --db h.db --worker "$FAKE_WORKER" --workers 1 > /dev/null 2>&1
+eq "over-long line: one job failed for good, the other done" "$(q1 h.db "select group_concat(state, ',') from (select state from jobs order by state)")" "done,failed"
+check "the reason names the limit: $(q1 h.db "select last_error from jobs where state = 'failed'" | cut -c1-90)" \
+  grep -q "longer than 64 MiB" <<< "$(q1 h.db "select last_error from jobs where state = 'failed'")"
+cd ..
 # the worker: a job, then shutdown, then EOF: the job is finished, then it exits 0
 if real_worker_ok; then
   mkdir sd && cd sd
