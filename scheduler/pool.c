@@ -145,17 +145,14 @@ static void stop_workers(pool *pl);
 
 /* The disk refused a write: no more dispatch, workers checkpoint and stop, the writes
  * not committed are kept (op_do) and made again once there is room (the reserve file
- * beside the database is given up for them). */
+ * beside the database is given up for them once the workers are gone, so that their
+ * last checkpoints cannot take its room). */
 static void disk_full(pool *pl, const char *why) {
   if (!pl->full_seen) sch_snprintf(pl->full_err, sizeof pl->full_err, "%s", why);
   pl->full = pl->full_seen = 1;
   if (pl->tx_open) { /* its writes are kept in ops: made again all together */
     pl->tx_open = 0;
     db_tx_rollback(pl->d);
-  }
-  if (*pl->reserve) {
-    unlink(pl->reserve);
-    *pl->reserve = '\0';
   }
   stop_workers(pl);
 }
@@ -968,7 +965,11 @@ int sch_pool_run(db *d, const sch_run_opts *o, sch_run_stats *st, char *err, siz
       flush_progress(&pl);
       tx_flush(&pl);
     }
-    /* the disk was full: the workers are gone, so their checkpoints' space is back */
+    /* the disk was full: the workers are gone, the reserve's room is for these writes */
+    if (pl.full && *pl.reserve) {
+      unlink(pl.reserve);
+      *pl.reserve = '\0';
+    }
     for (int i = 0; i < 50 && pl.full && !pl.fatal && ops_replay(&pl); i++) usleep(100000);
     for (int i = 0; i < pl.nw; i++) free(pl.w[i].line);
     free(pl.w);
@@ -978,17 +979,17 @@ int sch_pool_run(db *d, const sch_run_opts *o, sch_run_stats *st, char *err, siz
   sch_progress_finish(pl.prog);
   sch_progress_free(pl.prog);
   st->wall_s = now_s() - pl.t0;
-  db_queued_free(pl.q, pl.nq);
-  free(pl.fifo);
-  if (pl.log) fclose(pl.log);
-  if (*pl.reserve) unlink(pl.reserve);
   int rc = 0;
   if (pl.fatal) {
     snprintf(err, errlen, "%s", pl.fatal_err);
     rc = -1;
   } else if (pl.full_seen) {
-    rc = full_report(&pl, err, errlen);
+    rc = full_report(&pl, err, errlen); /* names jobs: before pl.q is freed */
   }
+  db_queued_free(pl.q, pl.nq);
+  free(pl.fifo);
+  if (pl.log) fclose(pl.log);
+  if (*pl.reserve) unlink(pl.reserve);
   ops_clear(&pl);
   free(pl.ops);
   return rc;
