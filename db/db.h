@@ -13,8 +13,9 @@
 
 #include <stddef.h>
 
-#define DB_SCHEMA_VERSION 4 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
-                             * 3: and departure_f; 4: defaults from results.settings */
+#define DB_SCHEMA_VERSION 5 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
+                             * 3: and departure_f; 4: defaults from results.settings;
+                             * 5: and the view scans jobs first (speed) */
 
 enum {
   DB_OK = 0,
@@ -22,14 +23,20 @@ enum {
   DB_ERR_SCHEMA = -2,  /* schema too new, or migration failed */
   DB_ERR_SQL = -3,     /* SQLite reported an error (message included) */
   DB_ERR_ARG = -4,     /* bad argument: unknown column, bad filter */
-  DB_ERR_NOTFOUND = -5 /* no such job or campaign */
+  DB_ERR_NOTFOUND = -5, /* no such job or campaign */
+  DB_ERR_FULL = -6      /* the disk refused a write (full, quota, I/O error): nothing of
+                         * the transaction was kept; the same writes can be made again */
 };
 
 typedef struct db db;
 
-/* Opens (create != 0: creates) the database, sets WAL, busy_timeout, foreign keys and
- * applies or migrates the schema. A missing file with create == 0 is DB_ERR_OPEN. */
-int db_open(db **out, const char *path, int create, char *err, size_t errlen);
+/* DB_WRITE opens an existing database, DB_CREATE creates it if missing; both set WAL,
+ * busy_timeout, foreign keys and apply or migrate the schema. DB_READ is for readers:
+ * on a file this user cannot write it opens read-only (no pragma, no migration; the
+ * schema must be this version), else as DB_WRITE. A missing file is DB_ERR_OPEN unless
+ * DB_CREATE. */
+enum { DB_READ = 0, DB_WRITE = 1, DB_CREATE = 2 };
+int db_open(db **out, const char *path, int mode, char *err, size_t errlen);
 void db_close(db *d);
 int db_schema_version(db *d);
 
@@ -64,6 +71,8 @@ typedef struct db_campaign_info {
 } db_campaign_info;
 typedef int (*db_campaign_cb)(void *ud, const db_campaign_info *c);
 int db_campaigns(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen);
+/* The same without the counts (n_* = -1): no pass over the jobs of a large grid. */
+int db_campaign_list(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen);
 
 /* ---- the queue (db_queue.c) ---- */
 typedef struct db_queued {
@@ -101,7 +110,8 @@ int db_job_progress(db *d, const char *id, double fraction, double sim_t, double
                     char *err, size_t errlen);
 /* running -> done with the result line (every scalar becomes a column, fragments rows),
  * committed with synchronous = FULL. A job that is not running is left alone and
- * *recorded = 0 (a duplicate result). */
+ * *recorded = 0 (a duplicate result). A line that cannot be stored changes nothing
+ * (DB_ERR_SQL; the job stays running). */
 int db_job_done(db *d, const char *id, const char *result_json, double run_s, int *recorded,
                 char *err, size_t errlen);
 /* A failed attempt: failures + 1 and the reason; back to pending while failures <= retries
@@ -110,6 +120,19 @@ int db_job_fail(db *d, const char *id, const char *reason, int retries, int perm
                 const char **new_state, char *err, size_t errlen);
 /* An interrupted attempt (Ctrl-C, worker asked to stop): back to pending, no failure. */
 int db_job_requeue(db *d, const char *id, const char *reason, char *err, size_t errlen);
+
+/* ---- editing the queue by hand (db_edit.c); each call all or nothing, an event per job ---- */
+/* Failed jobs back to pending with failures = 0: ids (full or unique prefixes; each must
+ * be failed), or ids == NULL: every failed job (of campaign, NULL: all). */
+int db_jobs_retry(db *d, const char *campaign, const char *const *ids, size_t n, size_t *n_reset,
+                  char *err, size_t errlen);
+/* Jobs (not running) out of the database with their results, fragments and links. */
+int db_jobs_remove(db *d, const char *const *ids, size_t n, size_t *n_removed, char *err,
+                   size_t errlen);
+/* A campaign out: its jobs that no other campaign holds are removed (*n_removed), the
+ * shared ones stay (*n_kept). Refused while one of its jobs is running. */
+int db_campaign_remove(db *d, const char *name, size_t *n_removed, size_t *n_kept, char *err,
+                       size_t errlen);
 
 /* ---- reading (db_query.c) ---- */
 enum { DB_NULL = 0, DB_INT = 1, DB_REAL = 2, DB_TEXT = 3 };

@@ -88,7 +88,7 @@ int sch_cli_query(int argc, char **argv) {
     goto out_w;
   }
   db *d;
-  if (sch_open_db(dbp, 0, &d)) goto out_w;
+  if (sch_open_db(dbp, DB_READ, &d)) goto out_w;
   if (list) {
     for (const char *const *n = db_outcome_columns(d); *n; n++) puts(*n);
     rc = 0;
@@ -106,7 +106,7 @@ int sch_cli_query(int argc, char **argv) {
     add_col(&cl, "job");
     add_col(&cl, "state");
     axes_ud a = {&cl, keep};
-    if (db_campaigns(d, camp, add_axes, &a, err, sizeof err)) {
+    if (db_campaign_list(d, camp, add_axes, &a, err, sizeof err)) {
       fprintf(stderr, "rubble query: %s\n", err);
       goto out_cols;
     }

@@ -42,23 +42,6 @@ static void help(FILE *f) {
       "database. See README.md, \"On a cluster\".\n");
 }
 
-static int lock_db(const char *dbp) {
-  char p[4096];
-  snprintf(p, sizeof p, "%s.lock", dbp);
-  int fd = open(p, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    fprintf(stderr, "rubble run: %s: %s\n", p, strerror(errno));
-    return -1;
-  }
-  /* one scheduler per database; the kernel drops the lock when it dies, even by -9 */
-  if (flock(fd, LOCK_EX | LOCK_NB)) {
-    fprintf(stderr, "rubble run: another `rubble run` is using %s\n", dbp);
-    close(fd);
-    return -1;
-  }
-  return fd;
-}
-
 int sch_cli_run(int argc, char **argv) {
   static const struct option opts[] = {
       {"db", required_argument, NULL, 'd'},       {"workers", required_argument, NULL, 'k'},
@@ -147,9 +130,10 @@ int sch_cli_run(int argc, char **argv) {
   }
   o.worker = wpath;
   signal(SIGPIPE, SIG_IGN); /* a dying worker's pipe must not kill the scheduler */
+  signal(SIGXFSZ, SIG_IGN); /* past a file size limit a write fails (a full disk) instead */
   db *d;
-  if (sch_open_db(o.db_path, 0, &d)) return 1;
-  int lock = lock_db(o.db_path);
+  if (sch_open_db(o.db_path, DB_WRITE, &d)) return 1;
+  int lock = sch_lock_db(o.db_path, "rubble run");
   if (lock < 0) {
     db_close(d);
     return 1;
@@ -171,14 +155,21 @@ int sch_cli_run(int argc, char **argv) {
   close(lock);
   if (rc) {
     fprintf(stderr, "rubble run: %s\n", err);
-    return 1;
+    return rc == -2 ? 75 : 1;
   }
+  long long left = 0;
+  if (rc == 0 && !st.interrupted && sch_jobs_left(o.db_path, o.campaign, &left) == 0 && left > 0)
+    rc = 3; /* never a success line while jobs wait: added meanwhile, or taken by another run */
   if (o.json)
     printf("{\"type\":\"summary\",\"total\":%lld,\"done\":%lld,\"failed\":%lld,\"retried\":%lld,"
-           "\"requeued\":%lld,\"interrupted\":%s,\"wall_s\":%.3f}\n", st.total, st.done, st.failed,
-           st.retried, st.requeued, st.interrupted ? "true" : "false", st.wall_s);
+           "\"requeued\":%lld,\"interrupted\":%s,\"left\":%lld,\"wall_s\":%.3f}\n", st.total, st.done,
+           st.failed, st.retried, st.requeued, st.interrupted ? "true" : "false", left, st.wall_s);
+  else if (left > 0)
+    printf("rubble run: not finished: %lld job(s) of %s still pending or running (this run: %lld "
+           "done, %lld failed in %.1f s); run `rubble run` again\n", left,
+           o.campaign ? o.campaign : "the database", st.done, st.failed, st.wall_s);
   else
     printf("rubble run: %lld of %lld jobs done, %lld failed, %lld retried%s in %.1f s\n", st.done,
            st.total, st.failed, st.retried, st.interrupted ? " (interrupted)" : "", st.wall_s);
-  return st.interrupted ? 130 : 0;
+  return st.interrupted ? 130 : rc;
 }

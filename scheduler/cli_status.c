@@ -105,7 +105,7 @@ int sch_cli_status(int argc, char **argv) {
     }
   }
   db *d;
-  if (sch_open_db(dbp, 0, &d)) return 1;
+  if (sch_open_db(dbp, DB_READ, &d)) return 1;
   char err[1024];
   st_ud s = {.json = json, .arr = cJSON_CreateArray(), .d = d};
   int rc = db_campaigns(d, camp, one, &s, err, sizeof err);

@@ -96,6 +96,9 @@ int sch_spec_parse(const char *text, const char *source, int reference, sch_camp
 /* Rewrites a parsed spec tree for --accuracy reference; -1 (err set) if it sweeps a fixed field. */
 int sch_spec_reference(cJSON *root, char *err, size_t errlen);
 void sch_campaign_free(sch_campaign *c);
+/* Lowers the grid size limit (1e6 points) for this process: the fuzz harness's inputs
+ * must not spend seconds enumerating a legal million-point grid. */
+void sch_spec_set_max_points(size_t n);
 /* Interleaved order: returns the order of n points with index tuples idx[n][na] over axes of
  * sizes dims[na] so that coarse sub-grids come first (grid.c). perm gets point indices. */
 void sch_grid_interleave(size_t n, size_t na, const size_t *idx, const size_t *dims, size_t *perm);
@@ -204,7 +207,13 @@ const char *sch_default_db(void);
 /* The worker: --worker, then RUBBLE_WORKER, then beside this binary (build tree
  * ../worker/rubble-worker, installed ./rubble-worker), then PATH. */
 int sch_find_worker(const char *given, char *out, size_t outlen, char *err, size_t errlen);
-int sch_open_db(const char *path, int create, db **d);
+/* mode: DB_READ (status, query: works on a read-only file), DB_WRITE or DB_CREATE. */
+int sch_open_db(const char *path, int mode, db **d);
+/* Takes the per-database lock (FILE.lock beside the resolved path) that one `rubble run`,
+ * retry or remove holds; returns the fd to close, or -1 after printing why (who: prefix). */
+int sch_lock_db(const char *dbp, const char *who);
+/* Jobs pending or running in one campaign (NULL: all; a job of two campaigns counts twice). */
+int sch_jobs_left(const char *dbp, const char *campaign, long long *n);
 void sch_json_print(const cJSON *v); /* formatted JSON to stdout */
 /* Formats a row value for text output */
 const char *sch_cell(const char *v, int type, char *buf, size_t buflen);
@@ -217,6 +226,8 @@ int sch_cli_export(int argc, char **argv);
 int sch_cli_show(int argc, char **argv);
 int sch_cli_map(int argc, char **argv);
 int sch_cli_theory(int argc, char **argv);
+int sch_cli_retry(int argc, char **argv);  /* cli_edit.c */
+int sch_cli_remove(int argc, char **argv);
 int sch_cli_slurm_task(int argc, char **argv);
 
 #endif

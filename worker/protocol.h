@@ -55,6 +55,7 @@ typedef struct wrk_input {
   int skipping;     /* inside a line longer than the cap: dropped up to its newline */
   size_t skip_from; /* where that line's next bytes land in buf */
   int overlong;     /* such lines ended: wrk_input_next reports each once */
+  int drain;        /* EOF came after a "shutdown" line: the current job finishes */
 } wrk_input;
 
 void wrk_input_init(wrk_input *in, int fd);
@@ -65,7 +66,8 @@ void wrk_input_free(wrk_input *in);
  * its flags and calls again), -3 for a line longer than WRK_MAX_JSON_BYTES (validate.h),
  * which is dropped without being held in memory. */
 int wrk_input_next(wrk_input *in, char **line);
-/* Reads whatever is available without blocking; returns 1 once EOF has been seen. */
+/* Reads whatever is available without blocking; returns 1 once EOF has been seen, unless
+ * a "shutdown" line came before it (then the current job is finished first). */
 int wrk_input_poll(wrk_input *in);
 
 #endif
