@@ -13,16 +13,17 @@
 
 #include <stddef.h>
 
-#define DB_SCHEMA_VERSION 5 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
+#define DB_SCHEMA_VERSION                                                                          \
+  5 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
                              * 3: and departure_f; 4: defaults from results.settings;
                              * 5: and the view scans jobs first (speed) */
 
 enum {
   DB_OK = 0,
-  DB_ERR_OPEN = -1,    /* cannot open or create the file */
-  DB_ERR_SCHEMA = -2,  /* schema too new, or migration failed */
-  DB_ERR_SQL = -3,     /* SQLite reported an error (message included) */
-  DB_ERR_ARG = -4,     /* bad argument: unknown column, bad filter */
+  DB_ERR_OPEN = -1,     /* cannot open or create the file */
+  DB_ERR_SCHEMA = -2,   /* schema too new, or migration failed */
+  DB_ERR_SQL = -3,      /* SQLite reported an error (message included) */
+  DB_ERR_ARG = -4,      /* bad argument: unknown column, bad filter */
   DB_ERR_NOTFOUND = -5, /* no such job or campaign */
   DB_ERR_FULL = -6      /* the disk refused a write (full, quota, I/O error): nothing of
                          * the transaction was kept; the same writes can be made again */
@@ -52,8 +53,8 @@ typedef struct db_job_new {
 
 typedef struct db_campaign_def {
   const char *name;
-  const char *spec;   /* the spec as given, JSON text */
-  const char *axes;   /* JSON array of swept view column names */
+  const char *spec; /* the spec as given, JSON text */
+  const char *axes; /* JSON array of swept view column names */
   int retries;
   double heartbeat_s;
   const char *physics_version;
@@ -72,22 +73,23 @@ typedef struct db_campaign_info {
 typedef int (*db_campaign_cb)(void *ud, const db_campaign_info *c);
 int db_campaigns(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen);
 /* The same without the counts (n_* = -1): no pass over the jobs of a large grid. */
-int db_campaign_list(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen);
+int db_campaign_list(db *d, const char *name, db_campaign_cb cb, void *ud, char *err,
+                     size_t errlen);
 
 /* ---- the queue (db_queue.c) ---- */
 typedef struct db_queued {
   char *id;
   char *params;
-  int retries;        /* of the first campaign holding it */
+  int retries; /* of the first campaign holding it */
   double heartbeat_s;
-  char *worker;       /* the last attempt's worker ("slurm:<array job>_<task>"), or NULL */
-  char *note;         /* its worker_start (Slurm: "queued" or "running"), or NULL */
+  char *worker; /* the last attempt's worker ("slurm:<array job>_<task>"), or NULL */
+  char *note;   /* its worker_start (Slurm: "queued" or "running"), or NULL */
 } db_queued;
 
 /* Pending jobs in dispatch order (campaign creation order, then ord), optionally of one
  * campaign. Caller frees with db_queued_free. */
-int db_queue_pending(db *d, const char *campaign, db_queued **out, size_t *n,
-                     char *err, size_t errlen);
+int db_queue_pending(db *d, const char *campaign, db_queued **out, size_t *n, char *err,
+                     size_t errlen);
 void db_queued_free(db_queued *q, size_t n);
 /* Running jobs whose worker starts with prefix ("slurm:"), in the same order and form. */
 int db_queue_held(db *d, const char *campaign, const char *prefix, db_queued **out, size_t *n,
@@ -106,8 +108,8 @@ int db_queue_recover(db *d, size_t *n, char *err, size_t errlen);
 /* pending -> running, attempts + 1. Returns DB_ERR_NOTFOUND if the job is not pending. */
 int db_job_start(db *d, const char *id, const char *worker, long long pid, const char *start,
                  char *err, size_t errlen);
-int db_job_progress(db *d, const char *id, double fraction, double sim_t, double eta_s,
-                    char *err, size_t errlen);
+int db_job_progress(db *d, const char *id, double fraction, double sim_t, double eta_s, char *err,
+                    size_t errlen);
 /* running -> done with the result line (every scalar becomes a column, fragments rows),
  * committed with synchronous = FULL. A job that is not running is left alone and
  * *recorded = 0 (a duplicate result). A line that cannot be stored changes nothing
@@ -136,15 +138,15 @@ int db_campaign_remove(db *d, const char *name, size_t *n_removed, size_t *n_kep
 
 /* ---- reading (db_query.c) ---- */
 enum { DB_NULL = 0, DB_INT = 1, DB_REAL = 2, DB_TEXT = 3 };
-typedef int (*db_row_cb)(void *ud, int ncol, const char *const *names,
-                         const char *const *vals, const int *types);
+typedef int (*db_row_cb)(void *ud, int ncol, const char *const *names, const char *const *vals,
+                         const int *types);
 
 typedef enum db_filter_kind { DB_F_EQ, DB_F_RANGE, DB_F_IN } db_filter_kind;
 typedef struct db_filter {
-  const char *column;       /* a column of the outcomes view */
+  const char *column; /* a column of the outcomes view */
   db_filter_kind kind;
-  size_t n;                 /* EQ: 1, RANGE: 2 (lo, hi inclusive), IN: n */
-  const char *const *values;/* numbers compare numerically (relative 1e-9), others as text */
+  size_t n;                  /* EQ: 1, RANGE: 2 (lo, hi inclusive), IN: n */
+  const char *const *values; /* numbers compare numerically (relative 1e-9), others as text */
 } db_filter;
 
 /* Column names of the outcomes view, NULL-terminated static-lifetime array owned by d. */
@@ -155,11 +157,11 @@ int db_is_outcome_column(db *d, const char *name);
  * ordered by the sort columns (may be NULL), then campaign and dispatch order. Values
  * are only ever bound, never pasted; column names must be view columns. */
 int db_outcomes(db *d, const char *campaign, const char *const *columns, size_t ncol,
-                const db_filter *f, size_t nf, const char *const *sort, size_t nsort,
-                db_row_cb cb, void *ud, char *err, size_t errlen);
+                const db_filter *f, size_t nf, const char *const *sort, size_t nsort, db_row_cb cb,
+                void *ud, char *err, size_t errlen);
 /* Fragments of the jobs selected the same way (campaign, job, state + fragment columns). */
-int db_fragments(db *d, const char *campaign, const db_filter *f, size_t nf, db_row_cb cb,
-                 void *ud, char *err, size_t errlen);
+int db_fragments(db *d, const char *campaign, const db_filter *f, size_t nf, db_row_cb cb, void *ud,
+                 char *err, size_t errlen);
 
 /* One job by id or unique id prefix: its row, then its result row (if any). */
 int db_job_show(db *d, const char *id_prefix, db_row_cb job_cb, db_row_cb result_cb,

@@ -6,10 +6,12 @@
 
 #include "db_int.h"
 
-static int upsert_campaign(db *d, const db_campaign_def *c, double now, long long *cid,
-                           char *err, size_t errlen) {
+static int upsert_campaign(db *d, const db_campaign_def *c, double now, long long *cid, char *err,
+                           size_t errlen)
+{
   sqlite3_stmt *st;
-  int rc = db_prep(d,
+  int rc = db_prep(
+      d,
       "INSERT INTO campaigns (name, spec, axes, retries, heartbeat_s, created_at, updated_at) "
       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?6) ON CONFLICT (name) DO UPDATE SET "
       "spec = excluded.spec, axes = excluded.axes, retries = excluded.retries, "
@@ -34,9 +36,11 @@ static int upsert_campaign(db *d, const db_campaign_def *c, double now, long lon
   return rc;
 }
 
-static int count_links(db *d, long long cid, long long *n, char *err, size_t errlen) {
+static int count_links(db *d, long long cid, long long *n, char *err, size_t errlen)
+{
   sqlite3_stmt *st;
-  int rc = db_prep(d, "SELECT count(*) FROM campaign_jobs WHERE campaign_id = ?1", &st, err, errlen);
+  int rc =
+      db_prep(d, "SELECT count(*) FROM campaign_jobs WHERE campaign_id = ?1", &st, err, errlen);
   if (rc) return rc;
   sqlite3_bind_int64(st, 1, cid);
   rc = sqlite3_step(st) == SQLITE_ROW ? DB_OK : db_sql_err(d, err, errlen, "campaign jobs");
@@ -46,12 +50,14 @@ static int count_links(db *d, long long cid, long long *n, char *err, size_t err
 }
 
 static const db_job_new *sort_base;
-static int by_id(const void *a, const void *b) {
+static int by_id(const void *a, const void *b)
+{
   return strcmp(sort_base[*(const size_t *)a].id, sort_base[*(const size_t *)b].id);
 }
 
 int db_campaign_upsert(db *d, const db_campaign_def *c, const db_job_new *jobs, size_t n,
-                       size_t *n_new, size_t *n_linked, char *err, size_t errlen) {
+                       size_t *n_new, size_t *n_linked, char *err, size_t errlen)
+{
   int mine, rc;
   long long cid = 0, before = 0, after = 0;
   double now = db_now();
@@ -63,13 +69,17 @@ int db_campaign_upsert(db *d, const db_campaign_def *c, const db_job_new *jobs, 
   if ((rc = db_tx_enter(d, &mine, err, errlen))) return rc;
   if ((rc = upsert_campaign(d, c, now, &cid, err, errlen))) goto out;
   if ((rc = count_links(d, cid, &before, err, errlen))) goto out;
-  if ((rc = db_prep(d, "INSERT INTO jobs (id, params, physics_version, created_at) "
-                       "VALUES (?1, ?2, ?3, ?4) ON CONFLICT (id) DO NOTHING", &ins, err, errlen)))
+  if ((rc = db_prep(d,
+                    "INSERT INTO jobs (id, params, physics_version, created_at) "
+                    "VALUES (?1, ?2, ?3, ?4) ON CONFLICT (id) DO NOTHING",
+                    &ins, err, errlen)))
     goto out;
   /* ord follows the latest spec; a job already linked keeps its row (no new link). */
-  if ((rc = db_prep(d, "INSERT INTO campaign_jobs (campaign_id, job_id, ord) VALUES (?1, ?2, ?3) "
-                       "ON CONFLICT (campaign_id, job_id) DO UPDATE SET ord = excluded.ord "
-                       "WHERE ord IS NOT excluded.ord", &link, err, errlen)))
+  if ((rc = db_prep(d,
+                    "INSERT INTO campaign_jobs (campaign_id, job_id, ord) VALUES (?1, ?2, ?3) "
+                    "ON CONFLICT (campaign_id, job_id) DO UPDATE SET ord = excluded.ord "
+                    "WHERE ord IS NOT excluded.ord",
+                    &link, err, errlen)))
     goto out;
   /* inserted in id order, so that every index grows at its end (ids are hashes: in
    * dispatch order each insert lands at a random page); ord keeps the dispatch order */
@@ -114,16 +124,20 @@ out:
 }
 
 static int campaigns(db *d, const char *name, int counts, db_campaign_cb cb, void *ud, char *err,
-                     size_t errlen) {
+                     size_t errlen)
+{
   sqlite3_stmt *st;
-  int rc = db_prep(d, counts ?
-      "SELECT c.name, c.axes, c.spec, count(j.id), "
-      "sum(j.state = 'pending'), sum(j.state = 'running'), sum(j.state = 'done'), "
-      "sum(j.state = 'failed') FROM campaigns c "
-      "LEFT JOIN campaign_jobs cj ON cj.campaign_id = c.id LEFT JOIN jobs j ON j.id = cj.job_id "
-      "WHERE ?1 IS NULL OR c.name = ?1 GROUP BY c.id ORDER BY c.id" :
-      "SELECT c.name, c.axes, c.spec, -1, -1, -1, -1, -1 FROM campaigns c "
-      "WHERE ?1 IS NULL OR c.name = ?1 ORDER BY c.id", &st, err, errlen);
+  int rc =
+      db_prep(d,
+              counts ? "SELECT c.name, c.axes, c.spec, count(j.id), "
+                       "sum(j.state = 'pending'), sum(j.state = 'running'), sum(j.state = 'done'), "
+                       "sum(j.state = 'failed') FROM campaigns c "
+                       "LEFT JOIN campaign_jobs cj ON cj.campaign_id = c.id LEFT JOIN jobs j ON "
+                       "j.id = cj.job_id "
+                       "WHERE ?1 IS NULL OR c.name = ?1 GROUP BY c.id ORDER BY c.id"
+                     : "SELECT c.name, c.axes, c.spec, -1, -1, -1, -1, -1 FROM campaigns c "
+                       "WHERE ?1 IS NULL OR c.name = ?1 ORDER BY c.id",
+              &st, err, errlen);
   if (rc) return rc;
   sqlite3_bind_text(st, 1, name, -1, SQLITE_STATIC);
   int found = 0;
@@ -153,10 +167,12 @@ static int campaigns(db *d, const char *name, int counts, db_campaign_cb cb, voi
   return rc;
 }
 
-int db_campaigns(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen) {
+int db_campaigns(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen)
+{
   return campaigns(d, name, 1, cb, ud, err, errlen);
 }
 
-int db_campaign_list(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen) {
+int db_campaign_list(db *d, const char *name, db_campaign_cb cb, void *ud, char *err, size_t errlen)
+{
   return campaigns(d, name, 0, cb, ud, err, errlen);
 }

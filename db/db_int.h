@@ -15,7 +15,7 @@ struct db {
     const char *sql; /* static text: compared by address */
     sqlite3_stmt *st;
   } cache[DB_STMT_CACHE];
-  char **cols;     /* outcomes view column names, NULL-terminated */
+  char **cols; /* outcomes view column names, NULL-terminated */
   size_t ncols;
 };
 

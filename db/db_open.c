@@ -16,7 +16,8 @@
 static const char *const migrations[] = {NULL, NULL, NULL, NULL};
 
 /* DROP and CREATE again the outcomes view, taking its text from the embedded schema. */
-static int recreate_views(db *d, char *err, size_t errlen) {
+static int recreate_views(db *d, char *err, size_t errlen)
+{
   const char *v = strstr(db_schema_sql, "CREATE VIEW outcomes");
   const char *e = v ? strstr(v, ";\n") : NULL;
   if (!e) return db_errf(DB_ERR_SCHEMA, err, errlen, "schema.sql: no CREATE VIEW outcomes ... ;");
@@ -28,7 +29,8 @@ static int recreate_views(db *d, char *err, size_t errlen) {
   return rc;
 }
 
-static int read_version(db *d, int *version, char *err, size_t errlen) {
+static int read_version(db *d, int *version, char *err, size_t errlen)
+{
   sqlite3_stmt *st;
   *version = 0;
   int rc = db_prep(d, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'meta'",
@@ -44,10 +46,13 @@ static int read_version(db *d, int *version, char *err, size_t errlen) {
   return DB_OK;
 }
 
-static int set_version(db *d, int version, char *err, size_t errlen) {
+static int set_version(db *d, int version, char *err, size_t errlen)
+{
   sqlite3_stmt *st;
-  int rc = db_prep(d, "INSERT INTO meta (key, value) VALUES ('schema_version', ?1) "
-                      "ON CONFLICT (key) DO UPDATE SET value = excluded.value", &st, err, errlen);
+  int rc = db_prep(d,
+                   "INSERT INTO meta (key, value) VALUES ('schema_version', ?1) "
+                   "ON CONFLICT (key) DO UPDATE SET value = excluded.value",
+                   &st, err, errlen);
   if (rc) return rc;
   sqlite3_bind_int(st, 1, version);
   rc = sqlite3_step(st) == SQLITE_DONE ? DB_OK : db_sql_err(d, err, errlen, "schema version");
@@ -55,7 +60,8 @@ static int set_version(db *d, int version, char *err, size_t errlen) {
   return rc;
 }
 
-static int migrate(db *d, char *err, size_t errlen) {
+static int migrate(db *d, char *err, size_t errlen)
+{
   int version, rc;
   if ((rc = db_tx_begin(d, err, errlen))) return rc;
   if ((rc = read_version(d, &version, err, errlen))) goto fail;
@@ -82,7 +88,8 @@ fail:
   return rc;
 }
 
-static int load_columns(db *d, char *err, size_t errlen) {
+static int load_columns(db *d, char *err, size_t errlen)
+{
   sqlite3_stmt *st;
   int rc = db_prep(d, "SELECT * FROM outcomes LIMIT 0", &st, err, errlen);
   if (rc) return rc;
@@ -101,10 +108,12 @@ static int load_columns(db *d, char *err, size_t errlen) {
 /* A reader needs no write access: no pragmas that write, no migration. A WAL database in
  * a folder the reader cannot write (no -shm to create) opens as immutable: it is read
  * as it stands. */
-static int open_read(db *d, const char *path, char *err, size_t errlen) {
+static int open_read(db *d, const char *path, char *err, size_t errlen)
+{
   int flags = SQLITE_OPEN_READONLY | SQLITE_OPEN_URI;
   int rc = sqlite3_open_v2(path, &d->h, flags, NULL);
-  if (rc == SQLITE_OK) rc = sqlite3_exec(d->h, "SELECT count(*) FROM sqlite_master", NULL, NULL, NULL);
+  if (rc == SQLITE_OK)
+    rc = sqlite3_exec(d->h, "SELECT count(*) FROM sqlite_master", NULL, NULL, NULL);
   if (rc != SQLITE_OK) {
     sqlite3_close_v2(d->h);
     d->h = NULL;
@@ -120,45 +129,55 @@ static int open_read(db *d, const char *path, char *err, size_t errlen) {
   int version = 0;
   if ((rc = read_version(d, &version, err, errlen))) return rc;
   if (version != DB_SCHEMA_VERSION)
-    return db_errf(DB_ERR_SCHEMA, err, errlen,
-                   "database %s has schema version %d, this rubble reads %d%s", path, version,
-                   DB_SCHEMA_VERSION, version < DB_SCHEMA_VERSION ?
-                   " (a writing command such as `rubble run`, by a user who may write the file, "
-                   "migrates it)" : ": upgrade rubble");
+    return db_errf(
+        DB_ERR_SCHEMA, err, errlen, "database %s has schema version %d, this rubble reads %d%s",
+        path, version, DB_SCHEMA_VERSION,
+        version < DB_SCHEMA_VERSION
+            ? " (a writing command such as `rubble run`, by a user who may write the file, "
+              "migrates it)"
+            : ": upgrade rubble");
   return DB_OK;
 }
 
-static int open_write(db *d, const char *path, int create, char *err, size_t errlen) {
+static int open_write(db *d, const char *path, int create, char *err, size_t errlen)
+{
   int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
   if (sqlite3_open_v2(path, &d->h, flags, NULL) != SQLITE_OK)
     return db_errf(DB_ERR_OPEN, err, errlen, "database %s: %s", path,
                    d->h ? sqlite3_errmsg(d->h) : "cannot open");
   if (sqlite3_db_readonly(d->h, "main") == 1)
-    return db_errf(DB_ERR_OPEN, err, errlen, "database %s: no write access (status, query, "
-                   "show, export and map read it without)", path);
+    return db_errf(DB_ERR_OPEN, err, errlen,
+                   "database %s: no write access (status, query, "
+                   "show, export and map read it without)",
+                   path);
   /* WAL: readers (sqlite3, pandas) never block the one writer; busy_timeout waits out
    * a reader's checkpoint instead of failing; FULL makes every commit durable, which
    * is what "done" needs (docs/design.md section 5). */
   sqlite3_busy_timeout(d->h, 10000);
-  int rc = db_exec(d, "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; "
-                      "PRAGMA foreign_keys = ON;", err, errlen);
+  int rc = db_exec(d,
+                   "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; "
+                   "PRAGMA foreign_keys = ON;",
+                   err, errlen);
   return rc ? rc : migrate(d, err, errlen);
 }
 
-int db_open(db **out, const char *path, int mode, char *err, size_t errlen) {
+int db_open(db **out, const char *path, int mode, char *err, size_t errlen)
+{
   *out = NULL;
   if (mode != DB_CREATE && access(path, F_OK) != 0)
     return db_errf(DB_ERR_OPEN, err, errlen,
-                   "database %s does not exist (create it with `rubble init SPEC --db %s`)",
-                   path, path);
+                   "database %s does not exist (create it with `rubble init SPEC --db %s`)", path,
+                   path);
   db *d = calloc(1, sizeof *d);
   if (!d) return db_errf(DB_ERR_OPEN, err, errlen, "database: out of memory");
   /* a reader that may write opens for writing, so that an older schema is migrated */
   int read = mode == DB_READ && access(path, W_OK) != 0;
-  int rc = read ? open_read(d, path, err, errlen) : open_write(d, path, mode == DB_CREATE, err, errlen);
+  int rc =
+      read ? open_read(d, path, err, errlen) : open_write(d, path, mode == DB_CREATE, err, errlen);
   /* a query or status joins every job of a large grid by its hash id: with the file
    * mapped and a larger page cache those lookups are memory reads, not pread calls */
-  if (!rc) rc = db_exec(d, "PRAGMA mmap_size = 1073741824; PRAGMA cache_size = -65536;", err, errlen);
+  if (!rc)
+    rc = db_exec(d, "PRAGMA mmap_size = 1073741824; PRAGMA cache_size = -65536;", err, errlen);
   if (!rc) rc = load_columns(d, err, errlen);
   if (rc) {
     db_close(d);
@@ -168,7 +187,8 @@ int db_open(db **out, const char *path, int mode, char *err, size_t errlen) {
   return DB_OK;
 }
 
-void db_close(db *d) {
+void db_close(db *d)
+{
   if (!d) return;
   for (size_t i = 0; i < d->ncols; i++) free(d->cols[i]);
   free(d->cols);
@@ -177,17 +197,17 @@ void db_close(db *d) {
   free(d);
 }
 
-int db_schema_version(db *d) {
+int db_schema_version(db *d)
+{
   int v = 0;
   read_version(d, &v, NULL, 0);
   return v;
 }
 
-const char *const *db_outcome_columns(db *d) {
-  return (const char *const *)d->cols;
-}
+const char *const *db_outcome_columns(db *d) { return (const char *const *)d->cols; }
 
-int db_is_outcome_column(db *d, const char *name) {
+int db_is_outcome_column(db *d, const char *name)
+{
   for (size_t i = 0; i < d->ncols; i++)
     if (!strcmp(d->cols[i], name)) return 1;
   return 0;

@@ -14,7 +14,8 @@ typedef struct sqlbuf {
   int oom;
 } sqlbuf;
 
-static void sb_add(sqlbuf *b, const char *t) {
+static void sb_add(sqlbuf *b, const char *t)
+{
   size_t n = strlen(t);
   if (b->len + n + 1 > b->cap) {
     size_t cap = (b->cap ? b->cap * 2 : 1024) + n;
@@ -30,14 +31,16 @@ static void sb_add(sqlbuf *b, const char *t) {
   b->len += n;
 }
 
-static void sb_ident(sqlbuf *b, const char *prefix, const char *col) {
+static void sb_ident(sqlbuf *b, const char *prefix, const char *col)
+{
   sb_add(b, prefix);
   sb_add(b, "\"");
   sb_add(b, col); /* whitelisted view column: letters, digits, underscore */
   sb_add(b, "\"");
 }
 
-static int as_number(const char *v, double *x) {
+static int as_number(const char *v, double *x)
+{
   char *end;
   if (!v || !*v) return 0;
   *x = strtod(v, &end);
@@ -47,19 +50,21 @@ static int as_number(const char *v, double *x) {
 /* Binding plan for the WHERE clause: each value becomes one or two parameters. */
 typedef struct binds {
   int n;
-  int kind[256];     /* 0 text, 1 real */
+  int kind[256]; /* 0 text, 1 real */
   const char *text[256];
   double real[256];
 } binds;
 
-static int bind_add_text(binds *p, const char *t) {
+static int bind_add_text(binds *p, const char *t)
+{
   if (p->n >= 256) return -1;
   p->kind[p->n] = 0;
   p->text[p->n++] = t;
   return 0;
 }
 
-static int bind_add_real(binds *p, double x) {
+static int bind_add_real(binds *p, double x)
+{
   if (p->n >= 256) return -1;
   p->kind[p->n] = 1;
   p->real[p->n++] = x;
@@ -68,7 +73,8 @@ static int bind_add_real(binds *p, double x) {
 
 /* One value: numbers match within a relative 1e-9 (grid values are rounded to 12
  * significant digits when enumerated), text matches exactly. */
-static int where_eq(sqlbuf *b, binds *p, const char *col, const char *v) {
+static int where_eq(sqlbuf *b, binds *p, const char *col, const char *v)
+{
   double x;
   if (as_number(v, &x)) {
     double tol = 1e-9 * fabs(x) + 1e-12;
@@ -82,12 +88,14 @@ static int where_eq(sqlbuf *b, binds *p, const char *col, const char *v) {
 }
 
 static int build_where(db *d, sqlbuf *b, binds *p, const char *prefix, const db_filter *f,
-                       size_t nf, char *err, size_t errlen) {
+                       size_t nf, char *err, size_t errlen)
+{
   for (size_t i = 0; i < nf; i++) {
     if (!db_is_outcome_column(d, f[i].column))
-      return db_errf(DB_ERR_ARG, err, errlen,
-                     "--where %s: no such parameter or result column (see `rubble query --list-columns`)",
-                     f[i].column);
+      return db_errf(
+          DB_ERR_ARG, err, errlen,
+          "--where %s: no such parameter or result column (see `rubble query --list-columns`)",
+          f[i].column);
     sb_add(b, " AND (");
     char col[256];
     snprintf(col, sizeof col, "%s\"%s\"", prefix, f[i].column);
@@ -95,8 +103,8 @@ static int build_where(db *d, sqlbuf *b, binds *p, const char *prefix, const db_
     if (f[i].kind == DB_F_RANGE) {
       double lo, hi;
       if (f[i].n != 2 || !as_number(f[i].values[0], &lo) || !as_number(f[i].values[1], &hi))
-        return db_errf(DB_ERR_ARG, err, errlen,
-                       "--where %s: a range lo:hi needs two numbers", f[i].column);
+        return db_errf(DB_ERR_ARG, err, errlen, "--where %s: a range lo:hi needs two numbers",
+                       f[i].column);
       double tol = 1e-9 * fmax(fabs(lo), fabs(hi)) + 1e-12;
       sb_add(b, col);
       sb_add(b, " BETWEEN ? AND ?");
@@ -113,15 +121,19 @@ static int build_where(db *d, sqlbuf *b, binds *p, const char *prefix, const db_
   return DB_OK;
 }
 
-static void bind_all(sqlite3_stmt *st, const binds *p, int first) {
+static void bind_all(sqlite3_stmt *st, const binds *p, int first)
+{
   for (int i = 0; i < p->n; i++) {
-    if (p->kind[i]) sqlite3_bind_double(st, first + i, p->real[i]);
-    else sqlite3_bind_text(st, first + i, p->text[i], -1, SQLITE_STATIC);
+    if (p->kind[i])
+      sqlite3_bind_double(st, first + i, p->real[i]);
+    else
+      sqlite3_bind_text(st, first + i, p->text[i], -1, SQLITE_STATIC);
   }
 }
 
 static int run_select(db *d, sqlbuf *b, const char *campaign, const binds *p, db_row_cb cb,
-                      void *ud, char *err, size_t errlen) {
+                      void *ud, char *err, size_t errlen)
+{
   if (b->oom) {
     free(b->s);
     return db_errf(DB_ERR_SQL, err, errlen, "query: out of memory");
@@ -138,8 +150,9 @@ static int run_select(db *d, sqlbuf *b, const char *campaign, const binds *p, db
 }
 
 int db_outcomes(db *d, const char *campaign, const char *const *columns, size_t ncol,
-                const db_filter *f, size_t nf, const char *const *sort, size_t nsort,
-                db_row_cb cb, void *ud, char *err, size_t errlen) {
+                const db_filter *f, size_t nf, const char *const *sort, size_t nsort, db_row_cb cb,
+                void *ud, char *err, size_t errlen)
+{
   sqlbuf b = {0};
   binds p = {0};
   sb_add(&b, "SELECT ");
@@ -162,7 +175,8 @@ int db_outcomes(db *d, const char *campaign, const char *const *columns, size_t 
   for (size_t i = 0; sort && i < nsort; i++) {
     if (!db_is_outcome_column(d, sort[i])) {
       free(b.s);
-      return db_errf(DB_ERR_ARG, err, errlen, "sort column '%s' is not in the outcomes view", sort[i]);
+      return db_errf(DB_ERR_ARG, err, errlen, "sort column '%s' is not in the outcomes view",
+                     sort[i]);
     }
     sb_ident(&b, "", sort[i]);
     sb_add(&b, ", ");
@@ -171,13 +185,15 @@ int db_outcomes(db *d, const char *campaign, const char *const *columns, size_t 
   return run_select(d, &b, campaign, &p, cb, ud, err, errlen);
 }
 
-int db_fragments(db *d, const char *campaign, const db_filter *f, size_t nf, db_row_cb cb,
-                 void *ud, char *err, size_t errlen) {
+int db_fragments(db *d, const char *campaign, const db_filter *f, size_t nf, db_row_cb cb, void *ud,
+                 char *err, size_t errlen)
+{
   sqlbuf b = {0};
   binds p = {0};
-  sb_add(&b, "SELECT o.campaign, o.job, fr.idx, fr.mass_kg, fr.n, fr.a_m, fr.b_m, fr.c_m, "
-             "fr.p_h, fr.v_rel_lr_ms, fr.v_rel_nearest_ms, fr.mass_frac, fr.bound FROM fragments fr "
-             "JOIN outcomes o ON o.job = fr.job_id WHERE (?1 IS NULL OR o.campaign = ?1)");
+  sb_add(&b,
+         "SELECT o.campaign, o.job, fr.idx, fr.mass_kg, fr.n, fr.a_m, fr.b_m, fr.c_m, "
+         "fr.p_h, fr.v_rel_lr_ms, fr.v_rel_nearest_ms, fr.mass_frac, fr.bound FROM fragments fr "
+         "JOIN outcomes o ON o.job = fr.job_id WHERE (?1 IS NULL OR o.campaign = ?1)");
   int rc = build_where(d, &b, &p, "o.", f, nf, err, errlen);
   if (rc) {
     free(b.s);
@@ -187,8 +203,9 @@ int db_fragments(db *d, const char *campaign, const db_filter *f, size_t nf, db_
   return run_select(d, &b, campaign, &p, cb, ud, err, errlen);
 }
 
-static int show_one(db *d, const char *sql, const char *id, db_row_cb cb, void *ud,
-                    char *err, size_t errlen) {
+static int show_one(db *d, const char *sql, const char *id, db_row_cb cb, void *ud, char *err,
+                    size_t errlen)
+{
   if (!cb) return DB_OK;
   sqlite3_stmt *st;
   int rc = db_prep(d, sql, &st, err, errlen);
@@ -200,10 +217,11 @@ static int show_one(db *d, const char *sql, const char *id, db_row_cb cb, void *
 }
 
 int db_job_show(db *d, const char *id_prefix, db_row_cb job_cb, db_row_cb result_cb,
-                db_row_cb fragment_cb, db_row_cb event_cb, void *ud, char *err, size_t errlen) {
+                db_row_cb fragment_cb, db_row_cb event_cb, void *ud, char *err, size_t errlen)
+{
   sqlite3_stmt *st;
-  int rc = db_prep(d, "SELECT id FROM jobs WHERE substr(id, 1, length(?1)) = ?1 LIMIT 2",
-                   &st, err, errlen);
+  int rc = db_prep(d, "SELECT id FROM jobs WHERE substr(id, 1, length(?1)) = ?1 LIMIT 2", &st, err,
+                   errlen);
   if (rc) return rc;
   sqlite3_bind_text(st, 1, id_prefix, -1, SQLITE_STATIC);
   char id[128] = "";
@@ -215,12 +233,15 @@ int db_job_show(db *d, const char *id_prefix, db_row_cb job_cb, db_row_cb result
   sqlite3_finalize(st);
   if (n == 0) return db_errf(DB_ERR_NOTFOUND, err, errlen, "job %s: no such job", id_prefix);
   if (n > 1)
-    return db_errf(DB_ERR_NOTFOUND, err, errlen, "job %s: prefix matches several jobs; give more digits",
-                   id_prefix);
-  rc = show_one(d, "SELECT j.*, (SELECT group_concat(c.name, ',') FROM campaign_jobs cj "
-                   "JOIN campaigns c ON c.id = cj.campaign_id WHERE cj.job_id = j.id) AS campaigns "
-                   "FROM jobs j WHERE j.id = ?1", id, job_cb, ud, err, errlen);
-  if (!rc) rc = show_one(d, "SELECT * FROM results WHERE job_id = ?1", id, result_cb, ud, err, errlen);
+    return db_errf(DB_ERR_NOTFOUND, err, errlen,
+                   "job %s: prefix matches several jobs; give more digits", id_prefix);
+  rc = show_one(d,
+                "SELECT j.*, (SELECT group_concat(c.name, ',') FROM campaign_jobs cj "
+                "JOIN campaigns c ON c.id = cj.campaign_id WHERE cj.job_id = j.id) AS campaigns "
+                "FROM jobs j WHERE j.id = ?1",
+                id, job_cb, ud, err, errlen);
+  if (!rc)
+    rc = show_one(d, "SELECT * FROM results WHERE job_id = ?1", id, result_cb, ud, err, errlen);
   if (!rc)
     rc = show_one(d, "SELECT * FROM fragments WHERE job_id = ?1 ORDER BY idx", id, fragment_cb, ud,
                   err, errlen);
@@ -230,11 +251,14 @@ int db_job_show(db *d, const char *id_prefix, db_row_cb job_cb, db_row_cb result
   return rc;
 }
 
-int db_failed(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, size_t errlen) {
+int db_failed(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, size_t errlen)
+{
   sqlite3_stmt *st;
-  int rc = db_prep(d, "SELECT campaign, job, attempts, failures, last_error FROM outcomes "
-                      "WHERE state = 'failed' AND (?1 IS NULL OR campaign = ?1) "
-                      "ORDER BY campaign, ord", &st, err, errlen);
+  int rc = db_prep(d,
+                   "SELECT campaign, job, attempts, failures, last_error FROM outcomes "
+                   "WHERE state = 'failed' AND (?1 IS NULL OR campaign = ?1) "
+                   "ORDER BY campaign, ord",
+                   &st, err, errlen);
   if (rc) return rc;
   sqlite3_bind_text(st, 1, campaign, -1, SQLITE_STATIC);
   rc = db_rows(d, st, cb, ud, err, errlen);
@@ -242,16 +266,19 @@ int db_failed(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, si
   return rc;
 }
 
-int db_backends(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, size_t errlen) {
+int db_backends(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, size_t errlen)
+{
   sqlite3_stmt *st;
-  int rc = db_prep(d,
+  int rc = db_prep(
+      d,
       "SELECT c.name AS campaign, CASE WHEN j.worker LIKE 'slurm:%' THEN 'slurm' ELSE 'local' END "
       "AS backend, CASE WHEN j.state = 'running' AND j.worker LIKE 'slurm:%' THEN "
       "coalesce(j.worker_start, 'queued') ELSE j.state END AS state, count(*) AS jobs, "
       "avg(j.run_s) AS mean_run_s, max(j.run_s) AS max_run_s FROM jobs j "
       "JOIN campaign_jobs cj ON cj.job_id = j.id JOIN campaigns c ON c.id = cj.campaign_id "
       "WHERE j.state != 'pending' AND (?1 IS NULL OR c.name = ?1) "
-      "GROUP BY c.id, 2, 3 ORDER BY c.id, 2, 3", &st, err, errlen);
+      "GROUP BY c.id, 2, 3 ORDER BY c.id, 2, 3",
+      &st, err, errlen);
   if (rc) return rc;
   sqlite3_bind_text(st, 1, campaign, -1, SQLITE_STATIC);
   rc = db_rows(d, st, cb, ud, err, errlen);

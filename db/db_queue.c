@@ -6,31 +6,59 @@
 
 #include "db_int.h"
 
-static const char *const result_cols[] = {
-    "m_lr_over_m0", "m_bound_over_m0", "eps_lr", "alpha1", "alpha2", "a_m", "b_m", "c_m",
-    "a_eq_m", "b_eq_m", "c_eq_m", "p_lr_h", "p_lr_over_p0", "omega_hat_lr", "rot_index_lr",
-    "tumbling_lr", "bulk_density_lr", "outcome_class", "n_fragments", "n_clumps", "n_lost",
-    "n_particles", "m0_kg", "t_end_s", "steps", "wall_s", "energy_err", "angmom_err",
-    "max_overlap_frac", "engine_version", "build_id", "final_state_hash", "settings"};
+static const char *const result_cols[] = {"m_lr_over_m0",
+                                          "m_bound_over_m0",
+                                          "eps_lr",
+                                          "alpha1",
+                                          "alpha2",
+                                          "a_m",
+                                          "b_m",
+                                          "c_m",
+                                          "a_eq_m",
+                                          "b_eq_m",
+                                          "c_eq_m",
+                                          "p_lr_h",
+                                          "p_lr_over_p0",
+                                          "omega_hat_lr",
+                                          "rot_index_lr",
+                                          "tumbling_lr",
+                                          "bulk_density_lr",
+                                          "outcome_class",
+                                          "n_fragments",
+                                          "n_clumps",
+                                          "n_lost",
+                                          "n_particles",
+                                          "m0_kg",
+                                          "t_end_s",
+                                          "steps",
+                                          "wall_s",
+                                          "energy_err",
+                                          "angmom_err",
+                                          "max_overlap_frac",
+                                          "engine_version",
+                                          "build_id",
+                                          "final_state_hash",
+                                          "settings"};
 #define N_RESULT_COLS (sizeof result_cols / sizeof result_cols[0])
 
 /* held == NULL: the pending jobs; else the running ones whose worker starts with held. */
-static int queue_select(db *d, const char *campaign, const char *held, db_queued **out,
-                        size_t *n, char *err, size_t errlen) {
+static int queue_select(db *d, const char *campaign, const char *held, db_queued **out, size_t *n,
+                        char *err, size_t errlen)
+{
   sqlite3_stmt *st;
   *out = NULL;
   *n = 0;
   /* A job held by several campaigns is dispatched once, at its earliest place; the bare
    * columns come from the row that gives min(k) (SQLite's min/max rule). */
   int rc = db_prep(d,
-      "SELECT j.id, j.params, c.retries, c.heartbeat_s, j.worker, j.worker_start, "
-      "min(c.id * 4294967296 + cj.ord) AS k "
-      "FROM jobs j JOIN campaign_jobs cj ON cj.job_id = j.id "
-      "JOIN campaigns c ON c.id = cj.campaign_id "
-      "WHERE (?2 IS NULL AND j.state = 'pending' OR j.state = 'running' AND "
-      "substr(j.worker, 1, length(?2)) = ?2) AND (?1 IS NULL OR c.name = ?1) "
-      "GROUP BY j.id ORDER BY k",
-      &st, err, errlen);
+                   "SELECT j.id, j.params, c.retries, c.heartbeat_s, j.worker, j.worker_start, "
+                   "min(c.id * 4294967296 + cj.ord) AS k "
+                   "FROM jobs j JOIN campaign_jobs cj ON cj.job_id = j.id "
+                   "JOIN campaigns c ON c.id = cj.campaign_id "
+                   "WHERE (?2 IS NULL AND j.state = 'pending' OR j.state = 'running' AND "
+                   "substr(j.worker, 1, length(?2)) = ?2) AND (?1 IS NULL OR c.name = ?1) "
+                   "GROUP BY j.id ORDER BY k",
+                   &st, err, errlen);
   if (rc) return rc;
   sqlite3_bind_text(st, 1, campaign, -1, SQLITE_STATIC);
   sqlite3_bind_text(st, 2, held, -1, SQLITE_STATIC);
@@ -72,17 +100,20 @@ static int queue_select(db *d, const char *campaign, const char *held, db_queued
   return DB_OK;
 }
 
-int db_queue_pending(db *d, const char *campaign, db_queued **out, size_t *n,
-                     char *err, size_t errlen) {
+int db_queue_pending(db *d, const char *campaign, db_queued **out, size_t *n, char *err,
+                     size_t errlen)
+{
   return queue_select(d, campaign, NULL, out, n, err, errlen);
 }
 
 int db_queue_held(db *d, const char *campaign, const char *prefix, db_queued **out, size_t *n,
-                  char *err, size_t errlen) {
+                  char *err, size_t errlen)
+{
   return queue_select(d, campaign, prefix, out, n, err, errlen);
 }
 
-void db_queued_free(db_queued *q, size_t n) {
+void db_queued_free(db_queued *q, size_t n)
+{
   for (size_t i = 0; i < n; i++) {
     free(q[i].worker);
     free(q[i].note);
@@ -92,10 +123,12 @@ void db_queued_free(db_queued *q, size_t n) {
   free(q);
 }
 
-int db_queue_running(db *d, db_running_cb cb, void *ud, char *err, size_t errlen) {
+int db_queue_running(db *d, db_running_cb cb, void *ud, char *err, size_t errlen)
+{
   sqlite3_stmt *st;
-  int rc = db_prep(d, "SELECT id, worker_pid, worker_start FROM jobs WHERE state = 'running' AND "
-                   DB_LOCAL_JOB, &st, err, errlen);
+  int rc = db_prep(
+      d, "SELECT id, worker_pid, worker_start FROM jobs WHERE state = 'running' AND " DB_LOCAL_JOB,
+      &st, err, errlen);
   if (rc) return rc;
   while ((rc = sqlite3_step(st)) == SQLITE_ROW) {
     const char *start = (const char *)sqlite3_column_text(st, 2);
@@ -108,11 +141,12 @@ int db_queue_running(db *d, db_running_cb cb, void *ud, char *err, size_t errlen
   return rc;
 }
 
-static int add_event(db *d, const char *id, const char *kind, const char *msg,
-                     char *err, size_t errlen) {
+static int add_event(db *d, const char *id, const char *kind, const char *msg, char *err,
+                     size_t errlen)
+{
   sqlite3_stmt *st;
-  int rc = db_stmt(d, "INSERT INTO events (job_id, at, kind, message) VALUES (?1, ?2, ?3, ?4)",
-                   &st, err, errlen);
+  int rc = db_stmt(d, "INSERT INTO events (job_id, at, kind, message) VALUES (?1, ?2, ?3, ?4)", &st,
+                   err, errlen);
   if (rc) return rc;
   sqlite3_bind_text(st, 1, id, -1, SQLITE_STATIC);
   sqlite3_bind_double(st, 2, db_now());
@@ -123,13 +157,17 @@ static int add_event(db *d, const char *id, const char *kind, const char *msg,
   return rc;
 }
 
-int db_queue_recover(db *d, size_t *n, char *err, size_t errlen) {
+int db_queue_recover(db *d, size_t *n, char *err, size_t errlen)
+{
   int mine, rc;
   *n = 0;
   if ((rc = db_tx_enter(d, &mine, err, errlen))) return rc;
-  rc = db_exec(d, "INSERT INTO events (job_id, at, kind, message) SELECT id, "
-                  "(julianday('now') - 2440587.5) * 86400.0, 'recovered', 'left running by a scheduler that stopped; "
-                  "back to pending' FROM jobs WHERE state = 'running' AND " DB_LOCAL_JOB, err, errlen);
+  rc = db_exec(d,
+               "INSERT INTO events (job_id, at, kind, message) SELECT id, "
+               "(julianday('now') - 2440587.5) * 86400.0, 'recovered', 'left running by a "
+               "scheduler that stopped; "
+               "back to pending' FROM jobs WHERE state = 'running' AND " DB_LOCAL_JOB,
+               err, errlen);
   if (!rc)
     rc = db_exec(d, "UPDATE jobs SET state = 'pending' WHERE state = 'running' AND " DB_LOCAL_JOB,
                  err, errlen);
@@ -138,20 +176,24 @@ int db_queue_recover(db *d, size_t *n, char *err, size_t errlen) {
 }
 
 int db_job_start(db *d, const char *id, const char *worker, long long pid, const char *start,
-                 char *err, size_t errlen) {
+                 char *err, size_t errlen)
+{
   sqlite3_stmt *st;
   int mine, rc;
   if ((rc = db_tx_enter(d, &mine, err, errlen))) return rc;
-  rc = db_stmt(d, "UPDATE jobs SET state = 'running', attempts = attempts + 1, started_at = ?2, "
-                  "worker = ?3, worker_pid = ?4, worker_start = ?5, progress = 0, sim_t = NULL, "
-                  "eta_s = NULL WHERE id = ?1 AND state = 'pending'", &st, err, errlen);
+  rc = db_stmt(d,
+               "UPDATE jobs SET state = 'running', attempts = attempts + 1, started_at = ?2, "
+               "worker = ?3, worker_pid = ?4, worker_start = ?5, progress = 0, sim_t = NULL, "
+               "eta_s = NULL WHERE id = ?1 AND state = 'pending'",
+               &st, err, errlen);
   if (!rc) {
     sqlite3_bind_text(st, 1, id, -1, SQLITE_STATIC);
     sqlite3_bind_double(st, 2, db_now());
     sqlite3_bind_text(st, 3, worker, -1, SQLITE_STATIC);
     sqlite3_bind_int64(st, 4, pid);
     sqlite3_bind_text(st, 5, start, -1, SQLITE_STATIC);
-    if (sqlite3_step(st) != SQLITE_DONE) rc = db_sql_err(d, err, errlen, "job start");
+    if (sqlite3_step(st) != SQLITE_DONE)
+      rc = db_sql_err(d, err, errlen, "job start");
     else if (sqlite3_changes(d->h) == 0)
       rc = db_errf(DB_ERR_NOTFOUND, err, errlen, "job %s is not pending", id);
     db_release(st);
@@ -159,13 +201,16 @@ int db_job_start(db *d, const char *id, const char *worker, long long pid, const
   return db_tx_leave(d, mine, rc, err, errlen);
 }
 
-int db_job_progress(db *d, const char *id, double fraction, double sim_t, double eta_s,
-                    char *err, size_t errlen) {
+int db_job_progress(db *d, const char *id, double fraction, double sim_t, double eta_s, char *err,
+                    size_t errlen)
+{
   sqlite3_stmt *st;
   int mine, rc;
   if ((rc = db_tx_enter(d, &mine, err, errlen))) return rc;
-  rc = db_stmt(d, "UPDATE jobs SET progress = ?2, sim_t = ?3, eta_s = ?4 "
-                  "WHERE id = ?1 AND state = 'running'", &st, err, errlen);
+  rc = db_stmt(d,
+               "UPDATE jobs SET progress = ?2, sim_t = ?3, eta_s = ?4 "
+               "WHERE id = ?1 AND state = 'running'",
+               &st, err, errlen);
   if (!rc) {
     sqlite3_bind_text(st, 1, id, -1, SQLITE_STATIC);
     sqlite3_bind_double(st, 2, fraction);
@@ -177,7 +222,8 @@ int db_job_progress(db *d, const char *id, double fraction, double sim_t, double
   return db_tx_leave(d, mine, rc, err, errlen);
 }
 
-static int insert_result(db *d, const char *id, const char *json, char *err, size_t errlen) {
+static int insert_result(db *d, const char *id, const char *json, char *err, size_t errlen)
+{
   /* built once: the cached statement is keyed by this buffer's address */
   static char sql[4096];
   if (!sql[0]) {
@@ -198,14 +244,16 @@ static int insert_result(db *d, const char *id, const char *json, char *err, siz
   rc = sqlite3_step(st) == SQLITE_DONE ? DB_OK : db_sql_err(d, err, errlen, "result insert");
   db_release(st);
   if (rc) return rc;
-  rc = db_stmt(d, "INSERT INTO fragments (job_id, idx, mass_kg, n, a_m, b_m, c_m, p_h, "
-                  "v_rel_lr_ms, v_rel_nearest_ms, mass_frac, bound) SELECT ?1, CAST(key AS INTEGER), "
-                  "json_extract(value, '$.mass_kg'), json_extract(value, '$.n'), "
-                  "json_extract(value, '$.a_m'), json_extract(value, '$.b_m'), "
-                  "json_extract(value, '$.c_m'), json_extract(value, '$.p_h'), "
-                  "json_extract(value, '$.v_rel_lr_ms'), json_extract(value, '$.v_rel_nearest_ms'), "
-                  "json_extract(value, '$.mass_frac'), json_extract(value, '$.bound') "
-                  "FROM json_each(?2, '$.fragments')", &st, err, errlen);
+  rc = db_stmt(d,
+               "INSERT INTO fragments (job_id, idx, mass_kg, n, a_m, b_m, c_m, p_h, "
+               "v_rel_lr_ms, v_rel_nearest_ms, mass_frac, bound) SELECT ?1, CAST(key AS INTEGER), "
+               "json_extract(value, '$.mass_kg'), json_extract(value, '$.n'), "
+               "json_extract(value, '$.a_m'), json_extract(value, '$.b_m'), "
+               "json_extract(value, '$.c_m'), json_extract(value, '$.p_h'), "
+               "json_extract(value, '$.v_rel_lr_ms'), json_extract(value, '$.v_rel_nearest_ms'), "
+               "json_extract(value, '$.mass_frac'), json_extract(value, '$.bound') "
+               "FROM json_each(?2, '$.fragments')",
+               &st, err, errlen);
   if (rc) return rc;
   sqlite3_bind_text(st, 1, id, -1, SQLITE_STATIC);
   sqlite3_bind_text(st, 2, json, -1, SQLITE_STATIC);
@@ -215,22 +263,28 @@ static int insert_result(db *d, const char *id, const char *json, char *err, siz
 }
 
 int db_job_done(db *d, const char *id, const char *result_json, double run_s, int *recorded,
-                char *err, size_t errlen) {
+                char *err, size_t errlen)
+{
   sqlite3_stmt *st;
   int mine, rc;
   *recorded = 0;
   if ((rc = db_tx_enter(d, &mine, err, errlen))) return rc;
   /* all or nothing inside the caller's transaction: a result line SQLite cannot store
    * (malformed JSON, two fragments with one index) leaves the job running */
-  if ((rc = db_exec(d, "SAVEPOINT job_done", err, errlen))) return db_tx_leave(d, mine, rc, err, errlen);
-  rc = db_stmt(d, "UPDATE jobs SET state = 'done', finished_at = ?2, run_s = ?3, progress = 1, "
-                  "eta_s = 0 WHERE id = ?1 AND state = 'running'", &st, err, errlen);
+  if ((rc = db_exec(d, "SAVEPOINT job_done", err, errlen)))
+    return db_tx_leave(d, mine, rc, err, errlen);
+  rc = db_stmt(d,
+               "UPDATE jobs SET state = 'done', finished_at = ?2, run_s = ?3, progress = 1, "
+               "eta_s = 0 WHERE id = ?1 AND state = 'running'",
+               &st, err, errlen);
   if (!rc) {
     sqlite3_bind_text(st, 1, id, -1, SQLITE_STATIC);
     sqlite3_bind_double(st, 2, db_now());
     sqlite3_bind_double(st, 3, run_s);
-    if (sqlite3_step(st) != SQLITE_DONE) rc = db_sql_err(d, err, errlen, "job done");
-    else *recorded = sqlite3_changes(d->h) > 0;
+    if (sqlite3_step(st) != SQLITE_DONE)
+      rc = db_sql_err(d, err, errlen, "job done");
+    else
+      *recorded = sqlite3_changes(d->h) > 0;
     db_release(st);
   }
   if (!rc && *recorded) rc = insert_result(d, id, result_json, err, errlen);
@@ -243,15 +297,18 @@ int db_job_done(db *d, const char *id, const char *result_json, double run_s, in
 }
 
 int db_job_fail(db *d, const char *id, const char *reason, int retries, int permanent,
-                const char **new_state, char *err, size_t errlen) {
+                const char **new_state, char *err, size_t errlen)
+{
   sqlite3_stmt *st;
   int mine, rc;
   *new_state = "failed";
   if ((rc = db_tx_enter(d, &mine, err, errlen))) return rc;
-  rc = db_stmt(d, "UPDATE jobs SET failures = failures + 1, last_error = ?2, "
-                  "state = CASE WHEN ?4 OR failures + 1 > ?3 THEN 'failed' ELSE 'pending' END, "
-                  "finished_at = CASE WHEN ?4 OR failures + 1 > ?3 THEN ?5 ELSE finished_at END "
-                  "WHERE id = ?1 AND state = 'running' RETURNING state", &st, err, errlen);
+  rc = db_stmt(d,
+               "UPDATE jobs SET failures = failures + 1, last_error = ?2, "
+               "state = CASE WHEN ?4 OR failures + 1 > ?3 THEN 'failed' ELSE 'pending' END, "
+               "finished_at = CASE WHEN ?4 OR failures + 1 > ?3 THEN ?5 ELSE finished_at END "
+               "WHERE id = ?1 AND state = 'running' RETURNING state",
+               &st, err, errlen);
   if (!rc) {
     sqlite3_bind_text(st, 1, id, -1, SQLITE_STATIC);
     sqlite3_bind_text(st, 2, reason, -1, SQLITE_STATIC);
@@ -271,12 +328,13 @@ int db_job_fail(db *d, const char *id, const char *reason, int retries, int perm
   return db_tx_leave(d, mine, rc, err, errlen);
 }
 
-int db_job_requeue(db *d, const char *id, const char *reason, char *err, size_t errlen) {
+int db_job_requeue(db *d, const char *id, const char *reason, char *err, size_t errlen)
+{
   sqlite3_stmt *st;
   int mine, rc;
   if ((rc = db_tx_enter(d, &mine, err, errlen))) return rc;
-  rc = db_stmt(d, "UPDATE jobs SET state = 'pending' WHERE id = ?1 AND state = 'running'",
-               &st, err, errlen);
+  rc = db_stmt(d, "UPDATE jobs SET state = 'pending' WHERE id = ?1 AND state = 'running'", &st, err,
+               errlen);
   if (!rc) {
     sqlite3_bind_text(st, 1, id, -1, SQLITE_STATIC);
     if (sqlite3_step(st) != SQLITE_DONE) rc = db_sql_err(d, err, errlen, "job requeue");
@@ -287,11 +345,13 @@ int db_job_requeue(db *d, const char *id, const char *reason, char *err, size_t 
 }
 
 int db_job_relabel(db *d, const char *id, const char *worker, const char *note, char *err,
-                   size_t errlen) {
+                   size_t errlen)
+{
   sqlite3_stmt *st;
   int mine, rc;
   if ((rc = db_tx_enter(d, &mine, err, errlen))) return rc;
-  rc = db_stmt(d, "UPDATE jobs SET worker = ?2, worker_start = ?3 WHERE id = ?1 AND state = 'running'",
+  rc = db_stmt(d,
+               "UPDATE jobs SET worker = ?2, worker_start = ?3 WHERE id = ?1 AND state = 'running'",
                &st, err, errlen);
   if (!rc) {
     sqlite3_bind_text(st, 1, id, -1, SQLITE_STATIC);

@@ -9,8 +9,8 @@
 #include "engine.h"
 
 typedef struct cell_item {
-  int64_t k[3];  /* cell key */
-  size_t i;      /* particle index */
+  int64_t k[3]; /* cell key */
+  size_t i;     /* particle index */
 } cell_item;
 
 static size_t uf_find(size_t *parent, size_t i)
@@ -27,7 +27,11 @@ static void uf_union(size_t *parent, size_t *size, size_t a, size_t b)
   a = uf_find(parent, a);
   b = uf_find(parent, b);
   if (a == b) return;
-  if (size[a] < size[b]) { size_t t = a; a = b; b = t; }
+  if (size[a] < size[b]) {
+    size_t t = a;
+    a = b;
+    b = t;
+  }
   parent[b] = a;
   size[a] += size[b];
 }
@@ -82,8 +86,8 @@ static eng_status nomem(eng_clumps *out, char *err, size_t errlen)
 /* From the union-find forest to the numbered partition: members in id order, clumps by
  * decreasing mass (summed in id order, so independent of the particle order), ties by the
  * smallest id. */
-static eng_status number_clumps(const eng_particles *p, size_t *parent, eng_clumps *out,
-                                char *err, size_t errlen)
+static eng_status number_clumps(const eng_particles *p, size_t *parent, eng_clumps *out, char *err,
+                                size_t errlen)
 {
   size_t n = p->n;
   id_item *order = malloc(n * sizeof *order);
@@ -95,9 +99,12 @@ static eng_status number_clumps(const eng_particles *p, size_t *parent, eng_clum
   out->member = malloc(n * sizeof *out->member);
   out->start = malloc((n + 1) * sizeof *out->start);
   out->mass = malloc(n * sizeof *out->mass);
-  if (!order || !tmp_of_root || !tc || !rank || !out->label || !out->member ||
-      !out->start || !out->mass) {
-    free(order); free(tmp_of_root); free(tc); free(rank);
+  if (!order || !tmp_of_root || !tc || !rank || !out->label || !out->member || !out->start ||
+      !out->mass) {
+    free(order);
+    free(tmp_of_root);
+    free(tc);
+    free(rank);
     return nomem(out, err, errlen);
   }
   for (size_t i = 0; i < n; i++) {
@@ -112,7 +119,9 @@ static eng_status number_clumps(const eng_particles *p, size_t *parent, eng_clum
     size_t i = order[r].i, root = uf_find(parent, i);
     if (tmp_of_root[root] == SIZE_MAX) {
       tmp_of_root[root] = nt;
-      tc[nt].mass = 0.0; tc[nt].first = nt; tc[nt].count = 0;
+      tc[nt].mass = 0.0;
+      tc[nt].first = nt;
+      tc[nt].count = 0;
       nt++;
     }
     tmp_clump *c = &tc[tmp_of_root[root]];
@@ -134,12 +143,15 @@ static eng_status number_clumps(const eng_particles *p, size_t *parent, eng_clum
     size_t i = order[r].i;
     out->member[cursor[out->label[i]]++] = i;
   }
-  free(order); free(tmp_of_root); free(tc); free(rank);
+  free(order);
+  free(tmp_of_root);
+  free(tc);
+  free(rank);
   return ENG_OK;
 }
 
-static eng_status check_input(const eng_particles *p, double link, eng_clumps *out,
-                              double *smax, char *err, size_t errlen)
+static eng_status check_input(const eng_particles *p, double link, eng_clumps *out, double *smax,
+                              char *err, size_t errlen)
 {
   memset(out, 0, sizeof *out);
   if (!(link > 0.0) || !isfinite(link)) {
@@ -149,13 +161,15 @@ static eng_status check_input(const eng_particles *p, double link, eng_clumps *o
   double sm = 0.0;
   for (size_t i = 0; i < p->n; i++) {
     if (!isfinite(p->x[i]) || !isfinite(p->y[i]) || !isfinite(p->z[i])) {
-      if (err) snprintf(err, errlen, "clumps: particle %zu (id %llu) has a non-finite position",
-                        i, (unsigned long long)p->id[i]);
+      if (err)
+        snprintf(err, errlen, "clumps: particle %zu (id %llu) has a non-finite position", i,
+                 (unsigned long long)p->id[i]);
       return ENG_ERR_NUMERICAL;
     }
     if (!(p->s[i] > 0.0) || !isfinite(p->s[i])) {
-      if (err) snprintf(err, errlen, "clumps: particle %zu (id %llu) radius must be > 0, got %g",
-                        i, (unsigned long long)p->id[i], p->s[i]);
+      if (err)
+        snprintf(err, errlen, "clumps: particle %zu (id %llu) radius must be > 0, got %g", i,
+                 (unsigned long long)p->id[i], p->s[i]);
       return ENG_ERR_CONFIG;
     }
     if (p->s[i] > sm) sm = p->s[i];
@@ -172,8 +186,8 @@ static int linked(const eng_particles *p, size_t i, size_t j, double link)
 }
 
 /* Links the particles of cells c and o (o != c). */
-static void link_cells(const eng_particles *p, const cell_item *it, const size_t *cstart,
-                       size_t c, size_t o, double link, size_t *parent, size_t *size)
+static void link_cells(const eng_particles *p, const cell_item *it, const size_t *cstart, size_t c,
+                       size_t o, double link, size_t *parent, size_t *size)
 {
   for (size_t a = cstart[c]; a < cstart[c + 1]; a++) {
     for (size_t b = cstart[o]; b < cstart[o + 1]; b++) {
@@ -182,8 +196,8 @@ static void link_cells(const eng_particles *p, const cell_item *it, const size_t
   }
 }
 
-eng_status eng_clumps_find(const eng_particles *p, double link, eng_clumps *out,
-                           char *err, size_t errlen)
+eng_status eng_clumps_find(const eng_particles *p, double link, eng_clumps *out, char *err,
+                           size_t errlen)
 {
   double smax;
   eng_status st = check_input(p, link, out, &smax, err, errlen);
@@ -196,16 +210,25 @@ eng_status eng_clumps_find(const eng_particles *p, double link, eng_clumps *out,
   size_t *parent = malloc(n * sizeof *parent);
   size_t *size = malloc(n * sizeof *size);
   if (!it || !cstart || !parent || !size) {
-    free(it); free(cstart); free(parent); free(size);
+    free(it);
+    free(cstart);
+    free(parent);
+    free(size);
     return nomem(out, err, errlen);
   }
   for (size_t i = 0; i < n; i++) {
     double c[3] = {p->x[i] * inv, p->y[i] * inv, p->z[i] * inv};
     for (int d = 0; d < 3; d++) {
       if (fabs(c[d]) > 4.0e18) { /* beyond int64 cell keys: 4e18 cells of >= metres */
-        free(it); free(cstart); free(parent); free(size);
-        if (err) snprintf(err, errlen, "clumps: particle %zu is %g m from the origin, "
-                          "beyond the cell grid's range", i, fabs(c[d]) * side);
+        free(it);
+        free(cstart);
+        free(parent);
+        free(size);
+        if (err)
+          snprintf(err, errlen,
+                   "clumps: particle %zu is %g m from the origin, "
+                   "beyond the cell grid's range",
+                   i, fabs(c[d]) * side);
         return ENG_ERR_NUMERICAL;
       }
       it[i].k[d] = (int64_t)floor(c[d]);
@@ -228,7 +251,7 @@ eng_status eng_clumps_find(const eng_particles *p, double link, eng_clumps *out,
   size_t cur[4] = {0, 0, 0, 0};
   for (size_t c = 0; c < ncell; c++) {
     const int64_t *k = it[cstart[c]].k;
-    for (size_t a = cstart[c]; a < cstart[c + 1]; a++) {     /* pairs inside the cell */
+    for (size_t a = cstart[c]; a < cstart[c + 1]; a++) { /* pairs inside the cell */
       for (size_t b = a + 1; b < cstart[c + 1]; b++) {
         if (linked(p, it[a].i, it[b].i, link)) uf_union(parent, size, it[a].i, it[b].i);
       }
@@ -248,14 +271,16 @@ eng_status eng_clumps_find(const eng_particles *p, double link, eng_clumps *out,
       }
     }
   }
-  free(it); free(cstart); free(size);
+  free(it);
+  free(cstart);
+  free(size);
   st = number_clumps(p, parent, out, err, errlen);
   free(parent);
   return st;
 }
 
-eng_status eng_clumps_find_direct(const eng_particles *p, double link, eng_clumps *out,
-                                  char *err, size_t errlen)
+eng_status eng_clumps_find_direct(const eng_particles *p, double link, eng_clumps *out, char *err,
+                                  size_t errlen)
 {
   double smax;
   eng_status st = check_input(p, link, out, &smax, err, errlen);
@@ -264,8 +289,15 @@ eng_status eng_clumps_find_direct(const eng_particles *p, double link, eng_clump
   if (n == 0) return ENG_OK;
   size_t *parent = malloc(n * sizeof *parent);
   size_t *size = malloc(n * sizeof *size);
-  if (!parent || !size) { free(parent); free(size); return nomem(out, err, errlen); }
-  for (size_t i = 0; i < n; i++) { parent[i] = i; size[i] = 1; }
+  if (!parent || !size) {
+    free(parent);
+    free(size);
+    return nomem(out, err, errlen);
+  }
+  for (size_t i = 0; i < n; i++) {
+    parent[i] = i;
+    size[i] = 1;
+  }
   for (size_t i = 0; i < n; i++) {
     for (size_t j = i + 1; j < n; j++) {
       if (linked(p, i, j, link)) uf_union(parent, size, i, j);
@@ -280,6 +312,9 @@ eng_status eng_clumps_find_direct(const eng_particles *p, double link, eng_clump
 void eng_clumps_free(eng_clumps *c)
 {
   if (!c) return;
-  free(c->label); free(c->start); free(c->member); free(c->mass);
+  free(c->label);
+  free(c->start);
+  free(c->member);
+  free(c->mass);
   memset(c, 0, sizeof *c);
 }

@@ -48,10 +48,18 @@ static inline void sincos_omc(double phi, double *sn, double *omc)
   double a = 0.5 * phi;
   a -= 6.283185307179586 * rint(a * 0.15915494309189535);
   double q = 0.125 * a, q2 = q * q;
-  double s = q * (1 + q2 * (-1.0 / 6 + q2 * (1.0 / 120 + q2 * (-1.0 / 5040 + q2 * (1.0 / 362880 +
-             q2 * (-1.0 / 39916800 + q2 * (1.0 / 6227020800.0)))))));
-  double c = 1 + q2 * (-0.5 + q2 * (1.0 / 24 + q2 * (-1.0 / 720 + q2 * (1.0 / 40320 +
-             q2 * (-1.0 / 3628800 + q2 * (1.0 / 479001600 + q2 * (-1.0 / 87178291200.0)))))));
+  double s =
+      q *
+      (1 + q2 * (-1.0 / 6 +
+                 q2 * (1.0 / 120 + q2 * (-1.0 / 5040 +
+                                         q2 * (1.0 / 362880 + q2 * (-1.0 / 39916800 +
+                                                                    q2 * (1.0 / 6227020800.0)))))));
+  double c =
+      1 + q2 * (-0.5 + q2 * (1.0 / 24 +
+                             q2 * (-1.0 / 720 + q2 * (1.0 / 40320 +
+                                                      q2 * (-1.0 / 3628800 +
+                                                            q2 * (1.0 / 479001600 +
+                                                                  q2 * (-1.0 / 87178291200.0)))))));
   for (int r = 0; r < 3; r++) {
     double s2 = 2 * s * c;
     c = (c - s) * (c + s);
@@ -64,8 +72,7 @@ static inline void sincos_omc(double phi, double *sn, double *omc)
 
 /* v minus its component along the unit n, rescaled to the length v had. A zero v stays
  * zero; dividing by 1 there keeps the unused quotient finite. */
-static inline void tangent(double nx, double ny, double nz, double *vx, double *vy,
-                           double *vz)
+static inline void tangent(double nx, double ny, double nz, double *vx, double *vy, double *vz)
 {
   double vn = *vx * nx + *vy * ny + *vz * nz;
   double l0 = *vx * *vx + *vy * *vy + *vz * *vz;
@@ -80,9 +87,10 @@ static inline void tangent(double nx, double ny, double nz, double *vx, double *
 /* The reference kernel, pairs q0..m-1 of the chunk. Every operation is written in the order
  * the AVX-512 kernel below repeats, and neither contracts a*b + c into an FMA, so the two
  * give the same bits (tests/contact/test_contact_simd.c). */
-__attribute__((optimize("fp-contract=off")))
-static void kernel(const eng_sim *restrict sim, const kparams *kp, size_t k0, size_t q0,
-                   size_t m, chunk_out *restrict o)
+__attribute__((optimize("fp-contract=off"))) static void kernel(const eng_sim *restrict sim,
+                                                                const kparams *kp, size_t k0,
+                                                                size_t q0, size_t m,
+                                                                chunk_out *restrict o)
 {
   /* signed view of the indices (allowed aliasing): the gathers take int32 lanes */
   const int32_t *restrict I = (const int32_t *)sim->pairs.i + k0;
@@ -115,9 +123,12 @@ static void kernel(const eng_sim *restrict sim, const kparams *kp, size_t k0, si
     /* contact-point relative velocity from predicted velocities */
     double wix = ri[ENG_KR_WX], wiy = ri[ENG_KR_WY], wiz = ri[ENG_KR_WZ];
     double wjx = rj[ENG_KR_WX], wjy = rj[ENG_KR_WY], wjz = rj[ENG_KR_WZ];
-    double ux = rj[ENG_KR_VX] - ri[ENG_KR_VX] - lp * (wiy * nz - wiz * ny) - ln * (wjy * nz - wjz * ny);
-    double uy = rj[ENG_KR_VY] - ri[ENG_KR_VY] - lp * (wiz * nx - wix * nz) - ln * (wjz * nx - wjx * nz);
-    double uz = rj[ENG_KR_VZ] - ri[ENG_KR_VZ] - lp * (wix * ny - wiy * nx) - ln * (wjx * ny - wjy * nx);
+    double ux =
+        rj[ENG_KR_VX] - ri[ENG_KR_VX] - lp * (wiy * nz - wiz * ny) - ln * (wjy * nz - wjz * ny);
+    double uy =
+        rj[ENG_KR_VY] - ri[ENG_KR_VY] - lp * (wiz * nx - wix * nz) - ln * (wjz * nx - wjx * nz);
+    double uz =
+        rj[ENG_KR_VZ] - ri[ENG_KR_VZ] - lp * (wix * ny - wiy * nx) - ln * (wjx * ny - wjy * nx);
     double un = ux * nx + uy * ny + uz * nz;
     double utx = ux - un * nx, uty = uy - un * ny, utz = uz - un * nz;
     /* history; a new contact starts with n_old = n and zero springs */
@@ -143,8 +154,12 @@ static void kernel(const eng_sim *restrict sim, const kparams *kp, size_t k0, si
     sx += sn * cx + omc * ex;
     sy += sn * cy + omc * ey;
     sz += sn * cz + omc * ez;
-    cx = by * tz - bz * ty; cy = bz * tx - bx * tz; cz = bx * ty - by * tx;
-    ex = by * cz - bz * cy; ey = bz * cx - bx * cz; ez = bx * cy - by * cx;
+    cx = by * tz - bz * ty;
+    cy = bz * tx - bx * tz;
+    cz = bx * ty - by * tx;
+    ex = by * cz - bz * cy;
+    ey = bz * cx - bx * cz;
+    ez = bx * cy - by * cx;
     tx += sn * cx + omc * ex;
     ty += sn * cy + omc * ey;
     tz += sn * cz + omc * ez;
@@ -273,8 +288,7 @@ static void row_flush(eng_particles *p, row_acc *r)
   r->open = 0;
 }
 
-static void scatter(eng_sim *sim, size_t k0, size_t m, const chunk_out *o, double *acc,
-                    row_acc *r)
+static void scatter(eng_sim *sim, size_t k0, size_t m, const chunk_out *o, double *acc, row_acc *r)
 {
   double maxov = acc[0], nwarn = acc[1], ncont = acc[2];
   eng_particles *p = &sim->p;
@@ -326,13 +340,13 @@ static void scatter(eng_sim *sim, size_t k0, size_t m, const chunk_out *o, doubl
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #include <immintrin.h>
 #define ENG_AVX512_KERNEL 1
-#define VT __attribute__((target("avx512f,avx2"), optimize("fp-contract=off"))) static inline
+#define VT                __attribute__((target("avx512f,avx2"), optimize("fp-contract=off"))) static inline
 typedef __m512d vd;
 VT vd v_c(double c) { return _mm512_set1_pd(c); }
-#define VADD _mm512_add_pd
-#define VSUB _mm512_sub_pd
-#define VMUL _mm512_mul_pd
-#define VDIV _mm512_div_pd
+#define VADD      _mm512_add_pd
+#define VSUB      _mm512_sub_pd
+#define VMUL      _mm512_mul_pd
+#define VDIV      _mm512_div_pd
 #define VGT(a, b) _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ)
 /* c ? a : b */
 #define VSEL(c, a, b) _mm512_mask_blend_pd(c, b, a)
@@ -417,7 +431,7 @@ VT void v_records(const double *R, const int *I, vd f[ENG_KR_WZ + 1])
   f[7] = _mm512_shuffle_f64x2(u[3], u[7], 0xDD);
   /* fields 8-11 (w and padding): z_a = [0 | 2], z_b = [1 | 3], z_c = [4 | 6], z_d = [5 | 7]
    * so that the lane shuffle below leaves the particles in order 0..7 */
-#define W4(k) _mm512_castpd256_pd512(_mm256_loadu_pd(r[k] + ENG_KR_WX))
+#define W4(k)    _mm512_castpd256_pd512(_mm256_loadu_pd(r[k] + ENG_KR_WX))
 #define WP(k, l) _mm512_insertf64x4(W4(k), _mm256_loadu_pd(r[l] + ENG_KR_WX), 1)
   vd za = WP(0, 2), zb = WP(1, 3), zc = WP(4, 6), zd = WP(5, 7);
 #undef WP
@@ -431,9 +445,9 @@ VT void v_records(const double *R, const int *I, vd f[ENG_KR_WZ + 1])
 
 /* fp-contract=off: GCC implements these intrinsics as generic vector arithmetic and would
  * otherwise fuse mul + add into FMA, which the scalar kernel does not do */
-__attribute__((target("avx512f,avx2"), optimize("fp-contract=off")))
-static size_t kernel_avx512(const eng_sim *restrict sim, const kparams *kp, size_t k0,
-                            size_t m, chunk_out *restrict o)
+__attribute__((target("avx512f,avx2"), optimize("fp-contract=off"))) static size_t
+kernel_avx512(const eng_sim *restrict sim, const kparams *kp, size_t k0, size_t m,
+              chunk_out *restrict o)
 {
   const double *R = sim->kr;
   const int *I = (const int *)sim->pairs.i + k0, *J = (const int *)sim->pairs.j + k0;
@@ -466,9 +480,12 @@ static size_t kernel_avx512(const eng_sim *restrict sim, const kparams *kp, size
     vd cn = VMUL(cnc, smu), cs = VMUL(csc, smu);
     vd wix = GI(WX), wiy = GI(WY), wiz = GI(WZ);
     vd wjx = GJ(WX), wjy = GJ(WY), wjz = GJ(WZ);
-    vd ux = VSUB(VSUB(VSUB(GJ(VX), GI(VX)), VMUL(lp, VCR(wiy, nz, wiz, ny))), VMUL(ln, VCR(wjy, nz, wjz, ny)));
-    vd uy = VSUB(VSUB(VSUB(GJ(VY), GI(VY)), VMUL(lp, VCR(wiz, nx, wix, nz))), VMUL(ln, VCR(wjz, nx, wjx, nz)));
-    vd uz = VSUB(VSUB(VSUB(GJ(VZ), GI(VZ)), VMUL(lp, VCR(wix, ny, wiy, nx))), VMUL(ln, VCR(wjx, ny, wjy, nx)));
+    vd ux = VSUB(VSUB(VSUB(GJ(VX), GI(VX)), VMUL(lp, VCR(wiy, nz, wiz, ny))),
+                 VMUL(ln, VCR(wjy, nz, wjz, ny)));
+    vd uy = VSUB(VSUB(VSUB(GJ(VY), GI(VY)), VMUL(lp, VCR(wiz, nx, wix, nz))),
+                 VMUL(ln, VCR(wjz, nx, wjx, nz)));
+    vd uz = VSUB(VSUB(VSUB(GJ(VZ), GI(VZ)), VMUL(lp, VCR(wix, ny, wiy, nx))),
+                 VMUL(ln, VCR(wjx, ny, wjy, nx)));
     vd un = VADD(VADD(VMUL(ux, nx), VMUL(uy, ny)), VMUL(uz, nz));
     vd utx = VSUB(ux, VMUL(un, nx)), uty = VSUB(uy, VMUL(un, ny)), utz = VSUB(uz, VMUL(un, nz));
     vd sx = GK(H[ENG_H_SX]), sy = GK(H[ENG_H_SY]), sz = GK(H[ENG_H_SZ]);
@@ -483,7 +500,8 @@ static size_t kernel_avx512(const eng_sim *restrict sim, const kparams *kp, size
     bx = VMUL(bx, ib);
     by = VMUL(by, ib);
     bz = VMUL(bz, ib);
-    vd phi = VMUL(hh, VADD(VADD(VMUL(VADD(wix, wjx), bx), VMUL(VADD(wiy, wjy), by)), VMUL(VADD(wiz, wjz), bz)));
+    vd phi = VMUL(hh, VADD(VADD(VMUL(VADD(wix, wjx), bx), VMUL(VADD(wiy, wjy), by)),
+                           VMUL(VADD(wiz, wjz), bz)));
     vd sn, omc;
     v_sincos_omc(phi, &sn, &omc);
     vd cx = VCR(by, sz, bz, sy), cy = VCR(bz, sx, bx, sz), cz = VCR(bx, sy, by, sx);
@@ -491,8 +509,12 @@ static size_t kernel_avx512(const eng_sim *restrict sim, const kparams *kp, size
     sx = VADD(sx, VADD(VMUL(sn, cx), VMUL(omc, ex)));
     sy = VADD(sy, VADD(VMUL(sn, cy), VMUL(omc, ey)));
     sz = VADD(sz, VADD(VMUL(sn, cz), VMUL(omc, ez)));
-    cx = VCR(by, tz, bz, ty); cy = VCR(bz, tx, bx, tz); cz = VCR(bx, ty, by, tx);
-    ex = VCR(by, cz, bz, cy); ey = VCR(bz, cx, bx, cz); ez = VCR(bx, cy, by, cx);
+    cx = VCR(by, tz, bz, ty);
+    cy = VCR(bz, tx, bx, tz);
+    cz = VCR(bx, ty, by, tx);
+    ex = VCR(by, cz, bz, cy);
+    ey = VCR(bz, cx, bx, cz);
+    ez = VCR(bx, cy, by, cx);
     tx = VADD(tx, VADD(VMUL(sn, cx), VMUL(omc, ex)));
     ty = VADD(ty, VADD(VMUL(sn, cy), VMUL(omc, ey)));
     tz = VADD(tz, VADD(VMUL(sn, cz), VMUL(omc, ez)));
@@ -560,9 +582,9 @@ static size_t kernel_avx512(const eng_sim *restrict sim, const kparams *kp, size
     vd mtmax = VMUL(VMUL(VMUL(mut, mus), b), fc);
     __mmask8 tslip = VGT(_mm512_abs_pd(mtt), mtmax);
     vd tk = VSEL(VGT(_mm512_abs_pd(ctu), mtmax), zero, VMUL(VMUL(half, iks), ib2));
-    vd csgn = _mm512_castsi512_pd(_mm512_or_si512(
-        _mm512_andnot_si512(sign, _mm512_castpd_si512(mtmax)),
-        _mm512_and_si512(sign, _mm512_castpd_si512(mtt))));
+    vd csgn =
+        _mm512_castsi512_pd(_mm512_or_si512(_mm512_andnot_si512(sign, _mm512_castpd_si512(mtmax)),
+                                            _mm512_and_si512(sign, _mm512_castpd_si512(mtt))));
     vd mt = VSEL(tslip, csgn, mtt);
     tt = VSEL(tslip, VMUL(VSUB(mt, ctu), tk), tt);
     vd Mx = VADD(mrx, VMUL(mt, nx)), My = VADD(mry, VMUL(mt, ny)), Mz = VADD(mrz, VMUL(mt, nz));
@@ -578,10 +600,18 @@ static size_t kernel_avx512(const eng_sim *restrict sim, const kparams *kp, size
     ST(o->qz + q, VSUB(VMUL(ln, mz), Mz));
     _mm512_storeu_pd(o->ov + q, VSEL(touch, VDIV(xo, _mm512_min_pd(si, sj)), v_c(-1.0)));
 /* history: lanes neither touching now nor live before are zero already: not rewritten */
-#define SK(a, v) _mm512_mask_storeu_pd((a) + q, (__mmask8)(touch | was), _mm512_maskz_mov_pd(touch, v))
-    SK(H[ENG_H_SX], sx); SK(H[ENG_H_SY], sy); SK(H[ENG_H_SZ], sz);
-    SK(H[ENG_H_RX], tx); SK(H[ENG_H_RY], ty); SK(H[ENG_H_RZ], tz); SK(H[ENG_H_TT], tt);
-    SK(H[ENG_H_NX], nx); SK(H[ENG_H_NY], ny); SK(H[ENG_H_NZ], nz);
+#define SK(a, v)                                                                                   \
+  _mm512_mask_storeu_pd((a) + q, (__mmask8)(touch | was), _mm512_maskz_mov_pd(touch, v))
+    SK(H[ENG_H_SX], sx);
+    SK(H[ENG_H_SY], sy);
+    SK(H[ENG_H_SZ], sz);
+    SK(H[ENG_H_RX], tx);
+    SK(H[ENG_H_RY], ty);
+    SK(H[ENG_H_RZ], tz);
+    SK(H[ENG_H_TT], tt);
+    SK(H[ENG_H_NX], nx);
+    SK(H[ENG_H_NY], ny);
+    SK(H[ENG_H_NZ], nz);
 #undef SK
 #undef ST
 #undef GI
@@ -624,8 +654,16 @@ static void external_forces(eng_sim *sim)
 void eng_contact_forces(eng_sim *sim)
 {
   const eng_material *mt = &sim->cfg.mat;
-  kparams kp = {sim->cfg.h, mt->k_n, mt->k_s, mt->mu_s, mt->mu_r, mt->mu_t, mt->beta,
-                sim->cn_coef, sim->cs_coef, mt->k_s > 0 ? 1.0 / mt->k_s : 0.0,
+  kparams kp = {sim->cfg.h,
+                mt->k_n,
+                mt->k_s,
+                mt->mu_s,
+                mt->mu_r,
+                mt->mu_t,
+                mt->beta,
+                sim->cn_coef,
+                sim->cs_coef,
+                mt->k_s > 0 ? 1.0 / mt->k_s : 0.0,
                 mt->k_n > 0 ? 1.0 / mt->k_n : 0.0};
   external_forces(sim);
   chunk_out o;

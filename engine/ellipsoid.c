@@ -13,13 +13,17 @@ double eng_carlson_rd(double x, double y, double z)
   double sum = 0.0, fac = 1.0, ave, dx, dy, dz;
   for (int it = 0; it < 100; it++) {
     ave = 0.2 * (x + y + 3.0 * z);
-    dx = (ave - x) / ave; dy = (ave - y) / ave; dz = (ave - z) / ave;
+    dx = (ave - x) / ave;
+    dy = (ave - y) / ave;
+    dz = (ave - z) / ave;
     if (fmax(fmax(fabs(dx), fabs(dy)), fabs(dz)) < 1e-3) break;
     double sx = sqrt(x), sy = sqrt(y), sz = sqrt(z);
     double lam = sx * (sy + sz) + sy * sz;
     sum += fac / (sz * (z + lam));
     fac *= 0.25;
-    x = 0.25 * (x + lam); y = 0.25 * (y + lam); z = 0.25 * (z + lam);
+    x = 0.25 * (x + lam);
+    y = 0.25 * (y + lam);
+    z = 0.25 * (z + lam);
   }
   double ea = dx * dy, eb = dz * dz, ec = ea - eb, ed = ea - 6.0 * eb, ee = ed + 2.0 * ec;
   double ser = 1.0 + ed * (-3.0 / 14.0 + 9.0 / 88.0 * ed - 9.0 / 52.0 * dz * ee) +
@@ -66,8 +70,12 @@ eng_status eng_theory_roche_member(double c_over_a, double *b_over_a, double *mu
   for (int k = 1; k <= nscan; k++) {
     double b = alpha + (1.0 - alpha) * k / nscan * (1.0 - 1e-12);
     double f = roche_mismatch(alpha, b, NULL);
-    if ((f < 0.0) != (flo < 0.0)) { hi = b; break; }
-    lo = b; flo = f;
+    if ((f < 0.0) != (flo < 0.0)) {
+      hi = b;
+      break;
+    }
+    lo = b;
+    flo = f;
   }
   if (hi < 0.0) {
     if (err) snprintf(err, errlen, "c_over_a = %g: no Roche equilibrium with this c/a", alpha);
@@ -75,17 +83,21 @@ eng_status eng_theory_roche_member(double c_over_a, double *b_over_a, double *mu
   }
   for (int it = 0; it < 200 && hi - lo > 4e-16 * hi; it++) {
     double mid = 0.5 * (lo + hi), f = roche_mismatch(alpha, mid, NULL);
-    if ((f < 0.0) == (flo < 0.0)) { lo = mid; flo = f; } else hi = mid;
+    if ((f < 0.0) == (flo < 0.0)) {
+      lo = mid;
+      flo = f;
+    } else
+      hi = mid;
   }
   double t;
   *b_over_a = 0.5 * (lo + hi);
   roche_mismatch(alpha, *b_over_a, &t);
-  *mu = 2.0 * t;                       /* mu = T/(pi G rho) = 2 t */
+  *mu = 2.0 * t; /* mu = T/(pi G rho) = 2 t */
   return ENG_OK;
 }
 
-eng_status eng_theory_roche_critical(double *b_over_a, double *c_over_a, double *mu_max,
-                                     char *err, size_t errlen)
+eng_status eng_theory_roche_critical(double *b_over_a, double *c_over_a, double *mu_max, char *err,
+                                     size_t errlen)
 {
   /* golden-section search for the largest mu along the sequence; mu(alpha) is smooth
    * with one maximum near alpha = 0.48, so the bracket [0.3, 0.7] is safe */
@@ -95,10 +107,16 @@ eng_status eng_theory_roche_critical(double *b_over_a, double *c_over_a, double 
   if (st == ENG_OK) st = eng_theory_roche_member(x2, &beta, &f2, err, errlen);
   for (int it = 0; st == ENG_OK && it < 200 && b - a > 1e-9; it++) {
     if (f1 > f2) {
-      b = x2; x2 = x1; f2 = f1; x1 = b - g * (b - a);
+      b = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = b - g * (b - a);
       st = eng_theory_roche_member(x1, &beta, &f1, err, errlen);
     } else {
-      a = x1; x1 = x2; f1 = f2; x2 = a + g * (b - a);
+      a = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = a + g * (b - a);
       st = eng_theory_roche_member(x2, &beta, &f2, err, errlen);
     }
   }

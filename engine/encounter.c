@@ -11,12 +11,15 @@
 eng_status eng_planet_preset(const char *name, eng_planet *pl, char *err, size_t errlen)
 {
   if (name && strcmp(name, "earth") == 0) {
-    pl->mass = ENG_EARTH_MASS; pl->radius = ENG_EARTH_RADIUS;
+    pl->mass = ENG_EARTH_MASS;
+    pl->radius = ENG_EARTH_RADIUS;
   } else if (name && strcmp(name, "jupiter") == 0) {
-    pl->mass = ENG_JUPITER_MASS; pl->radius = ENG_JUPITER_RADIUS;
+    pl->mass = ENG_JUPITER_MASS;
+    pl->radius = ENG_JUPITER_RADIUS;
   } else {
-    if (err) snprintf(err, errlen, "planet.name: must be \"earth\" or \"jupiter\", got \"%s\"",
-                      name ? name : "(null)");
+    if (err)
+      snprintf(err, errlen, "planet.name: must be \"earth\" or \"jupiter\", got \"%s\"",
+               name ? name : "(null)");
     return ENG_ERR_CONFIG;
   }
   return ENG_OK;
@@ -31,8 +34,7 @@ void eng_encounter_spec_default(eng_encounter_spec *s)
   s->start_factor = 10.0;
 }
 
-static eng_status bad(char *err, size_t errlen, const char *field, const char *want,
-                      double got)
+static eng_status bad(char *err, size_t errlen, const char *field, const char *want, double got)
 {
   if (err) snprintf(err, errlen, "%s: must be %s, got %g", field, want, got);
   return ENG_ERR_CONFIG;
@@ -68,11 +70,14 @@ eng_status eng_encounter_setup(const eng_encounter_spec *s, eng_encounter *enc, 
   if (st != ENG_OK) return st;
   double gm = ENG_G * s->planet.mass;
   double d0 = s->start_distance > 0.0 ? s->start_distance : s->start_factor * s->d_limit;
-  const char *dfield = s->start_distance > 0.0 ? "encounter.start_distance"
-                                               : "encounter.start_factor * d_limit";
+  const char *dfield =
+      s->start_distance > 0.0 ? "encounter.start_distance" : "encounter.start_factor * d_limit";
   if (!(d0 > s->q)) {
-    if (err) snprintf(err, errlen, "%s: start distance %g m must lie outside periapse "
-                      "q = %g m", dfield, d0, s->q);
+    if (err)
+      snprintf(err, errlen,
+               "%s: start distance %g m must lie outside periapse "
+               "q = %g m",
+               dfield, d0, s->q);
     return ENG_ERR_CONFIG;
   }
   eng_orbit o;
@@ -80,8 +85,11 @@ eng_status eng_encounter_setup(const eng_encounter_spec *s, eng_encounter *enc, 
                 : eng_orbit_from_vinf(&o, gm, s->q, s->v_inf, 0.0, err, errlen);
   if (st != ENG_OK) return st;
   if (o.e < 1.0 && d0 > o.q * (1.0 + o.e) / (1.0 - o.e)) {
-    if (err) snprintf(err, errlen, "%s: start distance %g m lies beyond the apoapse %g m of "
-                      "the ellipse (e = %g)", dfield, d0, o.q * (1.0 + o.e) / (1.0 - o.e), o.e);
+    if (err)
+      snprintf(err, errlen,
+               "%s: start distance %g m lies beyond the apoapse %g m of "
+               "the ellipse (e = %g)",
+               dfield, d0, o.q * (1.0 + o.e) / (1.0 - o.e), o.e);
     return ENG_ERR_CONFIG;
   }
   double dt;
@@ -98,23 +106,24 @@ eng_status eng_encounter_setup(const eng_encounter_spec *s, eng_encounter *enc, 
 
 void eng_spin_axis_prograde(double axis[3])
 {
-  axis[0] = 0.0; axis[1] = 0.0; axis[2] = 1.0;
+  axis[0] = 0.0;
+  axis[1] = 0.0;
+  axis[2] = 1.0;
 }
 
 /* Rotation matrix taking +z to the unit vector u (Rodrigues about z x u). */
 static void rot_z_to(const double u[3], double Rm[3][3])
 {
   double c = u[2];
-  if (c < -1.0 + 1e-15) {          /* u = -z: half turn about x */
+  if (c < -1.0 + 1e-15) { /* u = -z: half turn about x */
     double f[3][3] = {{1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
     memcpy(Rm, f, sizeof f);
     return;
   }
   /* k = z x u = (-u_y, u_x, 0); R = I + [k]x + [k]x^2 / (1 + c) */
   double kx = -u[1], ky = u[0], h = 1.0 / (1.0 + c);
-  double g[3][3] = {{1.0 - h * ky * ky, h * kx * ky, ky},
-                    {h * kx * ky, 1.0 - h * kx * kx, -kx},
-                    {-ky, kx, c}};
+  double g[3][3] = {
+      {1.0 - h * ky * ky, h * kx * ky, ky}, {h * kx * ky, 1.0 - h * kx * kx, -kx}, {-ky, kx, c}};
   memcpy(Rm, g, sizeof g);
 }
 
@@ -131,8 +140,11 @@ eng_status eng_particles_orient_spin(eng_particles *p, const double axis[3], cha
 {
   double n = sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
   if (!(isfinite(n) && n > 0.0)) {
-    if (err) snprintf(err, errlen, "body.spin_axis: must be a nonzero finite vector, got "
-                      "[%g, %g, %g]", axis[0], axis[1], axis[2]);
+    if (err)
+      snprintf(err, errlen,
+               "body.spin_axis: must be a nonzero finite vector, got "
+               "[%g, %g, %g]",
+               axis[0], axis[1], axis[2]);
     return ENG_ERR_CONFIG;
   }
   double u[3] = {axis[0] / n, axis[1] / n, axis[2] / n}, Rm[3][3];
@@ -140,21 +152,32 @@ eng_status eng_particles_orient_spin(eng_particles *p, const double axis[3], cha
   double M = 0.0, c[3] = {0, 0, 0}, v[3] = {0, 0, 0};
   for (size_t i = 0; i < p->n; i++) {
     M += p->m[i];
-    c[0] += p->m[i] * p->x[i]; c[1] += p->m[i] * p->y[i]; c[2] += p->m[i] * p->z[i];
-    v[0] += p->m[i] * p->vx[i]; v[1] += p->m[i] * p->vy[i]; v[2] += p->m[i] * p->vz[i];
+    c[0] += p->m[i] * p->x[i];
+    c[1] += p->m[i] * p->y[i];
+    c[2] += p->m[i] * p->z[i];
+    v[0] += p->m[i] * p->vx[i];
+    v[1] += p->m[i] * p->vy[i];
+    v[2] += p->m[i] * p->vz[i];
   }
   if (!(M > 0.0)) {
     if (err) snprintf(err, errlen, "body: total mass must be > 0 to orient the spin, got %g", M);
     return ENG_ERR_STATE;
   }
-  for (int k = 0; k < 3; k++) { c[k] /= M; v[k] /= M; }
+  for (int k = 0; k < 3; k++) {
+    c[k] /= M;
+    v[k] /= M;
+  }
   for (size_t i = 0; i < p->n; i++) {
     double x = p->x[i] - c[0], y = p->y[i] - c[1], z = p->z[i] - c[2];
     rotate(Rm, &x, &y, &z);
-    p->x[i] = c[0] + x; p->y[i] = c[1] + y; p->z[i] = c[2] + z;
+    p->x[i] = c[0] + x;
+    p->y[i] = c[1] + y;
+    p->z[i] = c[2] + z;
     double vx = p->vx[i] - v[0], vy = p->vy[i] - v[1], vz = p->vz[i] - v[2];
     rotate(Rm, &vx, &vy, &vz);
-    p->vx[i] = v[0] + vx; p->vy[i] = v[1] + vy; p->vz[i] = v[2] + vz;
+    p->vx[i] = v[0] + vx;
+    p->vy[i] = v[1] + vy;
+    p->vz[i] = v[2] + vz;
     rotate(Rm, &p->wx[i], &p->wy[i], &p->wz[i]);
   }
   return ENG_OK;

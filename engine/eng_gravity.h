@@ -25,8 +25,8 @@ void eng_gravity_kernel(double r2, double hs, double *fac, double *pot);
 /* Direct O(N^2) summation with the same softening: the reference. Overwrites ax, ay, az
  * (length p->n, m/s^2); *pot (may be NULL) gets the potential energy
  * W = -sum_{i<j} G m_i m_j (kernel), J. */
-eng_status eng_gravity_direct(const eng_particles *p, double G, double *ax, double *ay,
-                              double *az, double *pot, char *err, size_t errlen);
+eng_status eng_gravity_direct(const eng_particles *p, double G, double *ax, double *ay, double *az,
+                              double *pot, char *err, size_t errlen);
 
 /* Barnes-Hut octree with quadrupole moments about each cell's centre of mass.
  * Leaves hold up to 16 particles; targets are walked in groups (runs of sibling cells,
@@ -45,13 +45,13 @@ eng_status eng_gravity_direct(const eng_particles *p, double G, double *ax, doub
 typedef struct eng_tree eng_tree;
 
 typedef struct eng_tree_stats {
-  size_t n;              /* particles */
-  size_t cells;          /* cells, leaves included */
+  size_t n;     /* particles */
+  size_t cells; /* cells, leaves included */
   size_t leaves;
   size_t groups;
-  double p2p_per_particle;  /* particle-particle interactions per particle, last walk */
-  double m2p_per_particle;  /* cell (multipole) interactions per particle, last walk */
-  long builds, refits;      /* counts since eng_tree_new */
+  double p2p_per_particle; /* particle-particle interactions per particle, last walk */
+  double m2p_per_particle; /* cell (multipole) interactions per particle, last walk */
+  long builds, refits;     /* counts since eng_tree_new */
 } eng_tree_stats;
 
 eng_status eng_tree_new(eng_tree **out, char *err, size_t errlen);
@@ -64,9 +64,8 @@ eng_status eng_tree_build(eng_tree *t, const eng_particles *p, char *err, size_t
 eng_status eng_tree_refit(eng_tree *t, const eng_particles *p, char *err, size_t errlen);
 /* Accelerations from the tree as last built/refitted (p supplies n and the output
  * order only). Overwrites ax, ay, az; *pot (may be NULL) gets W, J. */
-eng_status eng_tree_accel(eng_tree *t, const eng_particles *p, double G, double theta,
-                          double *ax, double *ay, double *az, double *pot,
-                          char *err, size_t errlen);
+eng_status eng_tree_accel(eng_tree *t, const eng_particles *p, double G, double theta, double *ax,
+                          double *ay, double *az, double *pot, char *err, size_t errlen);
 void eng_tree_get_stats(const eng_tree *t, eng_tree_stats *st);
 /* Unit round-off of the tree's interaction kernels: 2^-53 (portable double kernels) or
  * 2^-24 (AVX-512 builds: single-precision kernels relative to each group's centre, as
@@ -77,14 +76,13 @@ double eng_tree_kernel_eps(void);
 double eng_tree_work(const eng_tree *t);
 
 /* One-shot: build a tree, evaluate, free. */
-eng_status eng_gravity_tree(const eng_particles *p, double G, double theta, double *ax,
-                            double *ay, double *az, double *pot, char *err, size_t errlen);
+eng_status eng_gravity_tree(const eng_particles *p, double G, double theta, double *ax, double *ay,
+                            double *az, double *pot, char *err, size_t errlen);
 
 /* Slow forces = self-gravity (cfg->gravity) + planet tide (cfg->tide). */
 typedef struct eng_slow eng_slow;
 
-eng_status eng_slow_new(eng_slow **out, const eng_config *cfg, size_t n,
-                        char *err, size_t errlen);
+eng_status eng_slow_new(eng_slow **out, const eng_config *cfg, size_t n, char *err, size_t errlen);
 void eng_slow_free(eng_slow *s);
 /* Overwrites ax, ay, az (length p->n) with the slow accelerations at time t.
  * Tree mode: rebuilds after eng_slow_invalidate() or when the refitted tree's walk has
@@ -92,8 +90,8 @@ void eng_slow_free(eng_slow *s);
  * build > ENG_SLOW_REBUILD_COST = 0.03 walks, slow.c); the decision depends only on
  * the particle states seen since the last build, so a run restored at a sync point
  * repeats bit for bit. */
-eng_status eng_slow_accel(eng_slow *s, const eng_particles *p, double t,
-                          double *ax, double *ay, double *az, char *err, size_t errlen);
+eng_status eng_slow_accel(eng_slow *s, const eng_particles *p, double t, double *ax, double *ay,
+                          double *az, char *err, size_t errlen);
 /* The particle order changed (re-sort) or the state was restored: rebuild, never refit,
  * on the next call. Called by the integrator at every sync point. */
 void eng_slow_invalidate(eng_slow *s);
@@ -102,7 +100,7 @@ double eng_slow_potential(const eng_slow *s);
 
 typedef struct eng_slow_stats {
   long evals, builds, refits;
-  eng_tree_stats tree;   /* zero unless gravity is TREE */
+  eng_tree_stats tree; /* zero unless gravity is TREE */
 } eng_slow_stats;
 void eng_slow_get_stats(const eng_slow *s, eng_slow_stats *st);
 

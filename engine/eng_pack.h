@@ -39,35 +39,35 @@ typedef struct eng_pile_params {
   eng_carve carve;         /* HCP: ENG_CARVE_WHOLLY (docs/design.md); RCP: ENG_CARVE_CENTRE */
   uint64_t seed;           /* RCP placement (1) */
   /* spin-up and the settling that follows (both packings) */
-  eng_material mat;        /* material switched on for the spin-up (paper default) */
-  double period;           /* P0, s (4.3 h; 0 = not spinning) */
-  double spin_axis[3];     /* rotation axis, normalised on use ((0, 0, 1): prograde,
+  eng_material mat;    /* material switched on for the spin-up (paper default) */
+  double period;       /* P0, s (4.3 h; 0 = not spinning) */
+  double spin_axis[3]; /* rotation axis, normalised on use ((0, 0, 1): prograde,
                             * the orbit normal of eng_kepler.h) */
-  double settle_frac;      /* settled when the kinetic energy in the co-rotating frame is
+  double settle_frac;  /* settled when the kinetic energy in the co-rotating frame is
                             * below settle_frac G M^2 / R (1e-6: rms speed relative to the
                             * rigid rotation ~ sqrt(2e-6 G M/R) ~ 1.6e-3 m/s for the paper's
                             * body, 0.4 % of its equatorial speed at P0 = 4.3 h) */
-  double settle_min;       /* settle at least this long, s (200) */
-  double settle_max;       /* and at most this long, s (3000): then ENG_ERR_NUMERICAL */
-  double settle_drag;      /* e-folding time of a drag on the motion relative to the rigid
+  double settle_min;   /* settle at least this long, s (200) */
+  double settle_max;   /* and at most this long, s (3000): then ENG_ERR_NUMERICAL */
+  double settle_drag;  /* e-folding time of a drag on the motion relative to the rigid
                             * rotation while settling, s (100; 0 = none): it stops the few
                             * loose surface grains that otherwise roll for hours, and
                             * leaves L and the rigid spin untouched */
   /* RCP numerics (docs/design.md section 7: random sequential placement, dissipative collapse
    * under self-gravity with friction off, settle, carve) */
-  double rcp_cloud;        /* placement sphere radius / collapsed radius (1.4) */
-  double rcp_margin;       /* collapsed pile radius = body radius + margin particle radii,
+  double rcp_cloud;     /* placement sphere radius / collapsed radius (1.4) */
+  double rcp_margin;    /* collapsed pile radius = body radius + margin particle radii,
                             * so that carving removes the loose surface layer (2) */
-  double rcp_k_scale;      /* collapse with k_N scaled by this (0.01: static overlaps stay
+  double rcp_k_scale;   /* collapse with k_N scaled by this (0.01: static overlaps stay
                             * ~0.5 % of r, steps 10x longer), then restored and settled */
-  double rcp_k_step;       /* k_N is then raised back to the material's by this factor per
+  double rcp_k_step;    /* k_N is then raised back to the material's by this factor per
                             * stage (10^0.25): a sudden factor f releases (f - 1) times
                             * the stored spring energy and lifts the pile off its contacts */
-  double rcp_eps_n;        /* normal restitution during the collapse (0.2) */
-  double rcp_drag_time;    /* e-folding time of a velocity drag during the collapse's
+  double rcp_eps_n;     /* normal restitution during the collapse (0.2) */
+  double rcp_drag_time; /* e-folding time of a velocity drag during the collapse's
                             * settling phase, s (300) */
-  int grav_every;          /* K for the builders' runs (5) */
-  double theta;            /* tree opening angle (0.5) */
+  int grav_every;       /* K for the builders' runs (5) */
+  double theta;         /* tree opening angle (0.5) */
 } eng_pile_params;
 
 /* The paper's reference progenitor (docs/design.md section 8) for the given packing: R = 1 km,
@@ -105,13 +105,12 @@ typedef struct eng_pile_report {
 
 /* HCP lattice of docs/design.md section 7 with lattice site (i, j, k) = (0, 0, 0) at the body's
  * centre, carved by pp->carve; ids 0..N-1 in lattice order; masses from the density. */
-eng_status eng_pack_hcp(const eng_pile_params *pp, eng_particles *out, char *err,
-                        size_t errlen);
+eng_status eng_pack_hcp(const eng_pile_params *pp, eng_particles *out, char *err, size_t errlen);
 /* Random sequential placement without overlap of n spheres in a sphere of radius
  * `radius` (deterministic in seed). */
 eng_status eng_pack_rcp_place(const eng_pile_params *pp, size_t n, double radius,
-                              eng_particles *out, eng_pile_progress_fn cb, void *user,
-                              char *err, size_t errlen);
+                              eng_particles *out, eng_pile_progress_fn cb, void *user, char *err,
+                              size_t errlen);
 /* RCP: placement, collapse, settle and carve to the body radius (not spun, no friction
  * yet). rep gets n, mass, packing, densities, collapse_time and steps. */
 eng_status eng_pack_rcp(const eng_pile_params *pp, eng_particles *out, eng_pile_report *rep,

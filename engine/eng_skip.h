@@ -60,8 +60,8 @@ double eng_approach_ratio(double m_planet, double m_body, double r_body, double 
 /* The switch distance, m: the larger of r (2 M_p / (f M_b))^(1/3) (where chi = f; only
  * when f > 0) and k_dlimit * d_limit (only when k_dlimit > 0), i.e. whichever criterion
  * is met first on the way in. Both off (f <= 0 and k_dlimit <= 0): 0 (never switch). */
-double eng_approach_switch_distance(double m_planet, double m_body, double r_body,
-                                    double f, double k_dlimit, double d_limit);
+double eng_approach_switch_distance(double m_planet, double m_body, double r_body, double f,
+                                    double k_dlimit, double d_limit);
 
 /* Time at which the incoming body reaches distance d_switch: t_peri - (time from
  * d_switch to periapse). d_switch <= q is ENG_ERR_CONFIG (it would never be crossed). */
@@ -73,24 +73,24 @@ eng_status eng_approach_switch_time(const eng_orbit *o, double d_switch, double 
  * done: a nonzero return stops the skip, which then leaves the sim as it was and returns
  * ENG_STOPPED. The engine does no I/O: heartbeats and stop requests are the caller's. */
 typedef int (*eng_poll_fn)(double fraction, void *user);
-#define ENG_POLL_EVERY 16384
+#define ENG_POLL_EVERY         16384
 #define ENG_RIGID_MAX_SUBSTEPS 1e9
 
 /* A torque-free rigid body made from particles (engine/approach.c). */
 typedef struct eng_rigid {
-  double mass;          /* kg */
-  double com[3];        /* centre of mass at t = 0, m */
-  double vcom[3];       /* its velocity, m/s */
-  double L[3];          /* angular momentum about the centre of mass, kg m^2/s (constant) */
-  double inv_i0[3][3];  /* inverse inertia tensor at t = 0 */
-  double w0[3];         /* I0^-1 L, rad/s */
-  double q[4];          /* orientation (w, x, y, z): body at time t = R(q) body at 0 */
-  double w[3];          /* current angular velocity, rad/s */
-  double t;             /* time advanced so far, s */
-  double max_angle;     /* RK4 sub-step: at most this rotation angle, rad (1e-3) */
-  eng_poll_fn poll;     /* NULL (eng_rigid_init), or polled during eng_rigid_advance */
+  double mass;         /* kg */
+  double com[3];       /* centre of mass at t = 0, m */
+  double vcom[3];      /* its velocity, m/s */
+  double L[3];         /* angular momentum about the centre of mass, kg m^2/s (constant) */
+  double inv_i0[3][3]; /* inverse inertia tensor at t = 0 */
+  double w0[3];        /* I0^-1 L, rad/s */
+  double q[4];         /* orientation (w, x, y, z): body at time t = R(q) body at 0 */
+  double w[3];         /* current angular velocity, rad/s */
+  double t;            /* time advanced so far, s */
+  double max_angle;    /* RK4 sub-step: at most this rotation angle, rad (1e-3) */
+  eng_poll_fn poll;    /* NULL (eng_rigid_init), or polled during eng_rigid_advance */
   void *poll_user;
-  int stopped;          /* the advance is incomplete: 1 the poll asked to stop, 2 it would
+  int stopped; /* the advance is incomplete: 1 the poll asked to stop, 2 it would
                          * need more than ENG_RIGID_MAX_SUBSTEPS sub-steps (refused rather
                          * than taken with sub-steps above max_angle) */
 } eng_rigid;
@@ -140,10 +140,10 @@ eng_status eng_approach_skip_poll(eng_sim *sim, double t_switch, eng_poll_fn pol
 /* ---- departure (engine/depart.c) ---- */
 
 typedef struct eng_clump_body {
-  double mass;    /* kg */
-  double com[3];  /* m */
-  double vel[3];  /* velocity of the centre of mass, m/s */
-  double radius;  /* outer radius: max |x_i - com| + s_i, m */
+  double mass;   /* kg */
+  double com[3]; /* m */
+  double vel[3]; /* velocity of the centre of mass, m/s */
+  double radius; /* outer radius: max |x_i - com| + s_i, m */
 } eng_clump_body;
 
 /* Mass, centre of mass, its velocity and the outer radius of clump c of cl (found on p). */
@@ -153,8 +153,8 @@ void eng_clump_state(const eng_particles *p, const eng_clumps *cl, size_t c, eng
  * from the state at time t): it is receding on an open conic, or its periapse lies
  * beyond that distance, or its ellipse brings it back only after t_end; else 0 with
  * *blocker (may be NULL) the first clump that does. */
-int eng_depart_clear(const eng_particles *p, const eng_clumps *cl, double G, double t,
-                     double t_end, size_t *blocker);
+int eng_depart_clear(const eng_particles *p, const eng_clumps *cl, double G, double t, double t_end,
+                     size_t *blocker);
 /* The one call for a scene: the sim is at a sync point at time t; its clumps (friends of
  * friends at ENG_FOF_LINK) are advanced as torque-free rigid bodies (eng_rigid) to
  * t1 = t + k h, the last sync point at or before t_end: the largest drifts at its
@@ -173,14 +173,14 @@ eng_status eng_depart_skip_poll(eng_sim *sim, double t_end, eng_poll_fn poll, vo
 #define ENG_SETTLE_CAP 512 /* samples kept: feed at most this many per window */
 
 typedef struct eng_settle_params {
-  double tol_m;      /* |change| of M_lr/M0 over the window below this (0.002) */
-  double tol_eps;    /* of eps_lr (0.002) */
-  double tol_p;      /* of P_lr/P0 (0.002) */
-  double window;     /* s of sim time (7200) */
-  double ke_frac;    /* internal KE decayed: below ke_frac times its peak (0.1) ... */
-  double ke_floor;   /* ... or below this, J (0 = no floor) */
-  double t_min;      /* never settled before this time, s (e.g. t_peri + 4 h) */
-  double t_max;      /* stop here whatever happens, s (e.g. t_peri + 48 h) */
+  double tol_m;    /* |change| of M_lr/M0 over the window below this (0.002) */
+  double tol_eps;  /* of eps_lr (0.002) */
+  double tol_p;    /* of P_lr/P0 (0.002) */
+  double window;   /* s of sim time (7200) */
+  double ke_frac;  /* internal KE decayed: below ke_frac times its peak (0.1) ... */
+  double ke_floor; /* ... or below this, J (0 = no floor) */
+  double t_min;    /* never settled before this time, s (e.g. t_peri + 4 h) */
+  double t_max;    /* stop here whatever happens, s (e.g. t_peri + 48 h) */
 } eng_settle_params;
 
 typedef enum eng_settle_verdict {
@@ -190,11 +190,11 @@ typedef enum eng_settle_verdict {
 } eng_settle_verdict;
 
 typedef struct eng_settle_sample {
-  double t;      /* sim time, s */
-  double m;      /* M_lr/M0 */
-  double eps;    /* eps_lr */
-  double p;      /* P_lr/P0 (or P_lr in any fixed unit) */
-  double ke;     /* LR kinetic energy relative to its rigid rotation, J */
+  double t;   /* sim time, s */
+  double m;   /* M_lr/M0 */
+  double eps; /* eps_lr */
+  double p;   /* P_lr/P0 (or P_lr in any fixed unit) */
+  double ke;  /* LR kinetic energy relative to its rigid rotation, J */
 } eng_settle_sample;
 
 typedef struct eng_settle {
@@ -214,15 +214,14 @@ double eng_settle_internal_ke(const eng_particles *p, const size_t *idx, size_t 
 
 /* Defaults above with t_min = 0 and t_max = +inf: the caller sets both. */
 void eng_settle_default(eng_settle_params *par);
-eng_status eng_settle_init(eng_settle *s, const eng_settle_params *par, char *err,
-                           size_t errlen);
+eng_status eng_settle_init(eng_settle *s, const eng_settle_params *par, char *err, size_t errlen);
 /* One sample (time increasing, values finite; else ENG_ERR_CONFIG naming the field and
  * the tracker is unchanged); *verdict as above. SETTLED needs: t >= t_min, samples
  * reaching back a whole window (oldest kept sample at or before t - window), every
  * quantity's max - min over [t - window, t] within its tolerance, and ke below
  * ke_frac * (peak of ke seen) or below ke_floor. */
-eng_status eng_settle_feed(eng_settle *s, const eng_settle_sample *x,
-                           eng_settle_verdict *verdict, char *err, size_t errlen);
+eng_status eng_settle_feed(eng_settle *s, const eng_settle_sample *x, eng_settle_verdict *verdict,
+                           char *err, size_t errlen);
 /* The settled test on the newest sample without the spin: 1 when t >= t_min, the samples
  * reach back a whole window, M_lr/M0 and eps_lr stayed within their tolerances over it
  * and the internal KE has decayed (as for SETTLED); 0 otherwise or with no samples. */

@@ -37,11 +37,11 @@ void eng_ellipsoid_coeffs(double b_over_a, double c_over_a, double A[3]);
  * (small body's mass neglected beside the planet's) and its most critical member, where
  * mu = T/(pi G rho) is largest: mu = 0.09009 at 1 : 0.511 : 0.483, i.e. the classical
  * d = (4/(3 mu))^(1/3) (rho_p/rho)^(1/3) R_p = 2.455 (rho_p/rho)^(1/3) R_p. */
-eng_status eng_theory_roche_critical(double *b_over_a, double *c_over_a, double *mu_max,
-                                     char *err, size_t errlen);
+eng_status eng_theory_roche_critical(double *b_over_a, double *c_over_a, double *mu_max, char *err,
+                                     size_t errlen);
 /* The member of Roche's sequence with c/a = c_over_a: its b/a and mu. */
-eng_status eng_theory_roche_member(double c_over_a, double *b_over_a, double *mu,
-                                   char *err, size_t errlen);
+eng_status eng_theory_roche_member(double c_over_a, double *b_over_a, double *mu, char *err,
+                                   size_t errlen);
 
 /* ---- Drucker-Prager limits (engine/theory.c) ---- */
 
@@ -55,8 +55,7 @@ double eng_theory_dp_slope(double phi_deg);
  * that says so (its outputs are set to 0). Where the permitted set has two pieces the
  * lower one is reported. */
 eng_status eng_theory_spin_limits(double phi_deg, double b_over_a, double c_over_a,
-                                  double *omega_min, double *omega_max,
-                                  char *err, size_t errlen);
+                                  double *omega_min, double *omega_max, char *err, size_t errlen);
 
 /* Tidal failure distance of a sphere of bulk density (kg/m^3) spinning with period_s
  * (s; 0 = not spinning; ENG_THEORY_SYNCHRONOUS) about the orbit normal, at the planet
@@ -64,8 +63,8 @@ eng_status eng_theory_spin_limits(double phi_deg, double b_over_a, double c_over
  * criterion fails, in m. The paper's reference body (2470 kg/m^3, 4.3 h, Earth) gives
  * 2.51, 2.07 and 1.92 R_E for phi = 18, 27 and 32 deg. */
 eng_status eng_theory_d_limit(double phi_deg, double period_s, double bulk_density,
-                              double planet_mass, double planet_radius,
-                              double *d_limit_m, char *err, size_t errlen);
+                              double planet_mass, double planet_radius, double *d_limit_m,
+                              char *err, size_t errlen);
 
 /* The same for an ellipsoid 1 : b/a : c/a with its a axis towards the planet and the
  * spin about c. Coming in from far away, d_limit is where the body leaves the first
@@ -73,8 +72,7 @@ eng_status eng_theory_d_limit(double phi_deg, double period_s, double bulk_densi
  * Roche ellipsoid in the fluid limit, the innermost distance of its permitted range).
  * A shape with no permitted distance is ENG_ERR_CONFIG. */
 eng_status eng_theory_d_limit_ellipsoid(double phi_deg, double b_over_a, double c_over_a,
-                                        double period_s, double bulk_density,
-                                        double planet_mass, double *d_limit_m,
-                                        char *err, size_t errlen);
+                                        double period_s, double bulk_density, double planet_mass,
+                                        double *d_limit_m, char *err, size_t errlen);
 
 #endif

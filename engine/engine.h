@@ -36,17 +36,17 @@ const char *eng_status_name(eng_status s);
  * Spheres: moment of inertia 0.4 m s^2. Order changes when particles are re-sorted
  * along a space-filling curve; id[] follows each particle. */
 typedef struct eng_particles {
-  size_t n;          /* particles in use */
-  size_t cap;        /* allocated */
-  double *x, *y, *z;     /* position, m */
-  double *vx, *vy, *vz;  /* velocity, m/s */
-  double *wx, *wy, *wz;  /* angular velocity, rad/s */
-  double *fx, *fy, *fz;  /* force, N (output of the last force evaluation) */
-  double *tx, *ty, *tz;  /* torque, N m */
-  double *m;             /* mass, kg */
-  double *s;             /* radius, m */
-  uint8_t *fixed;        /* 1: never moves (walls and plates made of spheres) */
-  uint64_t *id;          /* stable particle id */
+  size_t n;             /* particles in use */
+  size_t cap;           /* allocated */
+  double *x, *y, *z;    /* position, m */
+  double *vx, *vy, *vz; /* velocity, m/s */
+  double *wx, *wy, *wz; /* angular velocity, rad/s */
+  double *fx, *fy, *fz; /* force, N (output of the last force evaluation) */
+  double *tx, *ty, *tz; /* torque, N m */
+  double *m;            /* mass, kg */
+  double *s;            /* radius, m */
+  uint8_t *fixed;       /* 1: never moves (walls and plates made of spheres) */
+  uint64_t *id;         /* stable particle id */
 } eng_particles;
 
 eng_status eng_particles_alloc(eng_particles *p, size_t n, char *err, size_t errlen);
@@ -66,14 +66,14 @@ eng_status eng_particles_check(const eng_particles *p, char *err, size_t errlen)
 
 /* Contact material (docs/design.md section 7). */
 typedef struct eng_material {
-  double k_n;    /* normal stiffness, N/m */
-  double k_s;    /* tangential stiffness, N/m (default 2/7 k_n) */
-  double eps_n;  /* normal restitution, (0, 1] */
-  double eps_s;  /* tangential restitution, (0, 1] */
-  double mu_s;   /* static (sliding) friction coefficient, >= 0 */
-  double mu_r;   /* rolling friction coefficient, >= 0 */
-  double mu_t;   /* twisting friction coefficient, >= 0 */
-  double beta;   /* shape parameter, >= 0 (rolling/twisting lever b = beta R*) */
+  double k_n;   /* normal stiffness, N/m */
+  double k_s;   /* tangential stiffness, N/m (default 2/7 k_n) */
+  double eps_n; /* normal restitution, (0, 1] */
+  double eps_s; /* tangential restitution, (0, 1] */
+  double mu_s;  /* static (sliding) friction coefficient, >= 0 */
+  double mu_r;  /* rolling friction coefficient, >= 0 */
+  double mu_t;  /* twisting friction coefficient, >= 0 */
+  double beta;  /* shape parameter, >= 0 (rolling/twisting lever b = beta R*) */
 } eng_material;
 
 /* The paper's reference material: k_N = 3.9e9, k_S = 2/7 k_N, eps = 0.55, (mu_S, beta) =

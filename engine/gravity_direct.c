@@ -8,8 +8,8 @@
 #include "engine.h"
 #include "gravity_kernel.h"
 
-eng_status eng_gravity_direct(const eng_particles *p, double G, double *ax, double *ay,
-                              double *az, double *pot, char *err, size_t errlen)
+eng_status eng_gravity_direct(const eng_particles *p, double G, double *ax, double *ay, double *az,
+                              double *pot, char *err, size_t errlen)
 {
   if (!(isfinite(G) && G > 0.0)) {
     if (err) snprintf(err, errlen, "G: must be > 0 and finite, got %g", G);
@@ -30,14 +30,24 @@ eng_status eng_gravity_direct(const eng_particles *p, double G, double *ax, doub
       double r2 = dx * dx + dy * dy + dz * dz, fac, ph;
       eng_grav_pair(r2, si + p->s[j], &fac, &ph);
       double mj = p->m[j];
-      axi += mj * fac * dx; ayi += mj * fac * dy; azi += mj * fac * dz;
-      ax[j] -= mi * fac * dx; ay[j] -= mi * fac * dy; az[j] -= mi * fac * dz;
+      axi += mj * fac * dx;
+      ayi += mj * fac * dy;
+      azi += mj * fac * dz;
+      ax[j] -= mi * fac * dx;
+      ay[j] -= mi * fac * dy;
+      az[j] -= mi * fac * dz;
       wi += mj * ph;
     }
-    ax[i] += axi; ay[i] += ayi; az[i] += azi;
+    ax[i] += axi;
+    ay[i] += ayi;
+    az[i] += azi;
     w += mi * wi;
   }
-  for (size_t i = 0; i < n; i++) { ax[i] *= G; ay[i] *= G; az[i] *= G; }
+  for (size_t i = 0; i < n; i++) {
+    ax[i] *= G;
+    ay[i] *= G;
+    az[i] *= G;
+  }
   if (pot) *pot = G * w;
   return ENG_OK;
 }

@@ -31,16 +31,16 @@ static inline void eng_grav_pair(double r2, double hs, double *fac, double *pot)
     *pot = hinv * (-14.0 / 5.0 + u2 * (16.0 / 3.0 + u2 * (32.0 / 5.0 * u - 48.0 / 5.0)));
   } else {
     double rinv = 1.0 / r;
-    *fac = h3 * (64.0 / 3.0 - 48.0 * u + 192.0 / 5.0 * u2 - 32.0 / 3.0 * u2 * u)
-           - rinv * rinv * rinv / 15.0;
-    *pot = hinv * (-16.0 / 5.0 + u2 * (32.0 / 3.0 + u * (-16.0 + u * (48.0 / 5.0
-           - 32.0 / 15.0 * u)))) + rinv / 15.0;
+    *fac = h3 * (64.0 / 3.0 - 48.0 * u + 192.0 / 5.0 * u2 - 32.0 / 3.0 * u2 * u) -
+           rinv * rinv * rinv / 15.0;
+    *pot = hinv * (-16.0 / 5.0 +
+                   u2 * (32.0 / 3.0 + u * (-16.0 + u * (48.0 / 5.0 - 32.0 / 15.0 * u)))) +
+           rinv / 15.0;
   }
 }
 
 /* gravity.c: positions, masses and radii finite, m >= 0, s > 0; names the first bad
  * particle and field. */
-eng_status eng_gravity_check_particles(const eng_particles *p, char *err,
-                                       size_t errlen);
+eng_status eng_gravity_check_particles(const eng_particles *p, char *err, size_t errlen);
 
 #endif

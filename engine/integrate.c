@@ -151,8 +151,8 @@ static eng_status guard(eng_sim *sim, char *err, size_t errlen)
   }
   if (!isfinite(sum)) {
     for (size_t i = 0; i < p->n; i++) {
-      double v[9] = {p->x[i], p->y[i], p->z[i], p->vx[i], p->vy[i], p->vz[i],
-                     p->wx[i], p->wy[i], p->wz[i]};
+      double v[9] = {p->x[i],  p->y[i],  p->z[i],  p->vx[i], p->vy[i],
+                     p->vz[i], p->wx[i], p->wy[i], p->wz[i]};
       for (int c = 0; c < 9; c++)
         if (!isfinite(v[c])) {
           if (err)
@@ -160,7 +160,9 @@ static eng_status guard(eng_sim *sim, char *err, size_t errlen)
                      "step %ld: particle id %llu has a non-finite %s (probable cause: a "
                      "time step too large for the contact stiffness, or a bad input force)",
                      sim->step, (unsigned long long)p->id[i],
-                     c < 3 ? "position" : c < 6 ? "velocity" : "spin");
+                     c < 3   ? "position"
+                     : c < 6 ? "velocity"
+                             : "spin");
           return ENG_ERR_NUMERICAL;
         }
     }
@@ -178,8 +180,8 @@ static eng_status guard(eng_sim *sim, char *err, size_t errlen)
                    "step %ld: overlap of particles id %llu and id %llu is %.3g of the "
                    "smaller radius, above 50 %% (probable cause: impact speed too high "
                    "for k_N = %.3g N/m, or h too large)",
-                   sim->step, (unsigned long long)p->id[i], (unsigned long long)p->id[j],
-                   f, sim->cfg.mat.k_n);
+                   sim->step, (unsigned long long)p->id[i], (unsigned long long)p->id[j], f,
+                   sim->cfg.mat.k_n);
         return ENG_ERR_NUMERICAL;
       }
     }
@@ -219,7 +221,8 @@ static eng_status step(eng_sim *sim, char *err, size_t errlen)
   eng_status st = ENG_OK;
   if (sync || sim->need_rebuild || disp2 > half * half) st = eng_sim_rebuild(sim, sync);
   if (st) {
-    if (err) snprintf(err, errlen, "step %ld: out of memory rebuilding the neighbour list", sim->step);
+    if (err)
+      snprintf(err, errlen, "step %ld: out of memory rebuilding the neighbour list", sim->step);
     return st;
   }
   if (sync) {
@@ -242,8 +245,8 @@ static eng_status step(eng_sim *sim, char *err, size_t errlen)
 
 void eng_sim_refresh_derived(eng_sim *sim);
 
-eng_status eng_sim_run(eng_sim *sim, long nsteps, eng_progress_fn cb, long every,
-                       void *user, char *err, size_t errlen)
+eng_status eng_sim_run(eng_sim *sim, long nsteps, eng_progress_fn cb, long every, void *user,
+                       char *err, size_t errlen)
 {
   if (nsteps < 0) {
     if (err) snprintf(err, errlen, "nsteps: must be >= 0, got %ld", nsteps);

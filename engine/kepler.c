@@ -16,7 +16,7 @@ static double x_minus_sin(double x)
   if (fabs(x) >= 1.0) return x - sin(x);
   double x2 = x * x, term = x * x2 / 6.0, sum = 0.0;
   for (int k = 3; k < 40 && fabs(term) > 1e-18 * fabs(x * x2); k += 2) {
-    sum += term;                       /* + x^3/3! - x^5/5! + ... */
+    sum += term; /* + x^3/3! - x^5/5! + ... */
     term *= -x2 / ((k + 1.0) * (k + 2.0));
   }
   return sum;
@@ -40,14 +40,16 @@ static double sinh_minus_x(double x)
  * sign can no longer steer the bracket (a step landing on a bracket end is accepted). */
 typedef void (*kep_fn)(double x, double e, double m, double *f, double *df);
 
-static double solve_bracketed(kep_fn fn, double e, double m, double lo, double hi,
-                              double x)
+static double solve_bracketed(kep_fn fn, double e, double m, double lo, double hi, double x)
 {
   for (int it = 0; it < 200; it++) {
     double f, df;
     fn(x, e, m, &f, &df);
     if (f == 0.0) return x;
-    if (f < 0.0) lo = x; else hi = x;
+    if (f < 0.0)
+      lo = x;
+    else
+      hi = x;
     double xn = (df > 0.0) ? x - f / df : 0.5 * (lo + hi);
     if (fabs(xn - x) <= 1e-15 * fabs(x)) return (xn >= lo && xn <= hi) ? xn : x;
     if (!(xn >= lo && xn <= hi)) xn = 0.5 * (lo + hi);
@@ -114,10 +116,23 @@ eng_status eng_orbit_check(const eng_orbit *o, char *err, size_t errlen)
 {
   const char *f = NULL, *want = NULL;
   double v = 0.0;
-  if (!(isfinite(o->gm) && o->gm > 0.0)) { f = "orbit.gm"; want = "> 0"; v = o->gm; }
-  else if (!(isfinite(o->q) && o->q > 0.0)) { f = "orbit.q"; want = "> 0"; v = o->q; }
-  else if (!(isfinite(o->e) && o->e >= 0.0)) { f = "orbit.e"; want = ">= 0"; v = o->e; }
-  else if (!isfinite(o->t_peri)) { f = "orbit.t_peri"; want = "finite"; v = o->t_peri; }
+  if (!(isfinite(o->gm) && o->gm > 0.0)) {
+    f = "orbit.gm";
+    want = "> 0";
+    v = o->gm;
+  } else if (!(isfinite(o->q) && o->q > 0.0)) {
+    f = "orbit.q";
+    want = "> 0";
+    v = o->q;
+  } else if (!(isfinite(o->e) && o->e >= 0.0)) {
+    f = "orbit.e";
+    want = ">= 0";
+    v = o->e;
+  } else if (!isfinite(o->t_peri)) {
+    f = "orbit.t_peri";
+    want = "finite";
+    v = o->t_peri;
+  }
   if (!f) return ENG_OK;
   if (err) snprintf(err, errlen, "%s: must be %s, got %g", f, want, v);
   return ENG_ERR_CONFIG;
@@ -137,8 +152,8 @@ static eng_status check_gm_q(double gm, double q, char *err, size_t errlen)
   return ENG_OK;
 }
 
-eng_status eng_orbit_from_vinf(eng_orbit *o, double gm, double q, double v_inf,
-                               double t_peri, char *err, size_t errlen)
+eng_status eng_orbit_from_vinf(eng_orbit *o, double gm, double q, double v_inf, double t_peri,
+                               char *err, size_t errlen)
 {
   if (check_gm_q(gm, q, err, errlen) != ENG_OK) return ENG_ERR_CONFIG;
   if (!(isfinite(v_inf) && v_inf >= 0.0)) {
@@ -146,19 +161,25 @@ eng_status eng_orbit_from_vinf(eng_orbit *o, double gm, double q, double v_inf,
     return ENG_ERR_CONFIG;
   }
   /* v_inf^2/2 = GM/(2a) and q = a (e - 1) */
-  o->gm = gm; o->q = q; o->e = 1.0 + q * v_inf * v_inf / gm; o->t_peri = t_peri;
+  o->gm = gm;
+  o->q = q;
+  o->e = 1.0 + q * v_inf * v_inf / gm;
+  o->t_peri = t_peri;
   return eng_orbit_check(o, err, errlen);
 }
 
-eng_status eng_orbit_from_e(eng_orbit *o, double gm, double q, double e, double t_peri,
-                            char *err, size_t errlen)
+eng_status eng_orbit_from_e(eng_orbit *o, double gm, double q, double e, double t_peri, char *err,
+                            size_t errlen)
 {
   if (check_gm_q(gm, q, err, errlen) != ENG_OK) return ENG_ERR_CONFIG;
   if (!(isfinite(e) && e >= 0.0)) {
     if (err) snprintf(err, errlen, "encounter.e: must be >= 0, got %g", e);
     return ENG_ERR_CONFIG;
   }
-  o->gm = gm; o->q = q; o->e = e; o->t_peri = t_peri;
+  o->gm = gm;
+  o->q = q;
+  o->e = e;
+  o->t_peri = t_peri;
   return eng_orbit_check(o, err, errlen);
 }
 
@@ -172,14 +193,14 @@ static void state_ellipse(const eng_orbit *o, double dt, double pos[3], double v
   double E = sgn * ecc_anomaly(e, fmin(fabs(m), M_PI));
   double sh = sin(0.5 * E), sE = sin(E), cE = cos(E);
   double b = a * sqrt((1.0 - e) * (1.0 + e));
-  double rho = (1.0 - e) + 2.0 * e * sh * sh;       /* 1 - e cos E, r = a rho */
+  double rho = (1.0 - e) + 2.0 * e * sh * sh; /* 1 - e cos E, r = a rho */
   if (pos) {
-    pos[0] = o->q - 2.0 * a * sh * sh;              /* a (cos E - e) */
+    pos[0] = o->q - 2.0 * a * sh * sh; /* a (cos E - e) */
     pos[1] = b * sE;
     pos[2] = 0.0;
   }
   if (vel) {
-    double dE = n / rho;                            /* dE/dt */
+    double dE = n / rho; /* dE/dt */
     vel[0] = -a * sE * dE;
     vel[1] = b * cE * dE;
     vel[2] = 0.0;
@@ -193,9 +214,9 @@ static void state_hyperbola(const eng_orbit *o, double dt, double pos[3], double
   double H = sgn * hyp_anomaly(e, fabs(m));
   double sh = sinh(0.5 * H), sH = sinh(H), cH = cosh(H);
   double b = a * sqrt((e - 1.0) * (e + 1.0));
-  double rho = (e - 1.0) + 2.0 * e * sh * sh;       /* e cosh H - 1, r = a rho */
+  double rho = (e - 1.0) + 2.0 * e * sh * sh; /* e cosh H - 1, r = a rho */
   if (pos) {
-    pos[0] = o->q - 2.0 * a * sh * sh;              /* a (e - cosh H) */
+    pos[0] = o->q - 2.0 * a * sh * sh; /* a (e - cosh H) */
     pos[1] = b * sH;
     pos[2] = 0.0;
   }
@@ -231,9 +252,12 @@ static void state_parabola(const eng_orbit *o, double dt, double pos[3], double 
 void eng_orbit_state(const eng_orbit *o, double t, double pos[3], double vel[3])
 {
   double dt = t - o->t_peri;
-  if (o->e < 1.0) state_ellipse(o, dt, pos, vel);
-  else if (o->e > 1.0) state_hyperbola(o, dt, pos, vel);
-  else state_parabola(o, dt, pos, vel);
+  if (o->e < 1.0)
+    state_ellipse(o, dt, pos, vel);
+  else if (o->e > 1.0)
+    state_hyperbola(o, dt, pos, vel);
+  else
+    state_parabola(o, dt, pos, vel);
 }
 
 eng_status eng_orbit_time_to_peri(const eng_orbit *o, double r0, double *dt, char *err,
@@ -244,15 +268,14 @@ eng_status eng_orbit_time_to_peri(const eng_orbit *o, double r0, double *dt, cha
     if (err) snprintf(err, errlen, "r0: must be >= periapse q = %g m, got %g m", q, r0);
     return ENG_ERR_CONFIG;
   }
-  if (r0 == q) {                       /* at periapse (the only point of a circle) */
+  if (r0 == q) { /* at periapse (the only point of a circle) */
     *dt = 0.0;
     return ENG_OK;
   }
   if (e < 1.0) {
     double a = q / (1.0 - e), Q = a * (1.0 + e);
     if (r0 > Q) {
-      if (err) snprintf(err, errlen, "r0: must be <= apoapse %g m of the ellipse, got %g m",
-                        Q, r0);
+      if (err) snprintf(err, errlen, "r0: must be <= apoapse %g m of the ellipse, got %g m", Q, r0);
       return ENG_ERR_CONFIG;
     }
     /* r - q = a e (1 - cos E) = 2 a e sin^2(E/2) */
@@ -262,11 +285,11 @@ eng_status eng_orbit_time_to_peri(const eng_orbit *o, double r0, double *dt, cha
     *dt = m * sqrt(a * a * a / o->gm);
   } else if (e > 1.0) {
     double a = q / (e - 1.0);
-    double H = 2.0 * asinh(sqrt((r0 - q) / (2.0 * a * e)));   /* r - q = 2 a e sinh^2(H/2) */
+    double H = 2.0 * asinh(sqrt((r0 - q) / (2.0 * a * e))); /* r - q = 2 a e sinh^2(H/2) */
     double m = (e - 1.0) * sinh(H) + sinh_minus_x(H);
     *dt = m * sqrt(a * a * a / o->gm);
   } else {
-    double D = sqrt((r0 - q) / q);                             /* r = q (1 + D^2) */
+    double D = sqrt((r0 - q) / q); /* r = q (1 + D^2) */
     *dt = sqrt(2.0 * q * q * q / o->gm) * (D + D * D * D / 3.0);
   }
   return ENG_OK;

@@ -23,14 +23,22 @@ static eng_status bad(char *err, size_t errlen, const char *field, const char *w
 
 eng_status eng_material_check(const eng_material *mat, char *err, size_t errlen)
 {
-  if (!(isfinite(mat->k_n) && mat->k_n > 0)) return bad(err, errlen, "k_n", "finite and > 0 N/m", mat->k_n);
-  if (!(isfinite(mat->k_s) && mat->k_s > 0)) return bad(err, errlen, "k_s", "finite and > 0 N/m", mat->k_s);
-  if (!(isfinite(mat->eps_n) && mat->eps_n > 0 && mat->eps_n <= 1)) return bad(err, errlen, "eps_n", "in (0, 1]", mat->eps_n);
-  if (!(isfinite(mat->eps_s) && mat->eps_s > 0 && mat->eps_s <= 1)) return bad(err, errlen, "eps_s", "in (0, 1]", mat->eps_s);
-  if (!(isfinite(mat->mu_s) && mat->mu_s >= 0)) return bad(err, errlen, "mu_s", "finite and >= 0", mat->mu_s);
-  if (!(isfinite(mat->mu_r) && mat->mu_r >= 0)) return bad(err, errlen, "mu_r", "finite and >= 0", mat->mu_r);
-  if (!(isfinite(mat->mu_t) && mat->mu_t >= 0)) return bad(err, errlen, "mu_t", "finite and >= 0", mat->mu_t);
-  if (!(isfinite(mat->beta) && mat->beta >= 0)) return bad(err, errlen, "beta", "finite and >= 0", mat->beta);
+  if (!(isfinite(mat->k_n) && mat->k_n > 0))
+    return bad(err, errlen, "k_n", "finite and > 0 N/m", mat->k_n);
+  if (!(isfinite(mat->k_s) && mat->k_s > 0))
+    return bad(err, errlen, "k_s", "finite and > 0 N/m", mat->k_s);
+  if (!(isfinite(mat->eps_n) && mat->eps_n > 0 && mat->eps_n <= 1))
+    return bad(err, errlen, "eps_n", "in (0, 1]", mat->eps_n);
+  if (!(isfinite(mat->eps_s) && mat->eps_s > 0 && mat->eps_s <= 1))
+    return bad(err, errlen, "eps_s", "in (0, 1]", mat->eps_s);
+  if (!(isfinite(mat->mu_s) && mat->mu_s >= 0))
+    return bad(err, errlen, "mu_s", "finite and >= 0", mat->mu_s);
+  if (!(isfinite(mat->mu_r) && mat->mu_r >= 0))
+    return bad(err, errlen, "mu_r", "finite and >= 0", mat->mu_r);
+  if (!(isfinite(mat->mu_t) && mat->mu_t >= 0))
+    return bad(err, errlen, "mu_t", "finite and >= 0", mat->mu_t);
+  if (!(isfinite(mat->beta) && mat->beta >= 0))
+    return bad(err, errlen, "beta", "finite and >= 0", mat->beta);
   return ENG_OK;
 }
 
@@ -53,9 +61,9 @@ double eng_min_reduced_mass(const eng_particles *p)
       m2 = m;
     }
   }
-  if (!isfinite(m1)) return INFINITY; /* nothing moves */
+  if (!isfinite(m1)) return INFINITY;           /* nothing moves */
   if (isfinite(m2)) return m1 * m2 / (m1 + m2); /* <= m1, so below any fixed pair too */
-  return any_fixed ? m1 : 0.5 * m1;              /* one free particle */
+  return any_fixed ? m1 : 0.5 * m1;             /* one free particle */
 }
 
 /* t_c = sqrt(mu (pi^2 + ln^2 eps_N) / k_N): the half period of the damped normal

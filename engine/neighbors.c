@@ -53,8 +53,8 @@ void eng_grid_free(eng_grid *g)
 
 size_t eng_grid_bytes(const eng_grid *g)
 {
-  return g->ncap * (3 * sizeof(int64_t) + 4 * sizeof(uint32_t) + 3 * sizeof(int64_t) +
-                    sizeof(uint32_t)) +
+  return g->ncap *
+             (3 * sizeof(int64_t) + 4 * sizeof(uint32_t) + 3 * sizeof(int64_t) + sizeof(uint32_t)) +
          g->hcap * sizeof(int32_t) + 2 * g->tcap * sizeof(uint32_t);
 }
 
@@ -74,8 +74,8 @@ static eng_status grid_reserve(eng_grid *g, size_t n)
   g->ckey = malloc(3 * n * sizeof *g->ckey);
   g->slot = malloc(h * sizeof *g->slot);
   g->rowc = malloc((n + 1) * sizeof *g->rowc);
-  if (!g->cx || !g->cy || !g->cz || !g->cell || !g->order || !g->cstart || !g->cfill ||
-      !g->ckey || !g->slot || !g->rowc) {
+  if (!g->cx || !g->cy || !g->cz || !g->cell || !g->order || !g->cstart || !g->cfill || !g->ckey ||
+      !g->slot || !g->rowc) {
     eng_grid_free(g);
     return ENG_ERR_NOMEM;
   }
@@ -179,18 +179,17 @@ static size_t bin_particles(eng_grid *g, const eng_particles *p, double cell)
 
 /* Candidate pairs of cell c: inside the cell, and with the 13 neighbours of the forward
  * half shell (each neighbouring pair of cells is visited once); emitted as (min, max). */
-static eng_status cell_pairs(eng_grid *g, const eng_particles *p, size_t c, double skin,
-                             size_t *np)
+static eng_status cell_pairs(eng_grid *g, const eng_particles *p, size_t c, double skin, size_t *np)
 {
-  static const int8_t off[14][3] = {{0, 0, 0},  {1, 0, 0},   {-1, 1, 0}, {0, 1, 0},
-                                     {1, 1, 0},  {-1, -1, 1}, {0, -1, 1}, {1, -1, 1},
-                                     {-1, 0, 1}, {0, 0, 1},   {1, 0, 1},  {-1, 1, 1},
-                                     {0, 1, 1},  {1, 1, 1}};
+  static const int8_t off[14][3] = {{0, 0, 0},   {1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},
+                                    {-1, -1, 1}, {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},
+                                    {1, 0, 1},   {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
   const int64_t *key = g->ckey + 3 * c;
   const uint32_t *ci = g->order + g->cstart[c];
   uint32_t ni = g->cfill[c];
   for (int k = 0; k < 14; k++) {
-    int32_t o = k == 0 ? (int32_t)c : cell_find(g, key[0] + off[k][0], key[1] + off[k][1], key[2] + off[k][2]);
+    int32_t o = k == 0 ? (int32_t)c
+                       : cell_find(g, key[0] + off[k][0], key[1] + off[k][1], key[2] + off[k][2]);
     if (o < 0) continue;
     const uint32_t *cj = g->order + g->cstart[o];
     uint32_t nj = g->cfill[o];
@@ -246,8 +245,8 @@ static eng_status sort_pairs(eng_grid *g, eng_pairs *pr, size_t n, size_t np)
   return ENG_OK;
 }
 
-eng_status eng_neighbors_build(eng_grid *g, eng_pairs *pr, const eng_particles *p,
-                               double skin, double smax)
+eng_status eng_neighbors_build(eng_grid *g, eng_pairs *pr, const eng_particles *p, double skin,
+                               double smax)
 {
   eng_status st = grid_reserve(g, p->n);
   if (st) return st;

@@ -34,8 +34,7 @@ static int bound_to_lr(const eng_shape *lr, const eng_shape *c, double G)
 
 /* Fragments (clumps above fragment_frac M0; the LR always) with their speeds relative to
  * the LR and to the fragment whose centre of mass is nearest (O(F^2), F is small). */
-static eng_status fragments(eng_outcome *o, const eng_analysis_params *ap, char *err,
-                            size_t errlen)
+static eng_status fragments(eng_outcome *o, const eng_analysis_params *ap, char *err, size_t errlen)
 {
   size_t nc = o->clumps.nclumps, nf = 1;
   while (nf < nc && o->shape[nf].mass > ap->fragment_frac * o->m0) nf++;
@@ -55,7 +54,10 @@ static eng_status fragments(eng_outcome *o, const eng_analysis_params *ap, char 
     for (size_t g = 0; g < nf; g++) {
       if (g == f) continue;
       double d = dist3(s->com, o->shape[g].com);
-      if (d < best) { best = d; fr->v_rel_nearest = dist3(s->vel, o->shape[g].vel); }
+      if (d < best) {
+        best = d;
+        fr->v_rel_nearest = dist3(s->vel, o->shape[g].vel);
+      }
     }
     cum += s->mass;
     fr->cum_number = (double)(f + 1);
@@ -89,7 +91,10 @@ eng_status eng_outcome_compute(const eng_particles *p, const eng_analysis_params
     const size_t *mem = o->clumps.member + o->clumps.start[k];
     size_t nk = o->clumps.start[k + 1] - o->clumps.start[k];
     st = eng_shape_compute(p, mem, nk, ap, &o->shape[k], err, errlen);
-    if (st != ENG_OK) { eng_outcome_free(o); return st; }
+    if (st != ENG_OK) {
+      eng_outcome_free(o);
+      return st;
+    }
     mtot += o->shape[k].mass;
   }
   const eng_shape *lr = &o->shape[0];
@@ -107,9 +112,12 @@ eng_status eng_outcome_compute(const eng_particles *p, const eng_analysis_params
   o->p_lr = lr->period;
   o->p_lr_over_p0 = ap->p0 > 0.0 ? lr->period / ap->p0 : 0.0;
   o->n_lost = (long)n0 - (long)lr->n;
-  if (o->n_lost <= ap->deform_max_lost) o->cls = ENG_OUTCOME_DEFORMATION;
-  else if (o->m_lr_over_m0 < ap->disrupt_frac) o->cls = ENG_OUTCOME_DISRUPTION;
-  else o->cls = ENG_OUTCOME_SHEDDING;
+  if (o->n_lost <= ap->deform_max_lost)
+    o->cls = ENG_OUTCOME_DEFORMATION;
+  else if (o->m_lr_over_m0 < ap->disrupt_frac)
+    o->cls = ENG_OUTCOME_DISRUPTION;
+  else
+    o->cls = ENG_OUTCOME_SHEDDING;
   st = fragments(o, ap, err, errlen);
   if (st != ENG_OK) eng_outcome_free(o);
   return st;
@@ -119,6 +127,8 @@ void eng_outcome_free(eng_outcome *o)
 {
   if (!o) return;
   eng_clumps_free(&o->clumps);
-  free(o->shape); free(o->bound); free(o->fragment);
+  free(o->shape);
+  free(o->bound);
+  free(o->fragment);
   memset(o, 0, sizeof *o);
 }

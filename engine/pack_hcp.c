@@ -20,10 +20,13 @@ static size_t hcp_sites(double R, double r, eng_carve carve, double *x, double *
   for (int k = -nk; k <= nk; k++) {
     for (int j = -nj; j <= nj; j++) {
       for (int i = -ni; i <= ni; i++) {
-        double px = i * dx + mod2(j + k) * 0.5 * dx, py = j * dy + mod2(k) * dy / 3.0,
-               pz = k * dz;
+        double px = i * dx + mod2(j + k) * 0.5 * dx, py = j * dy + mod2(k) * dy / 3.0, pz = k * dz;
         if (px * px + py * py + pz * pz > lim2) continue;
-        if (x) { x[n] = px; y[n] = py; z[n] = pz; }
+        if (x) {
+          x[n] = px;
+          y[n] = py;
+          z[n] = pz;
+        }
         n++;
       }
     }
@@ -31,8 +34,7 @@ static size_t hcp_sites(double R, double r, eng_carve carve, double *x, double *
   return n;
 }
 
-eng_status eng_pack_hcp(const eng_pile_params *pp, eng_particles *out, char *err,
-                        size_t errlen)
+eng_status eng_pack_hcp(const eng_pile_params *pp, eng_particles *out, char *err, size_t errlen)
 {
   eng_status st = eng_pile_check(pp, err, errlen);
   if (st != ENG_OK) return st;

@@ -36,13 +36,16 @@
 #define RCP_PHI 0.64 /* random close packing of frictionless spheres, for sizing */
 
 eng_status eng_pack_rcp_place(const eng_pile_params *pp, size_t n, double radius,
-                              eng_particles *out, eng_pile_progress_fn cb, void *user,
-                              char *err, size_t errlen)
+                              eng_particles *out, eng_pile_progress_fn cb, void *user, char *err,
+                              size_t errlen)
 {
   double r = pp->particle_radius, lim = radius - r;
   if (!(lim > 0.0)) {
-    if (err) snprintf(err, errlen, "rcp: placement sphere of radius %g m cannot hold a sphere "
-                      "of radius %g m", radius, r);
+    if (err)
+      snprintf(err, errlen,
+               "rcp: placement sphere of radius %g m cannot hold a sphere "
+               "of radius %g m",
+               radius, r);
     return ENG_ERR_CONFIG;
   }
   double side = 2.0 * r;
@@ -51,7 +54,8 @@ eng_status eng_pack_rcp_place(const eng_pile_params *pp, size_t n, double radius
   size_t *head = malloc(ncell * sizeof *head), *next = malloc((n ? n : 1) * sizeof *next);
   eng_status st = eng_particles_alloc(out, n, err, errlen);
   if (!head || !next || st != ENG_OK) {
-    free(head); free(next);
+    free(head);
+    free(next);
     if (st == ENG_OK) eng_particles_free(out);
     if (err) snprintf(err, errlen, "rcp: out of memory placing %zu spheres", n);
     return ENG_ERR_NOMEM;
@@ -62,10 +66,15 @@ eng_status eng_pack_rcp_place(const eng_pile_params *pp, size_t n, double radius
   long tries = 0, max_tries = 2000L * (long)n + 100000L;
   for (size_t i = 0; i < n;) {
     if (++tries > max_tries) {
-      free(head); free(next); eng_particles_free(out);
-      if (err) snprintf(err, errlen, "rcp: placed only %zu of %zu spheres of radius %g m in "
-                        "a sphere of radius %g m (volume fraction too high for sequential "
-                        "placement: raise body.rcp_cloud)", i, n, r, radius);
+      free(head);
+      free(next);
+      eng_particles_free(out);
+      if (err)
+        snprintf(err, errlen,
+                 "rcp: placed only %zu of %zu spheres of radius %g m in "
+                 "a sphere of radius %g m (volume fraction too high for sequential "
+                 "placement: raise body.rcp_cloud)",
+                 i, n, r, radius);
       return ENG_ERR_CONFIG;
     }
     double x = (2.0 * eng_rng_uniform(&rng) - 1.0) * lim;
@@ -81,23 +90,32 @@ eng_status eng_pack_rcp_place(const eng_pile_params *pp, size_t n, double radius
           if (a < 0 || b < 0 || c < 0 || a >= g || b >= g || c >= g) continue;
           for (size_t j = head[(a * g + b) * g + c]; j != SIZE_MAX; j = next[j]) {
             double dx = x - out->x[j], dy = y - out->y[j], dz = z - out->z[j];
-            if (dx * dx + dy * dy + dz * dz < side * side) { free_spot = 0; break; }
+            if (dx * dx + dy * dy + dz * dz < side * side) {
+              free_spot = 0;
+              break;
+            }
           }
         }
       }
     }
     if (!free_spot) continue;
-    out->x[i] = x; out->y[i] = y; out->z[i] = z; out->s[i] = r;
+    out->x[i] = x;
+    out->y[i] = y;
+    out->z[i] = z;
+    out->s[i] = r;
     size_t cell = (size_t)((cx * g + cy) * g + cz);
     next[i] = head[cell];
     head[cell] = i;
     i++;
     if (cb && i % 2000 == 0 && cb("place", (double)i / (double)n, user)) {
-      free(head); free(next); eng_particles_free(out);
+      free(head);
+      free(next);
+      eng_particles_free(out);
       return ENG_STOPPED;
     }
   }
-  free(head); free(next);
+  free(head);
+  free(next);
   eng_pile_set_density(pp, out);
   return ENG_OK;
 }
@@ -128,12 +146,14 @@ static eng_status collapse_stage(const eng_pile_params *pp, eng_particles *p, do
   long nfree = (long)ceil(t_free / cfg.h / (double)chunk);
   for (long c = 0; c < nfree && st == ENG_OK; c++) { /* free fall: no drag */
     double frac = (double)c / (double)nfree;
-    if (cb && cb("collapse", frac, user)) st = ENG_STOPPED;
-    else st = eng_pile_run(sim, chunk, "collapse", frac, cb, user, err, errlen);
+    if (cb && cb("collapse", frac, user))
+      st = ENG_STOPPED;
+    else
+      st = eng_pile_run(sim, chunk, "collapse", frac, cb, user, err, errlen);
   }
   if (st == ENG_OK) {
-    eng_pile_settle_opts o = {"settle", 20.0 * tc, fmax(20.0 * tc, t_free), ke_stop,
-                              drag_time, chunk, pp->body_radius, 1};
+    eng_pile_settle_opts o = {"settle",  20.0 * tc, fmax(20.0 * tc, t_free), ke_stop,
+                              drag_time, chunk,     pp->body_radius,         1};
     st = eng_pile_settle(sim, &o, cb, user, NULL, NULL, err, errlen);
   }
   if (st == ENG_OK) {
@@ -141,7 +161,10 @@ static eng_status collapse_stage(const eng_pile_params *pp, eng_particles *p, do
     rep->steps += eng_sim_step_count(sim);
     eng_particles q;
     st = eng_pile_copy_by_id(eng_sim_particles(sim), &q, err, errlen);
-    if (st == ENG_OK) { eng_particles_free(p); *p = q; }
+    if (st == ENG_OK) {
+      eng_particles_free(p);
+      *p = q;
+    }
   }
   eng_sim_free(sim);
   return st;
@@ -171,7 +194,9 @@ static eng_status count_contacts(const eng_particles *p, const uint8_t *keep, in
   for (size_t i = 0; i < n; i++) {
     nc[i] = 0;
     if (!keep[i]) continue;
-    o[m].x = p->x[i]; o[m].i = i; m++;
+    o[m].x = p->x[i];
+    o[m].i = i;
+    m++;
     smax = fmax(smax, p->s[i]);
   }
   qsort(o, m, sizeof *o, xi_cmp);
@@ -181,7 +206,10 @@ static eng_status count_contacts(const eng_particles *p, const uint8_t *keep, in
       size_t j = o[b].i;
       double dx = p->x[i] - p->x[j], dy = p->y[i] - p->y[j], dz = p->z[i] - p->z[j];
       double l = (p->s[i] + p->s[j]) * (1.0 + 1e-4);
-      if (dx * dx + dy * dy + dz * dz < l * l) { nc[i]++; nc[j]++; }
+      if (dx * dx + dy * dy + dz * dz < l * l) {
+        nc[i]++;
+        nc[j]++;
+      }
     }
   }
   free(o);
@@ -204,11 +232,15 @@ static void centre_on_pile(const eng_pile_params *pp, eng_particles *p)
   for (size_t i = 0; i < p->n; i++) {
     if (p->x[i] * p->x[i] + p->y[i] * p->y[i] + p->z[i] * p->z[i] > lim * lim) continue;
     m += p->m[i];
-    c[0] += p->m[i] * p->x[i]; c[1] += p->m[i] * p->y[i]; c[2] += p->m[i] * p->z[i];
+    c[0] += p->m[i] * p->x[i];
+    c[1] += p->m[i] * p->y[i];
+    c[2] += p->m[i] * p->z[i];
   }
   if (!(m > 0.0)) return;
   for (size_t i = 0; i < p->n; i++) {
-    p->x[i] -= c[0] / m; p->y[i] -= c[1] / m; p->z[i] -= c[2] / m;
+    p->x[i] -= c[0] / m;
+    p->y[i] -= c[1] / m;
+    p->z[i] -= c[2] / m;
   }
 }
 
@@ -220,7 +252,8 @@ static eng_status carve(const eng_pile_params *pp, eng_particles *p, char *err, 
   uint8_t *keep = malloc(n ? n : 1);
   int *nc = malloc((n ? n : 1) * sizeof *nc);
   if (!keep || !nc) {
-    free(keep); free(nc);
+    free(keep);
+    free(nc);
     if (err) snprintf(err, errlen, "rcp: out of memory carving");
     return ENG_ERR_NOMEM;
   }
@@ -230,7 +263,8 @@ static eng_status carve(const eng_pile_params *pp, eng_particles *p, char *err, 
   }
   for (int pass = 0; pass < 20; pass++) { /* removing one may unsettle another */
     if (count_contacts(p, keep, nc) != ENG_OK) {
-      free(keep); free(nc);
+      free(keep);
+      free(nc);
       if (err) snprintf(err, errlen, "rcp: out of memory carving");
       return ENG_ERR_NOMEM;
     }
@@ -238,27 +272,33 @@ static eng_status carve(const eng_pile_params *pp, eng_particles *p, char *err, 
     for (size_t i = 0; i < n; i++) {
       if (!keep[i] || nc[i] >= 3) continue;
       double d = sqrt(p->x[i] * p->x[i] + p->y[i] * p->y[i] + p->z[i] * p->z[i]);
-      if (d > shell) { keep[i] = 0; dropped++; }
+      if (d > shell) {
+        keep[i] = 0;
+        dropped++;
+      }
     }
     if (!dropped) break;
   }
   size_t k = 0;
   for (size_t i = 0; i < n; i++) {
     if (!keep[i]) continue;
-    p->x[k] = p->x[i]; p->y[k] = p->y[i]; p->z[k] = p->z[i];
+    p->x[k] = p->x[i];
+    p->y[k] = p->y[i];
+    p->z[k] = p->z[i];
     p->s[k] = p->s[i];
     p->id[k] = (uint64_t)k;
     k++;
   }
-  free(keep); free(nc);
+  free(keep);
+  free(nc);
   if (k == 0) {
     if (err) snprintf(err, errlen, "rcp: no sphere left after carving to %g m", R);
     return ENG_ERR_NUMERICAL;
   }
   p->n = k;
   size_t bytes = k * sizeof(double);
-  double *zero[] = {p->vx, p->vy, p->vz, p->wx, p->wy, p->wz, p->fx, p->fy, p->fz,
-                    p->tx, p->ty, p->tz};
+  double *zero[] = {p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
+                    p->fx, p->fy, p->fz, p->tx, p->ty, p->tz};
   for (size_t a = 0; a < sizeof zero / sizeof zero[0]; a++) memset(zero[a], 0, bytes);
   memset(p->fixed, 0, k);
   eng_pile_set_density(pp, p);
@@ -287,8 +327,7 @@ eng_status eng_pack_rcp(const eng_pile_params *pp, eng_particles *out, eng_pile_
   double t_ff = sqrt(3.0 * M_PI / (32.0 * ENG_G * rho_cloud));
   double ke_stop = pp->settle_frac * ENG_G * mass * mass / pp->body_radius;
   double scale = pp->rcp_k_scale;
-  st = collapse_stage(&q, out, scale, t_ff, pp->rcp_drag_time, ke_stop, rep, cb, user, err,
-                      errlen);
+  st = collapse_stage(&q, out, scale, t_ff, pp->rcp_drag_time, ke_stop, rep, cb, user, err, errlen);
   while (st == ENG_OK && scale < 1.0) { /* stiffen step by step, damping each jump */
     scale = fmin(1.0, scale * pp->rcp_k_step);
     eng_material m = pp->mat;

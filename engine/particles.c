@@ -7,8 +7,8 @@
 
 void eng_particles_free(eng_particles *p)
 {
-  double **d[] = {&p->x, &p->y, &p->z, &p->vx, &p->vy, &p->vz, &p->wx, &p->wy, &p->wz,
-                  &p->fx, &p->fy, &p->fz, &p->tx, &p->ty, &p->tz, &p->m, &p->s};
+  double **d[] = {&p->x,  &p->y,  &p->z,  &p->vx, &p->vy, &p->vz, &p->wx, &p->wy, &p->wz,
+                  &p->fx, &p->fy, &p->fz, &p->tx, &p->ty, &p->tz, &p->m,  &p->s};
   for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
     free(*d[k]);
     *d[k] = NULL;
@@ -26,8 +26,8 @@ eng_status eng_particles_alloc(eng_particles *p, size_t n, char *err, size_t err
 {
   memset(p, 0, sizeof *p);
   size_t c = n ? n : 1;
-  double **d[] = {&p->x, &p->y, &p->z, &p->vx, &p->vy, &p->vz, &p->wx, &p->wy, &p->wz,
-                  &p->fx, &p->fy, &p->fz, &p->tx, &p->ty, &p->tz, &p->m, &p->s};
+  double **d[] = {&p->x,  &p->y,  &p->z,  &p->vx, &p->vy, &p->vz, &p->wx, &p->wy, &p->wz,
+                  &p->fx, &p->fy, &p->fz, &p->tx, &p->ty, &p->tz, &p->m,  &p->s};
   int bad = 0;
   for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
     *d[k] = calloc(c, sizeof(double));
@@ -51,10 +51,10 @@ eng_status eng_particles_copy(const eng_particles *p, eng_particles *q, char *er
   eng_status st = eng_particles_alloc(q, p->n, err, errlen);
   if (st) return st;
   size_t nd = p->n * sizeof(double);
-  double *const src[] = {p->x, p->y, p->z, p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
-                         p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m, p->s};
-  double *const dst[] = {q->x, q->y, q->z, q->vx, q->vy, q->vz, q->wx, q->wy, q->wz,
-                         q->fx, q->fy, q->fz, q->tx, q->ty, q->tz, q->m, q->s};
+  double *const src[] = {p->x,  p->y,  p->z,  p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
+                         p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m,  p->s};
+  double *const dst[] = {q->x,  q->y,  q->z,  q->vx, q->vy, q->vz, q->wx, q->wy, q->wz,
+                         q->fx, q->fy, q->fz, q->tx, q->ty, q->tz, q->m,  q->s};
   for (size_t k = 0; k < sizeof src / sizeof src[0]; k++) memcpy(dst[k], src[k], nd);
   memcpy(q->fixed, p->fixed, p->n * sizeof *p->fixed);
   memcpy(q->id, p->id, p->n * sizeof *p->id);
@@ -81,8 +81,10 @@ long eng_id_lookup(const eng_id_index *t, size_t n, uint64_t id)
   size_t lo = 0, hi = n;
   while (lo < hi) {
     size_t mid = lo + (hi - lo) / 2;
-    if (t[mid].id < id) lo = mid + 1;
-    else hi = mid;
+    if (t[mid].id < id)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   return lo < n && t[lo].id == id ? (long)t[lo].idx : -1;
 }
@@ -111,10 +113,10 @@ eng_status eng_particles_check(const eng_particles *p, char *err, size_t errlen)
     if (err) snprintf(err, errlen, "particles: n must be < 2^32, got %zu", p->n);
     return ENG_ERR_CONFIG;
   }
-  const double *arr[] = {p->x, p->y, p->z, p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
-                         p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m, p->s};
-  const char *name[] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz",
-                        "fx", "fy", "fz", "tx", "ty", "tz", "m", "s"};
+  const double *arr[] = {p->x,  p->y,  p->z,  p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
+                         p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m,  p->s};
+  const char *name[] = {"x",  "y",  "z",  "vx", "vy", "vz", "wx", "wy", "wz",
+                        "fx", "fy", "fz", "tx", "ty", "tz", "m",  "s"};
   for (size_t k = 0; k < sizeof arr / sizeof arr[0]; k++)
     if (check_finite(arr[k], p->n, name[k], p, err, errlen)) return ENG_ERR_CONFIG;
   for (size_t i = 0; i < p->n; i++) {

@@ -10,9 +10,7 @@ void eng_pile_set_density(const eng_pile_params *pp, eng_particles *p);
 /* Moves the centre of mass to the origin and removes the mean velocity. */
 void eng_pile_recentre(eng_particles *p);
 /* Fills a report's n, mass, packing and densities. */
-void eng_pile_report_basic(const eng_pile_params *pp, const eng_particles *p,
-                           eng_pile_report *rep);
-
+void eng_pile_report_basic(const eng_pile_params *pp, const eng_particles *p, eng_pile_report *rep);
 
 /* Runs sim until the kinetic energy in the co-rotating frame (eng_pile_ke_corotating,
  * within r_measure) falls below ke_stop, checked every `chunk` steps once t_min has passed. With
@@ -31,9 +29,8 @@ typedef struct eng_pile_settle_opts {
   int accept_at_max;   /* 1: reaching t_max ends the settle without an error */
 } eng_pile_settle_opts;
 
-eng_status eng_pile_settle(eng_sim *sim, const eng_pile_settle_opts *o,
-                           eng_pile_progress_fn cb, void *user, double *t_used,
-                           double *ke_end, char *err, size_t errlen);
+eng_status eng_pile_settle(eng_sim *sim, const eng_pile_settle_opts *o, eng_pile_progress_fn cb,
+                           void *user, double *t_used, double *ke_end, char *err, size_t errlen);
 /* eng_sim_run for nsteps with cb(stage, fraction, user) polled after every step (a chunk
  * of a large pile takes seconds: heartbeats and stop requests must not wait for its end);
  * cb nonzero: ENG_STOPPED. cb may be NULL. The callback changes no state. */

@@ -57,8 +57,7 @@ eng_status eng_pile_check(const eng_pile_params *pp, char *err, size_t errlen)
     return bad(err, errlen, "bulk_density", "> 0 kg/m^3 when particle_density is not given",
                pp->bulk_density);
   if (pp->carve != ENG_CARVE_WHOLLY && pp->carve != ENG_CARVE_CENTRE)
-    return bad(err, errlen, "carve", "0 (wholly inside) or 1 (centre inside)",
-               (double)pp->carve);
+    return bad(err, errlen, "carve", "0 (wholly inside) or 1 (centre inside)", (double)pp->carve);
   if (!(pp->period >= 0.0) || !isfinite(pp->period))
     return bad(err, errlen, "period", ">= 0 s", pp->period);
   double ax = sqrt(pp->spin_axis[0] * pp->spin_axis[0] + pp->spin_axis[1] * pp->spin_axis[1] +
@@ -82,28 +81,31 @@ eng_status eng_pile_check(const eng_pile_params *pp, char *err, size_t errlen)
     return bad(err, errlen, "rcp_eps_n", "in (0, 1]", pp->rcp_eps_n);
   if (!POS(rcp_drag_time)) return bad(err, errlen, "rcp_drag_time", "> 0 s", pp->rcp_drag_time);
   if (pp->grav_every < 1) return bad(err, errlen, "grav_every", ">= 1", pp->grav_every);
-  if (!(pp->theta > 0.0 && pp->theta <= 1.0)) return bad(err, errlen, "theta", "in (0, 1]", pp->theta);
+  if (!(pp->theta > 0.0 && pp->theta <= 1.0))
+    return bad(err, errlen, "theta", "in (0, 1]", pp->theta);
   return eng_material_check(&pp->mat, err, errlen);
 }
 
 int eng_pile_key(const eng_pile_params *pp, char *buf, size_t len)
 {
   const eng_material *m = &pp->mat;
-  return snprintf(buf, len,
-    "pile v%s phys v%s packing=%s body_radius=%.17g particle_radius=%.17g "
-    "particle_density=%.17g bulk_density=%.17g carve=%d seed=%llu "
-    "k_n=%.17g k_s=%.17g eps_n=%.17g eps_s=%.17g mu_s=%.17g mu_r=%.17g mu_t=%.17g "
-    "beta=%.17g period=%.17g spin_axis=%.17g,%.17g,%.17g settle_frac=%.17g "
-    "settle_min=%.17g settle_max=%.17g settle_drag=%.17g rcp_cloud=%.17g rcp_margin=%.17g "
-    "rcp_k_scale=%.17g rcp_k_step=%.17g rcp_eps_n=%.17g rcp_drag_time=%.17g grav_every=%d theta=%.17g "
-    "tree_eps=%.17g",
-    ENG_PILE_VERSION, ENG_PHYSICS_VERSION, pp->packing == ENG_PACK_HCP ? "hcp" : "rcp",
-    pp->body_radius, pp->particle_radius, pp->particle_density, pp->bulk_density,
-    (int)pp->carve, (unsigned long long)pp->seed, m->k_n, m->k_s, m->eps_n, m->eps_s,
-    m->mu_s, m->mu_r, m->mu_t, m->beta, pp->period, pp->spin_axis[0], pp->spin_axis[1],
-    pp->spin_axis[2], pp->settle_frac, pp->settle_min, pp->settle_max, pp->settle_drag, pp->rcp_cloud,
-    pp->rcp_margin, pp->rcp_k_scale, pp->rcp_k_step, pp->rcp_eps_n, pp->rcp_drag_time, pp->grav_every,
-    pp->theta, eng_tree_kernel_eps()); /* the build's tree kernels settle the pile to other bits */
+  return snprintf(
+      buf, len,
+      "pile v%s phys v%s packing=%s body_radius=%.17g particle_radius=%.17g "
+      "particle_density=%.17g bulk_density=%.17g carve=%d seed=%llu "
+      "k_n=%.17g k_s=%.17g eps_n=%.17g eps_s=%.17g mu_s=%.17g mu_r=%.17g mu_t=%.17g "
+      "beta=%.17g period=%.17g spin_axis=%.17g,%.17g,%.17g settle_frac=%.17g "
+      "settle_min=%.17g settle_max=%.17g settle_drag=%.17g rcp_cloud=%.17g rcp_margin=%.17g "
+      "rcp_k_scale=%.17g rcp_k_step=%.17g rcp_eps_n=%.17g rcp_drag_time=%.17g grav_every=%d "
+      "theta=%.17g "
+      "tree_eps=%.17g",
+      ENG_PILE_VERSION, ENG_PHYSICS_VERSION, pp->packing == ENG_PACK_HCP ? "hcp" : "rcp",
+      pp->body_radius, pp->particle_radius, pp->particle_density, pp->bulk_density, (int)pp->carve,
+      (unsigned long long)pp->seed, m->k_n, m->k_s, m->eps_n, m->eps_s, m->mu_s, m->mu_r, m->mu_t,
+      m->beta, pp->period, pp->spin_axis[0], pp->spin_axis[1], pp->spin_axis[2], pp->settle_frac,
+      pp->settle_min, pp->settle_max, pp->settle_drag, pp->rcp_cloud, pp->rcp_margin,
+      pp->rcp_k_scale, pp->rcp_k_step, pp->rcp_eps_n, pp->rcp_drag_time, pp->grav_every, pp->theta,
+      eng_tree_kernel_eps()); /* the build's tree kernels settle the pile to other bits */
 }
 
 double eng_pile_packing(const eng_pile_params *pp, size_t n)
@@ -115,7 +117,7 @@ double eng_pile_packing(const eng_pile_params *pp, size_t n)
 void eng_pile_set_density(const eng_pile_params *pp, eng_particles *p)
 {
   double rho = pp->particle_density > 0.0 ? pp->particle_density
-               : pp->bulk_density / eng_pile_packing(pp, p->n);
+                                          : pp->bulk_density / eng_pile_packing(pp, p->n);
   for (size_t i = 0; i < p->n; i++) {
     p->m[i] = rho * 4.0 / 3.0 * M_PI * p->s[i] * p->s[i] * p->s[i];
   }
@@ -126,18 +128,28 @@ void eng_pile_recentre(eng_particles *p)
   double m = 0, c[3] = {0, 0, 0}, v[3] = {0, 0, 0};
   for (size_t i = 0; i < p->n; i++) {
     m += p->m[i];
-    c[0] += p->m[i] * p->x[i]; c[1] += p->m[i] * p->y[i]; c[2] += p->m[i] * p->z[i];
-    v[0] += p->m[i] * p->vx[i]; v[1] += p->m[i] * p->vy[i]; v[2] += p->m[i] * p->vz[i];
+    c[0] += p->m[i] * p->x[i];
+    c[1] += p->m[i] * p->y[i];
+    c[2] += p->m[i] * p->z[i];
+    v[0] += p->m[i] * p->vx[i];
+    v[1] += p->m[i] * p->vy[i];
+    v[2] += p->m[i] * p->vz[i];
   }
-  for (int d = 0; d < 3; d++) { c[d] /= m; v[d] /= m; }
+  for (int d = 0; d < 3; d++) {
+    c[d] /= m;
+    v[d] /= m;
+  }
   for (size_t i = 0; i < p->n; i++) {
-    p->x[i] -= c[0]; p->y[i] -= c[1]; p->z[i] -= c[2];
-    p->vx[i] -= v[0]; p->vy[i] -= v[1]; p->vz[i] -= v[2];
+    p->x[i] -= c[0];
+    p->y[i] -= c[1];
+    p->z[i] -= c[2];
+    p->vx[i] -= v[0];
+    p->vy[i] -= v[1];
+    p->vz[i] -= v[2];
   }
 }
 
-void eng_pile_report_basic(const eng_pile_params *pp, const eng_particles *p,
-                           eng_pile_report *rep)
+void eng_pile_report_basic(const eng_pile_params *pp, const eng_particles *p, eng_pile_report *rep)
 {
   double m = 0;
   for (size_t i = 0; i < p->n; i++) m += p->m[i];

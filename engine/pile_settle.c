@@ -27,8 +27,8 @@ static double ke_relative(const eng_particles *p, const eng_shape *s, double r_m
     double uy = p->vy[i] - V[1] - (w[2] * rx - w[0] * rz);
     double uz = p->vz[i] - V[2] - (w[0] * ry - w[1] * rx);
     double ox = p->wx[i] - w[0], oy = p->wy[i] - w[1], oz = p->wz[i] - w[2];
-    ke += 0.5 * p->m[i] * (ux * ux + uy * uy + uz * uz +
-                           0.4 * p->s[i] * p->s[i] * (ox * ox + oy * oy + oz * oz));
+    ke += 0.5 * p->m[i] *
+          (ux * ux + uy * uy + uz * uz + 0.4 * p->s[i] * p->s[i] * (ox * ox + oy * oy + oz * oz));
   }
   return ke;
 }
@@ -78,9 +78,8 @@ eng_status eng_pile_run(eng_sim *sim, long nsteps, const char *stage, double fra
   return eng_sim_run(sim, nsteps, cb ? pile_step : NULL, cb ? 1 : 0, &p, err, errlen);
 }
 
-eng_status eng_pile_settle(eng_sim *sim, const eng_pile_settle_opts *o,
-                           eng_pile_progress_fn cb, void *user, double *t_used,
-                           double *ke_end, char *err, size_t errlen)
+eng_status eng_pile_settle(eng_sim *sim, const eng_pile_settle_opts *o, eng_pile_progress_fn cb,
+                           void *user, double *t_used, double *ke_end, char *err, size_t errlen)
 {
   double h = eng_sim_config(sim)->h, t_start = eng_sim_time(sim);
   double f = o->drag_time > 0.0 ? exp(-(double)o->chunk * h / o->drag_time) : 1.0;
@@ -96,9 +95,11 @@ eng_status eng_pile_settle(eng_sim *sim, const eng_pile_settle_opts *o,
     if (t >= o->t_min && ke < o->ke_stop) break;
     if (t >= o->t_max) {
       if (o->accept_at_max) break;
-      if (err) snprintf(err, errlen, "still flowing after %.0f s of simulated time (%s): "
-                        "kinetic energy in the co-rotating frame %.3g J, settled below %.3g J",
-                        t, o->stage, ke, o->ke_stop);
+      if (err)
+        snprintf(err, errlen,
+                 "still flowing after %.0f s of simulated time (%s): "
+                 "kinetic energy in the co-rotating frame %.3g J, settled below %.3g J",
+                 t, o->stage, ke, o->ke_stop);
       return ENG_ERR_PHYSICAL;
     }
     double frac = fmin(1.0, t / o->t_max);
@@ -133,15 +134,20 @@ eng_status eng_pile_copy_by_id(const eng_particles *src, eng_particles *dst, cha
     return ENG_ERR_NOMEM;
   }
   eng_status st = eng_particles_alloc(dst, n, err, errlen);
-  if (st != ENG_OK) { free(ord); return st; }
-  for (size_t i = 0; i < n; i++) { ord[i].id = src->id[i]; ord[i].i = i; }
+  if (st != ENG_OK) {
+    free(ord);
+    return st;
+  }
+  for (size_t i = 0; i < n; i++) {
+    ord[i].id = src->id[i];
+    ord[i].i = i;
+  }
   qsort(ord, n, sizeof *ord, id_pos_cmp);
-  const double *from[] = {src->x, src->y, src->z, src->vx, src->vy, src->vz, src->wx,
-                          src->wy, src->wz, src->fx, src->fy, src->fz, src->tx, src->ty,
-                          src->tz, src->m, src->s};
-  double *to[] = {dst->x, dst->y, dst->z, dst->vx, dst->vy, dst->vz, dst->wx, dst->wy,
-                  dst->wz, dst->fx, dst->fy, dst->fz, dst->tx, dst->ty, dst->tz, dst->m,
-                  dst->s};
+  const double *from[] = {src->x,  src->y,  src->z,  src->vx, src->vy, src->vz,
+                          src->wx, src->wy, src->wz, src->fx, src->fy, src->fz,
+                          src->tx, src->ty, src->tz, src->m,  src->s};
+  double *to[] = {dst->x,  dst->y,  dst->z,  dst->vx, dst->vy, dst->vz, dst->wx, dst->wy, dst->wz,
+                  dst->fx, dst->fy, dst->fz, dst->tx, dst->ty, dst->tz, dst->m,  dst->s};
   for (size_t k = 0; k < sizeof to / sizeof to[0]; k++) {
     for (size_t j = 0; j < n; j++) to[k][j] = from[k][ord[j].i];
   }

@@ -15,7 +15,10 @@ static uint32_t quant(double x, double lo, double scale)
   return (uint32_t)q;
 }
 
-typedef struct { uint64_t key, id; uint32_t idx; } sfc_item;
+typedef struct {
+  uint64_t key, id;
+  uint32_t idx;
+} sfc_item;
 
 static int cmp_item(const void *a, const void *b)
 {
@@ -63,9 +66,9 @@ void eng_sfc_apply(eng_sim *sim)
 {
   eng_particles *p = &sim->p;
   size_t n = p->n;
-  double *arr[] = {p->x, p->y, p->z, p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
-                   p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m, p->s,
-                   sim->im, sim->iI, sim->mob, sim->asx, sim->asy, sim->asz};
+  double *arr[] = {p->x,  p->y,    p->z,    p->vx,    p->vy,    p->vz,    p->wx,   p->wy,
+                   p->wz, p->fx,   p->fy,   p->fz,    p->tx,    p->ty,    p->tz,   p->m,
+                   p->s,  sim->im, sim->iI, sim->mob, sim->asx, sim->asy, sim->asz};
   for (size_t a = 0; a < sizeof arr / sizeof arr[0]; a++) permute_d(arr[a], sim->perm, sim->tmp, n);
   uint64_t *ids = (uint64_t *)(void *)sim->tmp; /* same size as double */
   for (size_t k = 0; k < n; k++) ids[k] = p->id[sim->perm[k]];

@@ -29,8 +29,10 @@ static int bad(char *err, size_t errlen, const char *field, const char *want, do
 eng_status eng_analysis_check(const eng_analysis_params *ap, char *err, size_t errlen)
 {
   int b = 0;
-  if (!(ap->link > 0.0) || !isfinite(ap->link)) b = bad(err, errlen, "link", "> 0", ap->link);
-  else if (!(ap->G > 0.0) || !isfinite(ap->G)) b = bad(err, errlen, "G", "> 0", ap->G);
+  if (!(ap->link > 0.0) || !isfinite(ap->link))
+    b = bad(err, errlen, "link", "> 0", ap->link);
+  else if (!(ap->G > 0.0) || !isfinite(ap->G))
+    b = bad(err, errlen, "G", "> 0", ap->G);
   else if (!(ap->tumble_tol >= 0.0 && ap->tumble_tol < 1.0))
     b = bad(err, errlen, "tumble_tol", "in [0, 1)", ap->tumble_tol);
   else if (!(ap->degenerate >= 0.0 && ap->degenerate < 1.0))
@@ -39,8 +41,10 @@ eng_status eng_analysis_check(const eng_analysis_params *ap, char *err, size_t e
     b = bad(err, errlen, "tumble_angle", "in [0, pi/2) rad", ap->tumble_angle);
   else if (!(ap->spin_degenerate >= 0.0 && ap->spin_degenerate < 1.0))
     b = bad(err, errlen, "spin_degenerate", "in [0, 1)", ap->spin_degenerate);
-  else if (!(ap->m0 >= 0.0) || !isfinite(ap->m0)) b = bad(err, errlen, "m0", ">= 0", ap->m0);
-  else if (!(ap->p0 >= 0.0) || !isfinite(ap->p0)) b = bad(err, errlen, "p0", ">= 0", ap->p0);
+  else if (!(ap->m0 >= 0.0) || !isfinite(ap->m0))
+    b = bad(err, errlen, "m0", ">= 0", ap->m0);
+  else if (!(ap->p0 >= 0.0) || !isfinite(ap->p0))
+    b = bad(err, errlen, "p0", ">= 0", ap->p0);
   else if (ap->deform_max_lost < 0)
     b = bad(err, errlen, "deform_max_lost", ">= 0", (double)ap->deform_max_lost);
   else if (!(ap->disrupt_frac >= 0.0 && ap->disrupt_frac <= 1.0))
@@ -99,7 +103,11 @@ void eng_sym3_eigen(double a_in[3][3], double val[3], double vec[3][3])
   int ord[3] = {0, 1, 2};
   for (int i = 0; i < 2; i++) {
     for (int j = i + 1; j < 3; j++) {
-      if (a[ord[j]][ord[j]] < a[ord[i]][ord[i]]) { int t = ord[i]; ord[i] = ord[j]; ord[j] = t; }
+      if (a[ord[j]][ord[j]] < a[ord[i]][ord[i]]) {
+        int t = ord[i];
+        ord[i] = ord[j];
+        ord[j] = t;
+      }
     }
   }
   for (int k = 0; k < 3; k++) {
@@ -123,9 +131,9 @@ static void solve3(double m[3][3], const double b[3], double x[3])
   double c02 = m[1][0] * m[2][1] - m[1][1] * m[2][0];
   double det = m[0][0] * c00 + m[0][1] * c01 + m[0][2] * c02;
   double inv[3][3] = {
-    {c00, m[0][2] * m[2][1] - m[0][1] * m[2][2], m[0][1] * m[1][2] - m[0][2] * m[1][1]},
-    {c01, m[0][0] * m[2][2] - m[0][2] * m[2][0], m[0][2] * m[1][0] - m[0][0] * m[1][2]},
-    {c02, m[0][1] * m[2][0] - m[0][0] * m[2][1], m[0][0] * m[1][1] - m[0][1] * m[1][0]}};
+      {c00, m[0][2] * m[2][1] - m[0][1] * m[2][2], m[0][1] * m[1][2] - m[0][2] * m[1][1]},
+      {c01, m[0][0] * m[2][2] - m[0][2] * m[2][0], m[0][2] * m[1][0] - m[0][0] * m[1][2]},
+      {c02, m[0][1] * m[2][0] - m[0][0] * m[2][1], m[0][0] * m[1][1] - m[0][1] * m[1][0]}};
   for (int i = 0; i < 3; i++) {
     x[i] = (inv[i][0] * b[0] + inv[i][1] * b[1] + inv[i][2] * b[2]) / det;
   }
@@ -146,26 +154,36 @@ static double rotation_index(const double mom[3], double i_d, double degenerate)
   if (eq23 && i_d >= mom[1] - tol) return 1.0;
   if (eq12 && i_d <= mom[1] + tol) return -1.0;
   double r;
-  if (eq23) r = 2.0 * (i_d - mom[0]) / (mom[1] - mom[0]) - 1.0;      /* prolate top */
-  else if (eq12) r = 2.0 * (i_d - mom[1]) / (mom[2] - mom[1]) - 1.0; /* oblate top */
-  else if (i_d >= mom[1]) r = (i_d - mom[1]) / (mom[2] - mom[1]);
-  else r = (i_d - mom[1]) / (mom[1] - mom[0]);
+  if (eq23)
+    r = 2.0 * (i_d - mom[0]) / (mom[1] - mom[0]) - 1.0; /* prolate top */
+  else if (eq12)
+    r = 2.0 * (i_d - mom[1]) / (mom[2] - mom[1]) - 1.0; /* oblate top */
+  else if (i_d >= mom[1])
+    r = (i_d - mom[1]) / (mom[2] - mom[1]);
+  else
+    r = (i_d - mom[1]) / (mom[1] - mom[0]);
   return r > 1.0 ? 1.0 : r < -1.0 ? -1.0 : r;
 }
 
-static void moments_about_com(const eng_particles *p, const size_t *idx, size_t n,
-                              eng_shape *o)
+static void moments_about_com(const eng_particles *p, const size_t *idx, size_t n, eng_shape *o)
 {
   double m = 0, c[3] = {0, 0, 0}, v[3] = {0, 0, 0};
   for (size_t k = 0; k < n; k++) {
     size_t i = idx ? idx[k] : k;
     m += p->m[i];
-    c[0] += p->m[i] * p->x[i]; c[1] += p->m[i] * p->y[i]; c[2] += p->m[i] * p->z[i];
-    v[0] += p->m[i] * p->vx[i]; v[1] += p->m[i] * p->vy[i]; v[2] += p->m[i] * p->vz[i];
+    c[0] += p->m[i] * p->x[i];
+    c[1] += p->m[i] * p->y[i];
+    c[2] += p->m[i] * p->z[i];
+    v[0] += p->m[i] * p->vx[i];
+    v[1] += p->m[i] * p->vy[i];
+    v[2] += p->m[i] * p->vz[i];
   }
   o->n = n;
   o->mass = m;
-  for (int d = 0; d < 3; d++) { o->com[d] = c[d] / m; o->vel[d] = v[d] / m; }
+  for (int d = 0; d < 3; d++) {
+    o->com[d] = c[d] / m;
+    o->vel[d] = v[d] / m;
+  }
   double I[3][3] = {{0}}, L[3] = {0, 0, 0};
   for (size_t k = 0; k < n; k++) {
     size_t i = idx ? idx[k] : k;
@@ -186,8 +204,8 @@ static void moments_about_com(const eng_particles *p, const size_t *idx, size_t 
 }
 
 /* Half the width of the set along the unit vector e, spheres' radii included. */
-static double half_width(const eng_particles *p, const size_t *idx, size_t n,
-                         const double com[3], const double e[3])
+static double half_width(const eng_particles *p, const size_t *idx, size_t n, const double com[3],
+                         const double e[3])
 {
   double lo = INFINITY, hi = -INFINITY;
   for (size_t j = 0; j < n; j++) {
@@ -204,8 +222,8 @@ static double half_width(const eng_particles *p, const size_t *idx, size_t n,
  * it is not (a hexagonal HCP body is wider across corners than across faces). We then
  * take, in that plane, the direction of largest extent (found to 0.125 degree, unless the
  * 5 degree scan misses a narrower, higher peak) and its perpendicular: rotation-invariant. */
-static void fix_degenerate_plane(const eng_particles *p, const size_t *idx, size_t n,
-                                 eng_shape *o, int k)
+static void fix_degenerate_plane(const eng_particles *p, const size_t *idx, size_t n, eng_shape *o,
+                                 int k)
 {
   double u[3], v[3], best = -1.0, bt = 0.0;
   memcpy(u, o->axis[k], sizeof u);
@@ -219,7 +237,10 @@ static void fix_degenerate_plane(const eng_particles *p, const size_t *idx, size
       double t = (t0 + d * step) * M_PI / 180.0, c = cos(t), s = sin(t);
       double e[3] = {c * u[0] + s * v[0], c * u[1] + s * v[1], c * u[2] + s * v[2]};
       double w = half_width(p, idx, n, o->com, e);
-      if (w > best) { best = w; bt = t0 + d * step; }
+      if (w > best) {
+        best = w;
+        bt = t0 + d * step;
+      }
     }
   }
   double c = cos(bt * M_PI / 180.0), s = sin(bt * M_PI / 180.0);
@@ -241,19 +262,25 @@ static void extent_axes(const eng_particles *p, const size_t *idx, size_t n, eng
   /* the smallest moment is the longest axis, but sort anyway: a >= b >= c by definition */
   for (int i = 0; i < 2; i++) {
     for (int j = i + 1; j < 3; j++) {
-      if (half[j] > half[i]) { double t = half[i]; half[i] = half[j]; half[j] = t; }
+      if (half[j] > half[i]) {
+        double t = half[i];
+        half[i] = half[j];
+        half[j] = t;
+      }
     }
   }
-  o->a = half[0]; o->b = half[1]; o->c = half[2];
+  o->a = half[0];
+  o->b = half[1];
+  o->c = half[2];
 }
 
 eng_status eng_shape_compute(const eng_particles *p, const size_t *idx, size_t n,
-                             const eng_analysis_params *ap, eng_shape *o,
-                             char *err, size_t errlen)
+                             const eng_analysis_params *ap, eng_shape *o, char *err, size_t errlen)
 {
   memset(o, 0, sizeof *o);
   if (n == 0 || (!idx && n > p->n)) {
-    if (err) snprintf(err, errlen, "shape: the particle set is empty or n = %zu exceeds %zu", n, p->n);
+    if (err)
+      snprintf(err, errlen, "shape: the particle set is empty or n = %zu exceeds %zu", n, p->n);
     return ENG_ERR_STATE;
   }
   for (size_t k = 0; idx && k < n; k++) {
@@ -289,7 +316,8 @@ eng_status eng_shape_compute(const eng_particles *p, const size_t *idx, size_t n
   o->rot_index = wl > 0.0 ? rotation_index(o->moments, l2 / wl, ap->spin_degenerate) : 1.0;
   double wxl[3] = {o->w[1] * o->L[2] - o->w[2] * o->L[1], o->w[2] * o->L[0] - o->w[0] * o->L[2],
                    o->w[0] * o->L[1] - o->w[1] * o->L[0]};
-  o->spin_angle = wl > 0.0 ? atan2(sqrt(wxl[0] * wxl[0] + wxl[1] * wxl[1] + wxl[2] * wxl[2]), wl) : 0.0;
+  o->spin_angle =
+      wl > 0.0 ? atan2(sqrt(wxl[0] * wxl[0] + wxl[1] * wxl[1] + wxl[2] * wxl[2]), wl) : 0.0;
   /* both: the index alone is ill-conditioned for near-spheres (L off the principal axes
    * of an almost isotropic tensor), where w stays parallel to L */
   o->tumbling = fabs(o->rot_index) < 1.0 - ap->tumble_tol && o->spin_angle > ap->tumble_angle;

@@ -21,8 +21,7 @@ void eng_config_default(eng_config *cfg)
   cfg->grav_every = 1;
 }
 
-static eng_status cfg_bad(char *err, size_t errlen, const char *field, const char *want,
-                          double got)
+static eng_status cfg_bad(char *err, size_t errlen, const char *field, const char *want, double got)
 {
   if (err) snprintf(err, errlen, "%s: must be %s, got %g", field, want, got);
   return ENG_ERR_CONFIG;
@@ -31,8 +30,7 @@ static eng_status cfg_bad(char *err, size_t errlen, const char *field, const cha
 #define FIN_GE0(v) (isfinite(v) && (v) >= 0)
 #define FIN_GT0(v) (isfinite(v) && (v) > 0)
 
-eng_status eng_config_check(const eng_config *cfg, const eng_particles *p, char *err,
-                            size_t errlen)
+eng_status eng_config_check(const eng_config *cfg, const eng_particles *p, char *err, size_t errlen)
 {
   eng_status st = eng_material_check(&cfg->mat, err, errlen);
   if (st) return st;
@@ -58,13 +56,18 @@ eng_status eng_config_check(const eng_config *cfg, const eng_particles *p, char 
   if (cfg->tide != 0 && cfg->tide != 1)
     return cfg_bad(err, errlen, "cfg.tide", "0 or 1", (double)cfg->tide);
   if (cfg->tide) {
-    if (!FIN_GT0(cfg->orbit.gm)) return cfg_bad(err, errlen, "cfg.orbit.gm", "finite and > 0 m^3/s^2", cfg->orbit.gm);
-    if (!FIN_GT0(cfg->orbit.q)) return cfg_bad(err, errlen, "cfg.orbit.q", "finite and > 0 m", cfg->orbit.q);
-    if (!FIN_GE0(cfg->orbit.e)) return cfg_bad(err, errlen, "cfg.orbit.e", "finite and >= 0", cfg->orbit.e);
-    if (!isfinite(cfg->orbit.t_peri)) return cfg_bad(err, errlen, "cfg.orbit.t_peri", "finite", cfg->orbit.t_peri);
+    if (!FIN_GT0(cfg->orbit.gm))
+      return cfg_bad(err, errlen, "cfg.orbit.gm", "finite and > 0 m^3/s^2", cfg->orbit.gm);
+    if (!FIN_GT0(cfg->orbit.q))
+      return cfg_bad(err, errlen, "cfg.orbit.q", "finite and > 0 m", cfg->orbit.q);
+    if (!FIN_GE0(cfg->orbit.e))
+      return cfg_bad(err, errlen, "cfg.orbit.e", "finite and >= 0", cfg->orbit.e);
+    if (!isfinite(cfg->orbit.t_peri))
+      return cfg_bad(err, errlen, "cfg.orbit.t_peri", "finite", cfg->orbit.t_peri);
   }
   if (!isfinite(cfg->t0)) return cfg_bad(err, errlen, "cfg.t0", "finite", cfg->t0);
-  if (!FIN_GE0(cfg->v_max)) return cfg_bad(err, errlen, "cfg.v_max", "finite and >= 0 m/s (0 = off)", cfg->v_max);
+  if (!FIN_GE0(cfg->v_max))
+    return cfg_bad(err, errlen, "cfg.v_max", "finite and >= 0 m/s (0 = off)", cfg->v_max);
   st = eng_particles_check(p, err, errlen);
   if (st) return st;
   double tc = eng_contact_time(&cfg->mat, p);
@@ -84,8 +87,8 @@ eng_status eng_config_check(const eng_config *cfg, const eng_particles *p, char 
 static void free_arrays(eng_sim *sim)
 {
   eng_particles_free(&sim->p);
-  double **d[] = {&sim->im, &sim->iI, &sim->mob, &sim->kr, &sim->x0, &sim->y0, &sim->z0,
-                  &sim->asx, &sim->asy, &sim->asz, &sim->tmp};
+  double **d[] = {&sim->im, &sim->iI,  &sim->mob, &sim->kr,  &sim->x0, &sim->y0,
+                  &sim->z0, &sim->asx, &sim->asy, &sim->asz, &sim->tmp};
   for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
     free(*d[k]);
     *d[k] = NULL;
@@ -123,16 +126,17 @@ static eng_status setup(eng_sim *sim, const eng_particles *p)
   size_t n = p->n;
   eng_status st = eng_particles_alloc(&sim->p, n, NULL, 0);
   if (st) return st;
-  const double *src[] = {p->x, p->y, p->z, p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
-                         p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m, p->s};
-  double *dst[] = {sim->p.x, sim->p.y, sim->p.z, sim->p.vx, sim->p.vy, sim->p.vz,
+  const double *src[] = {p->x,  p->y,  p->z,  p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
+                         p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m,  p->s};
+  double *dst[] = {sim->p.x,  sim->p.y,  sim->p.z,  sim->p.vx, sim->p.vy, sim->p.vz,
                    sim->p.wx, sim->p.wy, sim->p.wz, sim->p.fx, sim->p.fy, sim->p.fz,
-                   sim->p.tx, sim->p.ty, sim->p.tz, sim->p.m, sim->p.s};
-  for (size_t k = 0; k < sizeof src / sizeof src[0]; k++) memcpy(dst[k], src[k], n * sizeof(double));
+                   sim->p.tx, sim->p.ty, sim->p.tz, sim->p.m,  sim->p.s};
+  for (size_t k = 0; k < sizeof src / sizeof src[0]; k++)
+    memcpy(dst[k], src[k], n * sizeof(double));
   memcpy(sim->p.fixed, p->fixed, n);
   memcpy(sim->p.id, p->id, n * sizeof *p->id);
-  double **d[] = {&sim->im, &sim->iI, &sim->mob, &sim->x0, &sim->y0, &sim->z0,
-                  &sim->asx, &sim->asy, &sim->asz, &sim->tmp};
+  double **d[] = {&sim->im, &sim->iI,  &sim->mob, &sim->x0,  &sim->y0,
+                  &sim->z0, &sim->asx, &sim->asy, &sim->asz, &sim->tmp};
   int bad = 0;
   sim->kr = aligned_alloc(64, n * ENG_KR * sizeof(double));
   bad |= sim->kr == NULL;
@@ -165,8 +169,9 @@ static eng_status check_ids(const eng_particles *p, char *err, size_t errlen)
   qsort(ids, p->n, sizeof *ids, cmp_u64);
   for (size_t k = 1; k < p->n; k++)
     if (ids[k] == ids[k - 1]) {
-      if (err) snprintf(err, errlen, "particles.id: must be unique, id %llu appears twice",
-                        (unsigned long long)ids[k]);
+      if (err)
+        snprintf(err, errlen, "particles.id: must be unique, id %llu appears twice",
+                 (unsigned long long)ids[k]);
       free(ids);
       return ENG_ERR_CONFIG;
     }
@@ -181,8 +186,8 @@ static double auto_skin(const eng_particles *p)
   return 0.1 * smin;
 }
 
-eng_status eng_sim_new(eng_sim **out, const eng_config *cfg, const eng_particles *p,
-                       char *err, size_t errlen)
+eng_status eng_sim_new(eng_sim **out, const eng_config *cfg, const eng_particles *p, char *err,
+                       size_t errlen)
 {
   *out = NULL;
   eng_status st = eng_config_check(cfg, p, err, errlen);
@@ -289,8 +294,8 @@ size_t eng_sim_memory_bytes(const eng_sim *sim)
 
 /* ---- diagnostics ------------------------------------------------------------------- */
 
-static void cross_add(double *l, double m, double rx, double ry, double rz, double vx,
-                      double vy, double vz)
+static void cross_add(double *l, double m, double rx, double ry, double rz, double vx, double vy,
+                      double vz)
 {
   l[0] += m * (ry * vz - rz * vy);
   l[1] += m * (rz * vx - rx * vz);
@@ -310,8 +315,9 @@ void eng_sim_energy(const eng_sim *sim, eng_energy *e)
     e->kin_trans += 0.5 * m * v2;
     e->kin_rot += 0.5 * I * w2;
     double r = sqrt(p->x[i] * p->x[i] + p->y[i] * p->y[i] + p->z[i] * p->z[i]);
-    e->external += -m * (sim->cfg.g[0] * p->x[i] + sim->cfg.g[1] * p->y[i] +
-                         sim->cfg.g[2] * p->z[i]) + m * c * r;
+    e->external +=
+        -m * (sim->cfg.g[0] * p->x[i] + sim->cfg.g[1] * p->y[i] + sim->cfg.g[2] * p->z[i]) +
+        m * c * r;
     e->mass += m;
     e->com[0] += m * p->x[i];
     e->com[1] += m * p->y[i];
@@ -376,8 +382,8 @@ size_t eng_sim_contacts(const eng_sim *sim, const eng_contact_rec **recs)
   return nr;
 }
 
-static eng_status apply_records(eng_sim *sim, const eng_contact_rec *recs, size_t nrec,
-                                char *err, size_t errlen)
+static eng_status apply_records(eng_sim *sim, const eng_contact_rec *recs, size_t nrec, char *err,
+                                size_t errlen)
 {
   size_t n = sim->p.n;
   eng_id_index *t = eng_id_index_build(&sim->p);
@@ -391,8 +397,7 @@ static eng_status apply_records(eng_sim *sim, const eng_contact_rec *recs, size_
                   : eng_pairs_find(pr, (uint32_t)ib, (uint32_t)ia);
     if (k < 0) {
       if (err)
-        snprintf(err, errlen,
-                 "contact record %zu (ids %llu, %llu): %s", r,
+        snprintf(err, errlen, "contact record %zu (ids %llu, %llu): %s", r,
                  (unsigned long long)recs[r].id_a, (unsigned long long)recs[r].id_b,
                  ia < 0 || ib < 0 ? "unknown particle id" : "the particles are not neighbours");
       free(t);
@@ -400,8 +405,8 @@ static eng_status apply_records(eng_sim *sim, const eng_contact_rec *recs, size_
     }
     double sg = ia < ib ? 1.0 : -1.0;
     const eng_contact_rec *c = &recs[r];
-    double v[ENG_H_COUNT] = {c->s[0], c->s[1], c->s[2], c->theta_r[0], c->theta_r[1],
-                             c->theta_r[2], c->theta_t, c->n_old[0], c->n_old[1], c->n_old[2]};
+    double v[ENG_H_COUNT] = {c->s[0],       c->s[1],    c->s[2],     c->theta_r[0], c->theta_r[1],
+                             c->theta_r[2], c->theta_t, c->n_old[0], c->n_old[1],   c->n_old[2]};
     for (int q = 0; q < ENG_H_COUNT; q++) pr->h[q][k] = q == ENG_H_TT ? v[q] : sg * v[q];
   }
   free(t);
@@ -413,8 +418,9 @@ eng_status eng_sim_restore(eng_sim *sim, const eng_particles *p, double t, long 
                            const eng_contact_rec *recs, size_t nrec, char *err, size_t errlen)
 {
   if (step < 0 || step % sim->sync != 0) {
-    if (err) snprintf(err, errlen, "restore: step %ld is not a sync point (interval %ld)",
-                      step, sim->sync);
+    if (err)
+      snprintf(err, errlen, "restore: step %ld is not a sync point (interval %ld)", step,
+               sim->sync);
     return ENG_ERR_STATE;
   }
   if (!isfinite(t)) {

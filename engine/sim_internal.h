@@ -8,10 +8,33 @@
 /* Contact history per listed pair (docs/design.md section 7), one array per component so that
  * the contact kernel streams them. n_old = 0 marks a pair not touching at the last
  * evaluation (a live contact has |n_old| = 1). */
-enum { ENG_KR_X, ENG_KR_Y, ENG_KR_Z, ENG_KR_S, ENG_KR_VX, ENG_KR_VY, ENG_KR_VZ, ENG_KR_IM,
-       ENG_KR_WX, ENG_KR_WY, ENG_KR_WZ, ENG_KR = 16 };
-enum { ENG_H_SX, ENG_H_SY, ENG_H_SZ, ENG_H_RX, ENG_H_RY, ENG_H_RZ, ENG_H_TT,
-       ENG_H_NX, ENG_H_NY, ENG_H_NZ, ENG_H_COUNT };
+enum {
+  ENG_KR_X,
+  ENG_KR_Y,
+  ENG_KR_Z,
+  ENG_KR_S,
+  ENG_KR_VX,
+  ENG_KR_VY,
+  ENG_KR_VZ,
+  ENG_KR_IM,
+  ENG_KR_WX,
+  ENG_KR_WY,
+  ENG_KR_WZ,
+  ENG_KR = 16
+};
+enum {
+  ENG_H_SX,
+  ENG_H_SY,
+  ENG_H_SZ,
+  ENG_H_RX,
+  ENG_H_RY,
+  ENG_H_RZ,
+  ENG_H_TT,
+  ENG_H_NX,
+  ENG_H_NY,
+  ENG_H_NZ,
+  ENG_H_COUNT
+};
 
 /* Verlet list: pairs (i, j), i < j, within s_i + s_j + skin at the build, sorted by
  * (i, j) so that the force sum has one canonical order whatever the skin. */
@@ -39,34 +62,34 @@ typedef struct eng_grid {
 struct eng_sim {
   eng_config cfg;
   eng_particles p;
-  double *im, *iI, *mob;       /* 1/m, 1/(0.4 m s^2), 1 (free) or 0 (fixed) */
-  double *kr;                  /* per particle ENG_KR doubles for the contact kernel:
+  double *im, *iI, *mob;   /* 1/m, 1/(0.4 m s^2), 1 (free) or 0 (fixed) */
+  double *kr;              /* per particle ENG_KR doubles for the contact kernel:
                                   x, y, z, s, predicted v (damping terms), 1/m, predicted w;
                                   one record per particle keeps a pair's reads on 2 lines */
-  double *x0, *y0, *z0;        /* positions at the last list build */
-  double *asx, *asy, *asz;     /* slow accelerations of the last slow evaluation */
-  double *tmp;                 /* n scratch doubles (permutations) */
-  uint32_t *perm, *iperm;      /* scratch: new -> old index, old -> new */
-  void *sortbuf;               /* scratch: eng_sfc_scratch_bytes(n) */
+  double *x0, *y0, *z0;    /* positions at the last list build */
+  double *asx, *asy, *asz; /* slow accelerations of the last slow evaluation */
+  double *tmp;             /* n scratch doubles (permutations) */
+  uint32_t *perm, *iperm;  /* scratch: new -> old index, old -> new */
+  void *sortbuf;           /* scratch: eng_sfc_scratch_bytes(n) */
   eng_slow *slow;
   int slow_on;
   eng_grid grid;
   eng_pairs pairs, pairs_old;
-  eng_contact_rec *recs;       /* export buffer, cap = pairs.cap */
+  eng_contact_rec *recs; /* export buffer, cap = pairs.cap */
   size_t recs_cap;
-  int simd;                    /* 1: AVX-512 contact kernel (same bits as the scalar one) */
+  int simd; /* 1: AVX-512 contact kernel (same bits as the scalar one) */
   double skin, smax;
-  long sync;                   /* sync interval, steps */
-  double t, t_base;            /* t = t_base + (step - step_base) h */
+  long sync;        /* sync interval, steps */
+  double t, t_base; /* t = t_base + (step - step_base) h */
   long step, step_base;
   int need_rebuild;
-  double cn_coef, cs_coef;     /* C_N / sqrt(mu), C_S / sqrt(mu) */
-  double max_ov;               /* since reset */
-  double last_max_ov;          /* of the last evaluation */
+  double cn_coef, cs_coef; /* C_N / sqrt(mu), C_S / sqrt(mu) */
+  double max_ov;           /* since reset */
+  double last_max_ov;      /* of the last evaluation */
   long n_warn;
   size_t n_contacts;
   long n_rebuilds;
-  double t_nb, t_ct, t_in;     /* timers, s */
+  double t_nb, t_ct, t_in; /* timers, s */
 };
 
 double eng_min_reduced_mass(const eng_particles *p);
@@ -77,8 +100,8 @@ void eng_pairs_free(eng_pairs *pr);
 eng_status eng_pairs_reserve(eng_pairs *pr, size_t cap);
 /* Builds pr (sorted (i, j), history zeroed) from the positions of p. Pairs of two fixed
  * particles are left out. */
-eng_status eng_neighbors_build(eng_grid *g, eng_pairs *pr, const eng_particles *p,
-                               double skin, double smax);
+eng_status eng_neighbors_build(eng_grid *g, eng_pairs *pr, const eng_particles *p, double skin,
+                               double smax);
 size_t eng_grid_bytes(const eng_grid *g);
 
 /* history.c: moves the history of the live contacts of `old` into `nw`; iperm maps old

@@ -37,8 +37,8 @@ double eng_approach_ratio(double m_planet, double m_body, double r_body, double 
   return 2.0 * (m_planet / m_body) * x * x * x;
 }
 
-double eng_approach_switch_distance(double m_planet, double m_body, double r_body,
-                                    double f, double k_dlimit, double d_limit)
+double eng_approach_switch_distance(double m_planet, double m_body, double r_body, double f,
+                                    double k_dlimit, double d_limit)
 {
   double d = 0;
   if (f > 0) d = r_body * cbrt(2.0 * m_planet / (f * m_body));
@@ -51,8 +51,7 @@ eng_status eng_approach_switch_time(const eng_orbit *o, double d_switch, double 
 {
   if (!(isfinite(d_switch) && d_switch > o->q)) {
     if (err)
-      snprintf(err, errlen,
-               "approach switch distance: must be > periapse q = %.6g m, got %.6g m",
+      snprintf(err, errlen, "approach switch distance: must be > periapse q = %.6g m, got %.6g m",
                o->q, d_switch);
     return ENG_ERR_CONFIG;
   }
@@ -135,7 +134,9 @@ eng_status eng_rigid_init(eng_rigid *rb, const eng_particles *p, const size_t *i
     v[2] += p->m[i] * p->vz[i];
   }
   if (!(m > 0) || !isfinite(m)) {
-    if (err) snprintf(err, errlen, "rigid body: needs free particles of finite positive mass, got total %g kg", m);
+    if (err)
+      snprintf(err, errlen,
+               "rigid body: needs free particles of finite positive mass, got total %g kg", m);
     return ENG_ERR_CONFIG;
   }
   for (int a = 0; a < 3; a++) {
@@ -215,7 +216,8 @@ void eng_rigid_advance(eng_rigid *rb, double dt)
   double hs = dt / (double)n;
   double *q = rb->q;
   for (long s = 0; s < n; s++) {
-    if (rb->poll && s % ENG_POLL_EVERY == 0 && s > 0 && rb->poll((double)s / (double)n, rb->poll_user)) {
+    if (rb->poll && s % ENG_POLL_EVERY == 0 && s > 0 &&
+        rb->poll((double)s / (double)n, rb->poll_user)) {
       rb->stopped = 1;
       return;
     }
@@ -308,8 +310,11 @@ eng_status eng_rigid_status(const eng_rigid *rb, const char *what, double dt, ch
     return ENG_STOPPED;
   }
   if (rb->stopped) {
-    if (err) snprintf(err, errlen, "%s: rotating the body rigidly over %.4g s would take more than %.0e RK4 sub-steps of %g rad",
-                      what, dt, ENG_RIGID_MAX_SUBSTEPS, rb->max_angle > 0 ? rb->max_angle : 1e-3);
+    if (err)
+      snprintf(err, errlen,
+               "%s: rotating the body rigidly over %.4g s would take more than %.0e RK4 sub-steps "
+               "of %g rad",
+               what, dt, ENG_RIGID_MAX_SUBSTEPS, rb->max_angle > 0 ? rb->max_angle : 1e-3);
     return ENG_ERR_CONFIG;
   }
   return ENG_OK;
@@ -317,8 +322,7 @@ eng_status eng_rigid_status(const eng_rigid *rb, const char *what, double dt, ch
 
 /* ---- the one call for a scene ------------------------------------------------------ */
 
-eng_status eng_approach_skip(eng_sim *sim, double t_switch, long *skipped, char *err,
-                             size_t errlen)
+eng_status eng_approach_skip(eng_sim *sim, double t_switch, long *skipped, char *err, size_t errlen)
 {
   return eng_approach_skip_poll(sim, t_switch, NULL, NULL, skipped, err, errlen);
 }
@@ -328,8 +332,9 @@ eng_status eng_approach_skip_poll(eng_sim *sim, double t_switch, eng_poll_fn pol
 {
   *skipped = 0;
   if (!eng_sim_at_sync(sim)) {
-    if (err) snprintf(err, errlen, "approach skip: the sim is not at a sync point (step %ld)",
-                      eng_sim_step_count(sim));
+    if (err)
+      snprintf(err, errlen, "approach skip: the sim is not at a sync point (step %ld)",
+               eng_sim_step_count(sim));
     return ENG_ERR_STATE;
   }
   double h = eng_sim_config(sim)->h, t = eng_sim_time(sim);
@@ -358,8 +363,8 @@ eng_status eng_approach_skip_poll(eng_sim *sim, double t_switch, eng_poll_fn pol
   if (st == ENG_OK) {
     eng_rigid_apply(&rb, &q, &q, NULL, 0);
     eng_rigid_apply_records(&rb, recs, nrec);
-    st = eng_sim_restore(sim, &q, t + (double)k * h, eng_sim_step_count(sim) + k, recs, nrec,
-                         err, errlen);
+    st = eng_sim_restore(sim, &q, t + (double)k * h, eng_sim_step_count(sim) + k, recs, nrec, err,
+                         errlen);
     if (st == ENG_OK) *skipped = k;
   }
   free(recs);

@@ -93,8 +93,8 @@ static double time_within(const eng_orbit *o, double t, double rc)
   return fmax(t, tp - dt);
 }
 
-int eng_depart_clear(const eng_particles *p, const eng_clumps *cl, double G, double t,
-                     double t_end, size_t *blocker)
+int eng_depart_clear(const eng_particles *p, const eng_clumps *cl, double G, double t, double t_end,
+                     size_t *blocker)
 {
   if (blocker) *blocker = 0;
   if (cl->nclumps < 1) return 0;
@@ -153,9 +153,9 @@ static void com_motion(const eng_particles *q, const eng_clumps *cl, size_t c,
 
 /* Carries clump c of q (state of time t) to t + dt as a rigid body in place; its rotation
  * goes to rot. A single particle only moves (a sphere's spin needs no orientation). */
-static eng_status carry(eng_particles *q, const eng_clumps *cl, size_t c,
-                        const eng_clump_body *lr, double G, double t, double dt,
-                        eng_poll_fn poll, void *user, double rot[3][3], char *err, size_t errlen)
+static eng_status carry(eng_particles *q, const eng_clumps *cl, size_t c, const eng_clump_body *lr,
+                        double G, double t, double dt, eng_poll_fn poll, void *user,
+                        double rot[3][3], char *err, size_t errlen)
 {
   size_t n = cl->start[c + 1] - cl->start[c];
   const size_t *mem = cl->member + cl->start[c];
@@ -227,8 +227,9 @@ eng_status eng_depart_skip_poll(eng_sim *sim, double t_end, eng_poll_fn poll, vo
 {
   *skipped = 0;
   if (!eng_sim_at_sync(sim)) {
-    if (err) snprintf(err, errlen, "departure skip: the sim is not at a sync point (step %ld)",
-                      eng_sim_step_count(sim));
+    if (err)
+      snprintf(err, errlen, "departure skip: the sim is not at a sync point (step %ld)",
+               eng_sim_step_count(sim));
     return ENG_ERR_STATE;
   }
   double t = eng_sim_time(sim);

@@ -25,13 +25,13 @@ static eng_status bad(char *err, size_t errlen, const char *field, const char *w
   return ENG_ERR_CONFIG;
 }
 
-eng_status eng_settle_init(eng_settle *s, const eng_settle_params *par, char *err,
-                           size_t errlen)
+eng_status eng_settle_init(eng_settle *s, const eng_settle_params *par, char *err, size_t errlen)
 {
   const double tol[3] = {par->tol_m, par->tol_eps, par->tol_p};
   static const char *tname[3] = {"settle.tol_m", "settle.tol_eps", "settle.tol_p"};
   for (int k = 0; k < 3; k++)
-    if (!(isfinite(tol[k]) && tol[k] > 0)) return bad(err, errlen, tname[k], "finite and > 0", tol[k]);
+    if (!(isfinite(tol[k]) && tol[k] > 0))
+      return bad(err, errlen, tname[k], "finite and > 0", tol[k]);
   if (!(isfinite(par->window) && par->window > 0))
     return bad(err, errlen, "settle.window", "finite and > 0 s", par->window);
   if (!(isfinite(par->ke_frac) && par->ke_frac > 0 && par->ke_frac <= 1))
@@ -76,8 +76,8 @@ static int window_test(const eng_settle *s, const eng_settle_sample *x, int use_
   return x->ke <= P->ke_frac * s->ke_peak || x->ke <= P->ke_floor;
 }
 
-eng_status eng_settle_feed(eng_settle *s, const eng_settle_sample *x,
-                           eng_settle_verdict *verdict, char *err, size_t errlen)
+eng_status eng_settle_feed(eng_settle *s, const eng_settle_sample *x, eng_settle_verdict *verdict,
+                           char *err, size_t errlen)
 {
   *verdict = ENG_SETTLE_RUNNING;
   const double v[5] = {x->t, x->m, x->eps, x->p, x->ke};
@@ -89,7 +89,8 @@ eng_status eng_settle_feed(eng_settle *s, const eng_settle_sample *x,
   if (s->count > 0) {
     double tl = nth(s, s->count - 1)->t;
     if (!(x->t > tl)) {
-      if (err) snprintf(err, errlen, "settle sample t: must increase, got %.9g after %.9g", x->t, tl);
+      if (err)
+        snprintf(err, errlen, "settle sample t: must increase, got %.9g after %.9g", x->t, tl);
       return ENG_ERR_CONFIG;
     }
   }
@@ -98,8 +99,10 @@ eng_status eng_settle_feed(eng_settle *s, const eng_settle_sample *x,
   if (s->count < ENG_SETTLE_CAP) s->count++;
   s->ke_peak = fmax(s->ke_peak, x->ke);
   s->fed++;
-  if (window_test(s, x, 1)) *verdict = ENG_SETTLE_SETTLED;
-  else if (x->t >= s->par.t_max) *verdict = ENG_SETTLE_TIMEOUT;
+  if (window_test(s, x, 1))
+    *verdict = ENG_SETTLE_SETTLED;
+  else if (x->t >= s->par.t_max)
+    *verdict = ENG_SETTLE_TIMEOUT;
   return ENG_OK;
 }
 

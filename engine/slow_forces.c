@@ -28,14 +28,13 @@ struct eng_slow {
   eng_orbit orbit;
   eng_tree *tree;
   int need_build;
-  double work0;     /* walk work right after the last build */
-  double excess;    /* accumulated excess work since, in walks */
-  double pot;       /* W of the last call, J */
+  double work0;  /* walk work right after the last build */
+  double excess; /* accumulated excess work since, in walks */
+  double pot;    /* W of the last call, J */
   long evals, builds, refits;
 };
 
-eng_status eng_slow_new(eng_slow **out, const eng_config *cfg, size_t n, char *err,
-                        size_t errlen)
+eng_status eng_slow_new(eng_slow **out, const eng_config *cfg, size_t n, char *err, size_t errlen)
 {
   (void)n;
   *out = NULL;
@@ -55,7 +54,10 @@ eng_status eng_slow_new(eng_slow **out, const eng_config *cfg, size_t n, char *e
   s->need_build = 1;
   if (s->kind == ENG_GRAVITY_TREE) {
     st = eng_tree_new(&s->tree, err, errlen);
-    if (st != ENG_OK) { free(s); return st; }
+    if (st != ENG_OK) {
+      free(s);
+      return st;
+    }
   }
   *out = s;
   return ENG_OK;
@@ -74,8 +76,8 @@ static eng_status tree_accel(eng_slow *s, const eng_particles *p, double *ax, do
   eng_tree_stats ts;
   eng_tree_get_stats(s->tree, &ts);
   int build = s->need_build || ts.n != p->n;
-  eng_status st = build ? eng_tree_build(s->tree, p, err, errlen)
-                        : eng_tree_refit(s->tree, p, err, errlen);
+  eng_status st =
+      build ? eng_tree_build(s->tree, p, err, errlen) : eng_tree_refit(s->tree, p, err, errlen);
   if (st != ENG_OK) return st;
   st = eng_tree_accel(s->tree, p, s->G, s->theta, ax, ay, az, &s->pot, err, errlen);
   if (st != ENG_OK) return st;
@@ -93,17 +95,15 @@ static eng_status tree_accel(eng_slow *s, const eng_particles *p, double *ax, do
   return ENG_OK;
 }
 
-eng_status eng_slow_accel(eng_slow *s, const eng_particles *p, double t, double *ax,
-                          double *ay, double *az, char *err, size_t errlen)
+eng_status eng_slow_accel(eng_slow *s, const eng_particles *p, double t, double *ax, double *ay,
+                          double *az, char *err, size_t errlen)
 {
   eng_status st = ENG_OK;
   s->evals++;
   s->pot = 0.0;
   if (p->n == 0) return ENG_OK;
   switch (s->kind) {
-  case ENG_GRAVITY_TREE:
-    st = tree_accel(s, p, ax, ay, az, err, errlen);
-    break;
+  case ENG_GRAVITY_TREE: st = tree_accel(s, p, ax, ay, az, err, errlen); break;
   case ENG_GRAVITY_DIRECT:
     st = eng_gravity_direct(p, s->G, ax, ay, az, &s->pot, err, errlen);
     break;

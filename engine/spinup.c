@@ -21,7 +21,9 @@ static void set_rotation(const eng_pile_params *pp, eng_particles *p)
     p->vx[i] = w[1] * p->z[i] - w[2] * p->y[i];
     p->vy[i] = w[2] * p->x[i] - w[0] * p->z[i];
     p->vz[i] = w[0] * p->y[i] - w[1] * p->x[i];
-    p->wx[i] = w[0]; p->wy[i] = w[1]; p->wz[i] = w[2];
+    p->wx[i] = w[0];
+    p->wy[i] = w[1];
+    p->wz[i] = w[2];
   }
 }
 
@@ -44,8 +46,14 @@ eng_status eng_pile_spinup(const eng_pile_params *pp, eng_particles *p, eng_pile
   double mass = 0.0;
   for (size_t i = 0; i < p->n; i++) mass += p->m[i];
   double escale = ENG_G * mass * mass / pp->body_radius;
-  eng_pile_settle_opts o = {"spin-up", pp->settle_min, pp->settle_max, pp->settle_frac * escale,
-                            pp->settle_drag, 10L * pp->grav_every, 0.0, 0};
+  eng_pile_settle_opts o = {"spin-up",
+                            pp->settle_min,
+                            pp->settle_max,
+                            pp->settle_frac * escale,
+                            pp->settle_drag,
+                            10L * pp->grav_every,
+                            0.0,
+                            0};
   double t = 0.0, ke = 0.0;
   st = eng_pile_settle(sim, &o, cb, user, &t, &ke, err, errlen);
   if (st == ENG_ERR_PHYSICAL && err) { /* a spin the body cannot hold: say so */

@@ -12,8 +12,8 @@
 #include <math.h>
 #include "engine.h"
 
-void eng_tide_accel(const eng_orbit *o, double t, const eng_particles *p, double *ax,
-                    double *ay, double *az)
+void eng_tide_accel(const eng_orbit *o, double t, const eng_particles *p, double *ax, double *ay,
+                    double *az)
 {
   double R[3];
   eng_orbit_state(o, t, R, NULL);

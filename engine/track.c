@@ -11,8 +11,7 @@ static int u64_cmp(const void *pa, const void *pb)
   return (a > b) - (a < b);
 }
 
-eng_status eng_track_new(eng_track *t, const uint64_t *ids, size_t n, char *err,
-                         size_t errlen)
+eng_status eng_track_new(eng_track *t, const uint64_t *ids, size_t n, char *err, size_t errlen)
 {
   memset(t, 0, sizeof *t);
   if (n == 0) {
@@ -30,8 +29,7 @@ eng_status eng_track_new(eng_track *t, const uint64_t *ids, size_t n, char *err,
   qsort(t->ids, n, sizeof *t->ids, u64_cmp);
   for (size_t k = 1; k < n; k++) {
     if (t->ids[k] == t->ids[k - 1]) {
-      if (err) snprintf(err, errlen, "track: id %llu appears twice",
-                        (unsigned long long)t->ids[k]);
+      if (err) snprintf(err, errlen, "track: id %llu appears twice", (unsigned long long)t->ids[k]);
       eng_track_free(t);
       return ENG_ERR_CONFIG;
     }
@@ -40,13 +38,16 @@ eng_status eng_track_new(eng_track *t, const uint64_t *ids, size_t n, char *err,
   return ENG_OK;
 }
 
-eng_status eng_track_from_clump(eng_track *t, const eng_particles *p,
-                                const eng_clumps *c, size_t k, char *err, size_t errlen)
+eng_status eng_track_from_clump(eng_track *t, const eng_particles *p, const eng_clumps *c, size_t k,
+                                char *err, size_t errlen)
 {
   memset(t, 0, sizeof *t);
   if (k >= c->nclumps || c->n != p->n) {
-    if (err) snprintf(err, errlen, "track: clump %zu of %zu (analysis of %zu particles, "
-                      "state has %zu)", k, c->nclumps, c->n, p->n);
+    if (err)
+      snprintf(err, errlen,
+               "track: clump %zu of %zu (analysis of %zu particles, "
+               "state has %zu)",
+               k, c->nclumps, c->n, p->n);
     return ENG_ERR_STATE;
   }
   size_t n = c->start[k + 1] - c->start[k];
@@ -67,14 +68,16 @@ static size_t find_id(const uint64_t *ids, size_t n, uint64_t id)
   while (lo < hi) {
     size_t mid = lo + (hi - lo) / 2;
     if (ids[mid] == id) return mid;
-    if (ids[mid] < id) lo = mid + 1; else hi = mid;
+    if (ids[mid] < id)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   return SIZE_MAX;
 }
 
-eng_status eng_track_shape(eng_track *t, const eng_particles *p,
-                           const eng_analysis_params *ap, eng_shape *out,
-                           char *err, size_t errlen)
+eng_status eng_track_shape(eng_track *t, const eng_particles *p, const eng_analysis_params *ap,
+                           eng_shape *out, char *err, size_t errlen)
 {
   /* idx[r] is the particle holding the r-th smallest tracked id: sums then run in id
    * order whatever the particle order in memory */
@@ -87,8 +90,9 @@ eng_status eng_track_shape(eng_track *t, const eng_particles *p,
   for (size_t r = 0; r < t->n; r++) missing += t->idx[r] == SIZE_MAX;
   if (missing) {
     memset(out, 0, sizeof *out);
-    if (err) snprintf(err, errlen, "track: %zu of the %zu tracked ids are not in this state",
-                      missing, t->n);
+    if (err)
+      snprintf(err, errlen, "track: %zu of the %zu tracked ids are not in this state", missing,
+               t->n);
     return ENG_ERR_STATE;
   }
   return eng_shape_compute(p, t->idx, t->n, ap, out, err, errlen);
@@ -97,6 +101,7 @@ eng_status eng_track_shape(eng_track *t, const eng_particles *p,
 void eng_track_free(eng_track *t)
 {
   if (!t) return;
-  free(t->ids); free(t->idx);
+  free(t->ids);
+  free(t->idx);
   memset(t, 0, sizeof *t);
 }

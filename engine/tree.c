@@ -29,9 +29,17 @@ eng_status eng_tree_new(eng_tree **out, char *err, size_t errlen)
 static void free_particle_arrays(eng_tree *t)
 {
   double **d[] = {&t->x, &t->y, &t->z, &t->m, &t->s, &t->ax, &t->ay, &t->az, &t->phi};
-  for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) { free(*d[k]); *d[k] = NULL; }
-  free(t->perm); free(t->key); free(t->key2); free(t->idx2);
-  t->perm = NULL; t->key = t->key2 = NULL; t->idx2 = NULL;
+  for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
+    free(*d[k]);
+    *d[k] = NULL;
+  }
+  free(t->perm);
+  free(t->key);
+  free(t->key2);
+  free(t->idx2);
+  t->perm = NULL;
+  t->key = t->key2 = NULL;
+  t->idx2 = NULL;
   t->cap = 0;
 }
 
@@ -43,7 +51,9 @@ void eng_tree_free(eng_tree *t)
   free(t->cell);
   free(t->wc);
   for (int k = 0; k < 6; k++) free(t->wv[k]);
-  free(t->wchild); free(t->wnchild); free(t->wcount);
+  free(t->wchild);
+  free(t->wnchild);
+  free(t->wcount);
   for (int k = 0; k < 7; k++) free(t->fmq[k]);
   free(t->group);
   free(t);
@@ -55,14 +65,16 @@ static int reserve_particles(eng_tree *t, size_t n)
   free_particle_arrays(t);
   double **d[] = {&t->x, &t->y, &t->z, &t->m, &t->s, &t->ax, &t->ay, &t->az, &t->phi};
   int bad = 0;
-  for (size_t k = 0; k < sizeof d / sizeof d[0]; k++)
-    bad |= !(*d[k] = malloc(n * sizeof(double)));
+  for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) bad |= !(*d[k] = malloc(n * sizeof(double)));
   t->perm = malloc(n * sizeof *t->perm);
   t->idx2 = malloc(n * sizeof *t->idx2);
   t->key = malloc(n * sizeof *t->key);
   t->key2 = malloc(n * sizeof *t->key2);
   bad |= !t->perm || !t->idx2 || !t->key || !t->key2;
-  if (bad) { free_particle_arrays(t); return -1; }
+  if (bad) {
+    free_particle_arrays(t);
+    return -1;
+  }
   t->cap = n;
   return 0;
 }
@@ -103,9 +115,12 @@ static void morton_keys(eng_tree *t, const eng_particles *p)
   size_t n = p->n;
   double lo[3] = {p->x[0], p->y[0], p->z[0]}, hi[3] = {p->x[0], p->y[0], p->z[0]};
   for (size_t i = 1; i < n; i++) {
-    lo[0] = eng_tree_min(lo[0], p->x[i]); hi[0] = eng_tree_max(hi[0], p->x[i]);
-    lo[1] = eng_tree_min(lo[1], p->y[i]); hi[1] = eng_tree_max(hi[1], p->y[i]);
-    lo[2] = eng_tree_min(lo[2], p->z[i]); hi[2] = eng_tree_max(hi[2], p->z[i]);
+    lo[0] = eng_tree_min(lo[0], p->x[i]);
+    hi[0] = eng_tree_max(hi[0], p->x[i]);
+    lo[1] = eng_tree_min(lo[1], p->y[i]);
+    hi[1] = eng_tree_max(hi[1], p->y[i]);
+    lo[2] = eng_tree_min(lo[2], p->z[i]);
+    hi[2] = eng_tree_max(hi[2], p->z[i]);
   }
   double side = eng_tree_max(hi[0] - lo[0], eng_tree_max(hi[1] - lo[1], hi[2] - lo[2]));
   if (!(side > 0.0)) side = 1.0;
@@ -113,8 +128,7 @@ static void morton_keys(eng_tree *t, const eng_particles *p)
   double scale = cells / side;
   const double top = cells - 1.0;
   for (size_t i = 0; i < n; i++) {
-    double c[3] = {(p->x[i] - lo[0]) * scale, (p->y[i] - lo[1]) * scale,
-                   (p->z[i] - lo[2]) * scale};
+    double c[3] = {(p->x[i] - lo[0]) * scale, (p->y[i] - lo[1]) * scale, (p->z[i] - lo[2]) * scale};
     uint64_t k = 0;
     for (int d = 0; d < 3; d++) {
       double v = c[d] < top ? c[d] : top;
@@ -140,18 +154,28 @@ static void radix_sort(eng_tree *t, size_t n)
       kb[d] = ka[i];
       ib[d] = ia[i];
     }
-    uint64_t *kt = ka; ka = kb; kb = kt;
-    uint32_t *it = ia; ia = ib; ib = it;
+    uint64_t *kt = ka;
+    ka = kb;
+    kb = kt;
+    uint32_t *it = ia;
+    ia = ib;
+    ib = it;
   }
-  t->key = ka; t->key2 = kb; t->perm = ia; t->idx2 = ib;
+  t->key = ka;
+  t->key2 = kb;
+  t->perm = ia;
+  t->idx2 = ib;
 }
 
 static void gather(eng_tree *t, const eng_particles *p)
 {
   for (size_t k = 0; k < t->n; k++) {
     uint32_t i = t->perm[k];
-    t->x[k] = p->x[i]; t->y[k] = p->y[i]; t->z[k] = p->z[i];
-    t->m[k] = p->m[i]; t->s[k] = p->s[i];
+    t->x[k] = p->x[i];
+    t->y[k] = p->y[i];
+    t->z[k] = p->z[i];
+    t->m[k] = p->m[i];
+    t->s[k] = p->s[i];
   }
 }
 
@@ -167,7 +191,7 @@ static int split(eng_tree *t, uint32_t c, int level)
     int shift = 3 * (ENG_TREE_LEVELS - 1 - level);
     uint32_t d0 = (uint32_t)(key[first] >> shift) & 7;
     uint32_t d1 = (uint32_t)(key[first + count - 1] >> shift) & 7;
-    if (d0 == d1) continue;  /* all in one octant: skip the level */
+    if (d0 == d1) continue; /* all in one octant: skip the level */
     uint32_t start[9], nch = 0, i = first;
     for (uint32_t d = d0; d <= d1; d++) {
       uint32_t b = i;
@@ -213,8 +237,7 @@ static int push_group(eng_tree *t, uint32_t first, uint32_t count)
 static int find_groups(eng_tree *t, uint32_t c)
 {
   const eng_tree_cell *cl = &t->cell[c];
-  if (cl->count <= ENG_TREE_GROUP || cl->nchild == 0)
-    return push_group(t, cl->first, cl->count);
+  if (cl->count <= ENG_TREE_GROUP || cl->nchild == 0) return push_group(t, cl->first, cl->count);
   uint32_t first = cl->first, count = 0;
   for (uint32_t k = 0; k < cl->nchild; k++) {
     const eng_tree_cell *ch = &t->cell[t->cell[c].child + k];
@@ -243,9 +266,12 @@ static void group_boxes(eng_tree *t)
     double lo[3] = {t->x[a], t->y[a], t->z[a]}, hi[3] = {t->x[a], t->y[a], t->z[a]};
     double smax = 0.0;
     for (uint32_t k = a; k < b; k++) {
-      lo[0] = eng_tree_min(lo[0], t->x[k]); hi[0] = eng_tree_max(hi[0], t->x[k]);
-      lo[1] = eng_tree_min(lo[1], t->y[k]); hi[1] = eng_tree_max(hi[1], t->y[k]);
-      lo[2] = eng_tree_min(lo[2], t->z[k]); hi[2] = eng_tree_max(hi[2], t->z[k]);
+      lo[0] = eng_tree_min(lo[0], t->x[k]);
+      hi[0] = eng_tree_max(hi[0], t->x[k]);
+      lo[1] = eng_tree_min(lo[1], t->y[k]);
+      hi[1] = eng_tree_max(hi[1], t->y[k]);
+      lo[2] = eng_tree_min(lo[2], t->z[k]);
+      hi[2] = eng_tree_max(hi[2], t->z[k]);
       smax = eng_tree_max(smax, t->s[k]);
     }
     memcpy(gr->lo, lo, sizeof lo);
@@ -257,8 +283,7 @@ static void group_boxes(eng_tree *t)
 static eng_status check_input(const eng_particles *p, char *err, size_t errlen)
 {
   if (p->n == 0 || p->n > UINT32_MAX / 2) {
-    if (err) snprintf(err, errlen, "tree: particle count must be in [1, 2^31), got %zu",
-                      p->n);
+    if (err) snprintf(err, errlen, "tree: particle count must be in [1, 2^31), got %zu", p->n);
     return ENG_ERR_STATE;
   }
   return ENG_OK;
@@ -293,8 +318,11 @@ eng_status eng_tree_build(eng_tree *t, const eng_particles *p, char *err, size_t
 eng_status eng_tree_refit(eng_tree *t, const eng_particles *p, char *err, size_t errlen)
 {
   if (t->ncell == 0 || p->n != t->n) {
-    if (err) snprintf(err, errlen, "tree refit: built for %zu particles, given %zu "
-                      "(build first)", t->n, p->n);
+    if (err)
+      snprintf(err, errlen,
+               "tree refit: built for %zu particles, given %zu "
+               "(build first)",
+               t->n, p->n);
     return ENG_ERR_STATE;
   }
   eng_status st = eng_gravity_check_particles(p, err, errlen);
@@ -312,21 +340,36 @@ static void leaf_moments(eng_tree *t, eng_tree_cell *c)
   double lo[3] = {t->x[a], t->y[a], t->z[a]}, hi[3] = {t->x[a], t->y[a], t->z[a]};
   for (uint32_t k = a; k < b; k++) {
     m += t->m[k];
-    mx += t->m[k] * t->x[k]; my += t->m[k] * t->y[k]; mz += t->m[k] * t->z[k];
+    mx += t->m[k] * t->x[k];
+    my += t->m[k] * t->y[k];
+    mz += t->m[k] * t->z[k];
     smax = eng_tree_max(smax, t->s[k]);
-    lo[0] = eng_tree_min(lo[0], t->x[k]); hi[0] = eng_tree_max(hi[0], t->x[k]);
-    lo[1] = eng_tree_min(lo[1], t->y[k]); hi[1] = eng_tree_max(hi[1], t->y[k]);
-    lo[2] = eng_tree_min(lo[2], t->z[k]); hi[2] = eng_tree_max(hi[2], t->z[k]);
+    lo[0] = eng_tree_min(lo[0], t->x[k]);
+    hi[0] = eng_tree_max(hi[0], t->x[k]);
+    lo[1] = eng_tree_min(lo[1], t->y[k]);
+    hi[1] = eng_tree_max(hi[1], t->y[k]);
+    lo[2] = eng_tree_min(lo[2], t->z[k]);
+    hi[2] = eng_tree_max(hi[2], t->z[k]);
   }
-  if (m > 0.0) { c->cx = mx / m; c->cy = my / m; c->cz = mz / m; }
-  else { c->cx = 0.5 * (lo[0] + hi[0]); c->cy = 0.5 * (lo[1] + hi[1]); c->cz = 0.5 * (lo[2] + hi[2]); }
+  if (m > 0.0) {
+    c->cx = mx / m;
+    c->cy = my / m;
+    c->cz = mz / m;
+  } else {
+    c->cx = 0.5 * (lo[0] + hi[0]);
+    c->cy = 0.5 * (lo[1] + hi[1]);
+    c->cz = 0.5 * (lo[2] + hi[2]);
+  }
   double q[6] = {0};
   for (uint32_t k = a; k < b; k++) {
     double dx = t->x[k] - c->cx, dy = t->y[k] - c->cy, dz = t->z[k] - c->cz;
     double d2 = dx * dx + dy * dy + dz * dz, mk = t->m[k];
-    q[0] += mk * (3.0 * dx * dx - d2); q[1] += mk * 3.0 * dx * dy;
-    q[2] += mk * 3.0 * dx * dz;        q[3] += mk * (3.0 * dy * dy - d2);
-    q[4] += mk * 3.0 * dy * dz;        q[5] += mk * (3.0 * dz * dz - d2);
+    q[0] += mk * (3.0 * dx * dx - d2);
+    q[1] += mk * 3.0 * dx * dy;
+    q[2] += mk * 3.0 * dx * dz;
+    q[3] += mk * (3.0 * dy * dy - d2);
+    q[4] += mk * 3.0 * dy * dz;
+    q[5] += mk * (3.0 * dz * dz - d2);
   }
   c->m = m;
   c->smax = smax;
@@ -345,19 +388,34 @@ static void node_moments(eng_tree *t, eng_tree_cell *c)
   memcpy(hi, ch[0].hi, sizeof hi);
   for (uint32_t k = 0; k < c->nchild; k++) {
     m += ch[k].m;
-    mx += ch[k].m * ch[k].cx; my += ch[k].m * ch[k].cy; mz += ch[k].m * ch[k].cz;
+    mx += ch[k].m * ch[k].cx;
+    my += ch[k].m * ch[k].cy;
+    mz += ch[k].m * ch[k].cz;
     smax = eng_tree_max(smax, ch[k].smax);
-    for (int d = 0; d < 3; d++) { lo[d] = eng_tree_min(lo[d], ch[k].lo[d]); hi[d] = eng_tree_max(hi[d], ch[k].hi[d]); }
+    for (int d = 0; d < 3; d++) {
+      lo[d] = eng_tree_min(lo[d], ch[k].lo[d]);
+      hi[d] = eng_tree_max(hi[d], ch[k].hi[d]);
+    }
   }
-  if (m > 0.0) { c->cx = mx / m; c->cy = my / m; c->cz = mz / m; }
-  else { c->cx = 0.5 * (lo[0] + hi[0]); c->cy = 0.5 * (lo[1] + hi[1]); c->cz = 0.5 * (lo[2] + hi[2]); }
+  if (m > 0.0) {
+    c->cx = mx / m;
+    c->cy = my / m;
+    c->cz = mz / m;
+  } else {
+    c->cx = 0.5 * (lo[0] + hi[0]);
+    c->cy = 0.5 * (lo[1] + hi[1]);
+    c->cz = 0.5 * (lo[2] + hi[2]);
+  }
   double q[6] = {0};
   for (uint32_t k = 0; k < c->nchild; k++) {
     double dx = ch[k].cx - c->cx, dy = ch[k].cy - c->cy, dz = ch[k].cz - c->cz;
     double d2 = dx * dx + dy * dy + dz * dz, mk = ch[k].m;
-    q[0] += ch[k].q[0] + mk * (3.0 * dx * dx - d2); q[1] += ch[k].q[1] + mk * 3.0 * dx * dy;
-    q[2] += ch[k].q[2] + mk * 3.0 * dx * dz;        q[3] += ch[k].q[3] + mk * (3.0 * dy * dy - d2);
-    q[4] += ch[k].q[4] + mk * 3.0 * dy * dz;        q[5] += ch[k].q[5] + mk * (3.0 * dz * dz - d2);
+    q[0] += ch[k].q[0] + mk * (3.0 * dx * dx - d2);
+    q[1] += ch[k].q[1] + mk * 3.0 * dx * dy;
+    q[2] += ch[k].q[2] + mk * 3.0 * dx * dz;
+    q[3] += ch[k].q[3] + mk * (3.0 * dy * dy - d2);
+    q[4] += ch[k].q[4] + mk * 3.0 * dy * dz;
+    q[5] += ch[k].q[5] + mk * (3.0 * dz * dz - d2);
   }
   c->m = m;
   c->smax = smax;
@@ -371,8 +429,10 @@ void eng_tree_moments(eng_tree *t)
   group_boxes(t);
   for (size_t k = t->ncell; k-- > 0;) {
     eng_tree_cell *c = &t->cell[k];
-    if (c->nchild == 0) leaf_moments(t, c);
-    else node_moments(t, c);
+    if (c->nchild == 0)
+      leaf_moments(t, c);
+    else
+      node_moments(t, c);
     double b2 = 0.0, o2 = 0.0, l = 0.0;
     const double com[3] = {c->cx, c->cy, c->cz};
     for (int d = 0; d < 3; d++) {
@@ -386,12 +446,25 @@ void eng_tree_moments(eng_tree *t)
     c->len = l;
     c->delta = sqrt(o2);
     eng_tree_wcell *w = &t->wc[k];
-    w->cx = c->cx; w->cy = c->cy; w->cz = c->cz;
-    w->len = c->len; w->delta = c->delta; w->reach = c->bmax + c->smax;
-    w->child = c->child; w->nchild = c->nchild; w->count = c->count; w->first = c->first;
-    t->wv[0][k] = w->cx; t->wv[1][k] = w->cy; t->wv[2][k] = w->cz;
-    t->wv[3][k] = w->len; t->wv[4][k] = w->delta; t->wv[5][k] = w->reach;
-    t->wchild[k] = w->child; t->wnchild[k] = w->nchild; t->wcount[k] = w->count;
+    w->cx = c->cx;
+    w->cy = c->cy;
+    w->cz = c->cz;
+    w->len = c->len;
+    w->delta = c->delta;
+    w->reach = c->bmax + c->smax;
+    w->child = c->child;
+    w->nchild = c->nchild;
+    w->count = c->count;
+    w->first = c->first;
+    t->wv[0][k] = w->cx;
+    t->wv[1][k] = w->cy;
+    t->wv[2][k] = w->cz;
+    t->wv[3][k] = w->len;
+    t->wv[4][k] = w->delta;
+    t->wv[5][k] = w->reach;
+    t->wchild[k] = w->child;
+    t->wnchild[k] = w->nchild;
+    t->wcount[k] = w->count;
     t->fmq[0][k] = (float)c->m;
     for (int q = 0; q < 6; q++) t->fmq[1 + q][k] = (float)c->q[q];
   }

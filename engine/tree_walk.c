@@ -47,20 +47,31 @@
 #endif
 
 typedef struct walk_lists {
-  size_t nlp, nlc;   /* cells in t->lp (P2P) and t->lc (M2P) */
-  size_t np, nc;     /* particles gathered for P2P, cells gathered for M2P */
+  size_t nlp, nlc; /* cells in t->lp (P2P) and t->lc (M2P) */
+  size_t np, nc;   /* particles gathered for P2P, cells gathered for M2P */
 } walk_lists;
 
 void eng_tree_walk_free(eng_tree *t)
 {
-  free(t->lp); free(t->lc); free(t->pend);
+  free(t->lp);
+  free(t->lc);
+  free(t->pend);
   t->lp = t->lc = t->pend = NULL;
   t->pendcap = 0;
-  double **d[] = {&t->bx, &t->by, &t->bz, &t->bm, &t->bs, &t->cx, &t->cy, &t->cz, &t->cm,
-                  &t->cq[0], &t->cq[1], &t->cq[2], &t->cq[3], &t->cq[4], &t->cq[5]};
-  for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) { free(*d[k]); *d[k] = NULL; }
-  for (int k = 0; k < 5; k++) { free(t->fb[k]); t->fb[k] = NULL; }
-  for (int k = 0; k < 10; k++) { free(t->fc[k]); t->fc[k] = NULL; }
+  double **d[] = {&t->bx, &t->by,    &t->bz,    &t->bm,    &t->bs,    &t->cx,    &t->cy,   &t->cz,
+                  &t->cm, &t->cq[0], &t->cq[1], &t->cq[2], &t->cq[3], &t->cq[4], &t->cq[5]};
+  for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
+    free(*d[k]);
+    *d[k] = NULL;
+  }
+  for (int k = 0; k < 5; k++) {
+    free(t->fb[k]);
+    t->fb[k] = NULL;
+  }
+  for (int k = 0; k < 10; k++) {
+    free(t->fc[k]);
+    t->fc[k] = NULL;
+  }
   t->lpcap = t->bufcap = t->cbufcap = 0;
 }
 
@@ -101,8 +112,8 @@ static int reserve(eng_tree *t)
     if (WALK_FLOAT)
       for (int k = 0; k < 10; k++) bad |= grow((void **)&t->fc[k], t->ncell, sizeof(float));
     else {
-      double **d[] = {&t->cx, &t->cy, &t->cz, &t->cm, &t->cq[0], &t->cq[1], &t->cq[2],
-                      &t->cq[3], &t->cq[4], &t->cq[5]};
+      double **d[] = {&t->cx,    &t->cy,    &t->cz,    &t->cm,    &t->cq[0],
+                      &t->cq[1], &t->cq[2], &t->cq[3], &t->cq[4], &t->cq[5]};
       for (int k = 0; k < 10; k++) bad |= grow((void **)d[k], t->ncell, sizeof(double));
     }
     if (!bad) t->cbufcap = t->ncell;
@@ -126,9 +137,8 @@ typedef struct box_t {
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 /* The same decisions as below, for all children of a cell at once (at most 8: one
  * vector of doubles); the work list holds blocks of consecutive cells. */
-static void classify(eng_tree *t, const box_t *b, double inv_t, int final,
-                     const uint32_t *in, size_t nin, uint32_t *out, size_t *nout,
-                     walk_lists *L)
+static void classify(eng_tree *t, const box_t *b, double inv_t, int final, const uint32_t *in,
+                     size_t nin, uint32_t *out, size_t *nout, walk_lists *L)
 {
   uint32_t sf[8 * (ENG_TREE_LEVELS + 2)], sn[8 * (ENG_TREE_LEVELS + 2)];
   size_t next = 0, no = 0;
@@ -142,13 +152,22 @@ static void classify(eng_tree *t, const box_t *b, double inv_t, int final,
   const __m256i p2pc = _mm256_set1_epi32(ENG_TREE_P2P_CELL), izero = _mm256_setzero_si256();
   for (;;) {
     uint32_t f, n;
-    if (sp > 0) { sp--; f = sf[sp]; n = sn[sp]; }
-    else if (next < nin) { f = in[next++]; n = 1; }
-    else break;
+    if (sp > 0) {
+      sp--;
+      f = sf[sp];
+      n = sn[sp];
+    } else if (next < nin) {
+      f = in[next++];
+      n = 1;
+    } else
+      break;
     __mmask8 k = (__mmask8)((1u << n) - 1);
-    __m512d cx = _mm512_maskz_loadu_pd(k, t->wv[0] + f), cy = _mm512_maskz_loadu_pd(k, t->wv[1] + f);
-    __m512d cz = _mm512_maskz_loadu_pd(k, t->wv[2] + f), ln = _mm512_maskz_loadu_pd(k, t->wv[3] + f);
-    __m512d dl = _mm512_maskz_loadu_pd(k, t->wv[4] + f), re = _mm512_maskz_loadu_pd(k, t->wv[5] + f);
+    __m512d cx = _mm512_maskz_loadu_pd(k, t->wv[0] + f),
+            cy = _mm512_maskz_loadu_pd(k, t->wv[1] + f);
+    __m512d cz = _mm512_maskz_loadu_pd(k, t->wv[2] + f),
+            ln = _mm512_maskz_loadu_pd(k, t->wv[3] + f);
+    __m512d dl = _mm512_maskz_loadu_pd(k, t->wv[4] + f),
+            re = _mm512_maskz_loadu_pd(k, t->wv[5] + f);
     __m512d nx = _mm512_max_pd(zero, _mm512_max_pd(_mm512_sub_pd(lx, cx), _mm512_sub_pd(cx, hx)));
     __m512d ny = _mm512_max_pd(zero, _mm512_max_pd(_mm512_sub_pd(ly, cy), _mm512_sub_pd(cy, hy)));
     __m512d nz = _mm512_max_pd(zero, _mm512_max_pd(_mm512_sub_pd(lz, cz), _mm512_sub_pd(cz, hz)));
@@ -193,18 +212,20 @@ static void classify(eng_tree *t, const box_t *b, double inv_t, int final,
   *nout = no;
 }
 #else
-static void classify(eng_tree *t, const box_t *b, double inv_t, int final,
-                     const uint32_t *in, size_t nin, uint32_t *out, size_t *nout,
-                     walk_lists *L)
+static void classify(eng_tree *t, const box_t *b, double inv_t, int final, const uint32_t *in,
+                     size_t nin, uint32_t *out, size_t *nout, walk_lists *L)
 {
   uint32_t stack[8 * (ENG_TREE_LEVELS + 2)];
   size_t next = 0, no = 0;
   int sp = 0;
   for (;;) {
     uint32_t ci;
-    if (sp > 0) ci = stack[--sp];
-    else if (next < nin) ci = in[next++];
-    else break;
+    if (sp > 0)
+      ci = stack[--sp];
+    else if (next < nin)
+      ci = in[next++];
+    else
+      break;
     const eng_tree_wcell *c = &t->wc[ci];
     double nx = eng_tree_max(0.0, eng_tree_max(b->lo[0] - c->cx, c->cx - b->hi[0]));
     double ny = eng_tree_max(0.0, eng_tree_max(b->lo[1] - c->cy, c->cy - b->hi[1]));
@@ -212,8 +233,10 @@ static void classify(eng_tree *t, const box_t *b, double inv_t, int final,
     double d2 = nx * nx + ny * ny + nz * nz;
     double rc = c->len * inv_t + c->delta, sep = c->reach + b->smax;
     if (d2 > rc * rc && d2 >= sep * sep) {
-      if (c->count > ENG_TREE_P2P_CELL) t->lc[L->nlc++] = ci;
-      else t->lp[L->nlp++] = ci;
+      if (c->count > ENG_TREE_P2P_CELL)
+        t->lc[L->nlc++] = ci;
+      else
+        t->lp[L->nlp++] = ci;
       continue;
     }
     if (!final) {
@@ -223,9 +246,15 @@ static void classify(eng_tree *t, const box_t *b, double inv_t, int final,
       double fy = eng_tree_max(c->cy - b->lo[1], b->hi[1] - c->cy);
       double fz = eng_tree_max(c->cz - b->lo[2], b->hi[2] - c->cz);
       int fails_all = fx * fx + fy * fy + fz * fz <= rc * rc;
-      if (!fails_all) { out[no++] = ci; continue; }  /* undecided */
+      if (!fails_all) {
+        out[no++] = ci;
+        continue;
+      } /* undecided */
     }
-    if (c->nchild == 0) { t->lp[L->nlp++] = ci; continue; }
+    if (c->nchild == 0) {
+      t->lp[L->nlp++] = ci;
+      continue;
+    }
     for (uint32_t k = 0; k < c->nchild; k++) stack[sp++] = c->child + k;
   }
   *nout = no;
@@ -245,8 +274,11 @@ static void gather(eng_tree *t, walk_lists *L, double ox, double oy, double oz)
     float *px = bx + o, *py = by + o, *pz = bz + o, *pm = bm + o, *ps = bs + o;
     uint32_t n = e - a;
     for (uint32_t i = 0; i < n; i++) {
-      px[i] = (float)(x[i] - ox); py[i] = (float)(y[i] - oy); pz[i] = (float)(z[i] - oz);
-      pm[i] = (float)m[i]; ps[i] = (float)s[i];
+      px[i] = (float)(x[i] - ox);
+      py[i] = (float)(y[i] - oy);
+      pz[i] = (float)(z[i] - oz);
+      pm[i] = (float)m[i];
+      ps[i] = (float)s[i];
     }
     o += n;
   }
@@ -254,7 +286,8 @@ static void gather(eng_tree *t, walk_lists *L, double ox, double oy, double oz)
   const double *wx = t->wv[0], *wy = t->wv[1], *wz = t->wv[2];
   for (size_t k = 0; k < L->nlc; k++) {
     uint32_t ci = t->lc[k];
-    t->fc[0][k] = (float)(wx[ci] - ox); t->fc[1][k] = (float)(wy[ci] - oy);
+    t->fc[0][k] = (float)(wx[ci] - ox);
+    t->fc[1][k] = (float)(wy[ci] - oy);
     t->fc[2][k] = (float)(wz[ci] - oz);
     for (int q = 0; q < 7; q++) t->fc[3 + q][k] = t->fmq[q][ci];
   }
@@ -284,8 +317,8 @@ static inline __mmask16 tail(size_t n, size_t j)
 /* Overwrites fac and pot in the lanes `near` with the spline of gravity_kernel.h,
  * both pieces evaluated and blended (single precision: the outer piece's terms of
  * size ~20 cancel to ~1, so ~1e-6 relative, far below the tree's error). */
-static inline void spline_lanes(__mmask16 near, __m512 r2, __m512 rinv, __m512 hs,
-                                __m512 *fac, __m512 *pot)
+static inline void spline_lanes(__mmask16 near, __m512 r2, __m512 rinv, __m512 hs, __m512 *fac,
+                                __m512 *pot)
 {
 #define C(v) _mm512_set1_ps((float)(v))
   __m512 hinv = _mm512_div_ps(C(1.0), hs);
@@ -293,13 +326,17 @@ static inline void spline_lanes(__mmask16 near, __m512 r2, __m512 rinv, __m512 h
   __m512 h3 = _mm512_mul_ps(hinv, _mm512_mul_ps(hinv, hinv));
   __m512 ri3 = _mm512_mul_ps(rinv, _mm512_mul_ps(rinv, rinv));
   /* u < 1/2 */
-  __m512 f1 = _mm512_mul_ps(h3, _mm512_fmadd_ps(u2, _mm512_fmsub_ps(C(32.0), u, C(192.0 / 5.0)),
-                                                C(32.0 / 3.0)));
-  __m512 p1 = _mm512_mul_ps(hinv, _mm512_fmadd_ps(u2, _mm512_fmadd_ps(u2,
-                 _mm512_fmsub_ps(C(32.0 / 5.0), u, C(48.0 / 5.0)), C(16.0 / 3.0)), C(-14.0 / 5.0)));
+  __m512 f1 = _mm512_mul_ps(
+      h3, _mm512_fmadd_ps(u2, _mm512_fmsub_ps(C(32.0), u, C(192.0 / 5.0)), C(32.0 / 3.0)));
+  __m512 p1 = _mm512_mul_ps(
+      hinv,
+      _mm512_fmadd_ps(
+          u2, _mm512_fmadd_ps(u2, _mm512_fmsub_ps(C(32.0 / 5.0), u, C(48.0 / 5.0)), C(16.0 / 3.0)),
+          C(-14.0 / 5.0)));
   /* 1/2 <= u < 1 */
-  __m512 f2 = _mm512_fmadd_ps(u, _mm512_fmadd_ps(u, _mm512_fmadd_ps(u, C(-32.0 / 3.0),
-                 C(192.0 / 5.0)), C(-48.0)), C(64.0 / 3.0));
+  __m512 f2 = _mm512_fmadd_ps(
+      u, _mm512_fmadd_ps(u, _mm512_fmadd_ps(u, C(-32.0 / 3.0), C(192.0 / 5.0)), C(-48.0)),
+      C(64.0 / 3.0));
   f2 = _mm512_fmsub_ps(h3, f2, _mm512_mul_ps(C(1.0 / 15.0), ri3));
   __m512 p2 = _mm512_fmadd_ps(u, _mm512_fmadd_ps(u, C(-32.0 / 15.0), C(48.0 / 5.0)), C(-16.0));
   p2 = _mm512_fmadd_ps(u2, _mm512_fmadd_ps(u, p2, C(32.0 / 3.0)), C(-16.0 / 5.0));
@@ -311,7 +348,9 @@ static inline void spline_lanes(__mmask16 near, __m512 r2, __m512 rinv, __m512 h
   *pot = _mm512_mask_mov_ps(_mm512_mask_mov_ps(*pot, inner, p1), outer, p2);
 }
 
-typedef struct vacc { __m512 x, y, z, p; } vacc;
+typedef struct vacc {
+  __m512 x, y, z, p;
+} vacc;
 
 static inline void p2p(const eng_tree *t, size_t np, float xi, float yi, float zi, float si,
                        vacc *acc)
@@ -342,7 +381,10 @@ static inline void p2p(const eng_tree *t, size_t np, float xi, float yi, float z
     az = _mm512_fmadd_ps(mf, dz, az);
     ph = _mm512_fmadd_ps(m, pot, ph);
   }
-  acc->x = ax; acc->y = ay; acc->z = az; acc->p = ph;
+  acc->x = ax;
+  acc->y = ay;
+  acc->z = az;
+  acc->p = ph;
 }
 
 static inline void m2p(const eng_tree *t, size_t nc, float xi, float yi, float zi, vacc *acc)
@@ -367,10 +409,14 @@ static inline void m2p(const eng_tree *t, size_t nc, float xi, float yi, float z
     __m512 qxz = _mm512_maskz_loadu_ps(k, c[6] + j), qyy = _mm512_maskz_loadu_ps(k, c[7] + j);
     __m512 qyz = _mm512_maskz_loadu_ps(k, c[8] + j), qzz = _mm512_maskz_loadu_ps(k, c[9] + j);
     /* Q n r^-2, scaled early so that it stays in single-precision range */
-    __m512 qx = _mm512_mul_ps(ri2, _mm512_fmadd_ps(qxz, nz, _mm512_fmadd_ps(qxy, ny, _mm512_mul_ps(qxx, nx))));
-    __m512 qy = _mm512_mul_ps(ri2, _mm512_fmadd_ps(qyz, nz, _mm512_fmadd_ps(qyy, ny, _mm512_mul_ps(qxy, nx))));
-    __m512 qz = _mm512_mul_ps(ri2, _mm512_fmadd_ps(qzz, nz, _mm512_fmadd_ps(qyz, ny, _mm512_mul_ps(qxz, nx))));
-    __m512 nqn = _mm512_fmadd_ps(qz, nz, _mm512_fmadd_ps(qy, ny, _mm512_mul_ps(qx, nx))); /* nQn/r^2 */
+    __m512 qx = _mm512_mul_ps(
+        ri2, _mm512_fmadd_ps(qxz, nz, _mm512_fmadd_ps(qxy, ny, _mm512_mul_ps(qxx, nx))));
+    __m512 qy = _mm512_mul_ps(
+        ri2, _mm512_fmadd_ps(qyz, nz, _mm512_fmadd_ps(qyy, ny, _mm512_mul_ps(qxy, nx))));
+    __m512 qz = _mm512_mul_ps(
+        ri2, _mm512_fmadd_ps(qzz, nz, _mm512_fmadd_ps(qyz, ny, _mm512_mul_ps(qxz, nx))));
+    __m512 nqn =
+        _mm512_fmadd_ps(qz, nz, _mm512_fmadd_ps(qy, ny, _mm512_mul_ps(qx, nx))); /* nQn/r^2 */
     /* a = -(M + 5/2 nQn/r^2) n/r^2 + (Q n/r^2)/r^2;  phi = -(M + nQn/(2 r^2))/r */
     __m512 fr = _mm512_fmadd_ps(five_half, nqn, m);
     ax = _mm512_fmadd_ps(ri2, _mm512_fnmadd_ps(fr, nx, qx), ax);
@@ -378,7 +424,10 @@ static inline void m2p(const eng_tree *t, size_t nc, float xi, float yi, float z
     az = _mm512_fmadd_ps(ri2, _mm512_fnmadd_ps(fr, nz, qz), az);
     ph = _mm512_fnmadd_ps(rinv, _mm512_fmadd_ps(half, nqn, m), ph);
   }
-  acc->x = ax; acc->y = ay; acc->z = az; acc->p = ph;
+  acc->x = ax;
+  acc->y = ay;
+  acc->z = az;
+  acc->p = ph;
 }
 
 static void eval_group(eng_tree *t, const eng_tree_group *g, walk_lists *L)
@@ -387,12 +436,13 @@ static void eval_group(eng_tree *t, const eng_tree_group *g, walk_lists *L)
          oz = 0.5 * (g->lo[2] + g->hi[2]);
   gather(t, L, ox, oy, oz);
   for (uint32_t i = g->first; i < g->first + g->count; i++) {
-    vacc acc = {_mm512_setzero_ps(), _mm512_setzero_ps(), _mm512_setzero_ps(),
-                _mm512_setzero_ps()};
+    vacc acc = {_mm512_setzero_ps(), _mm512_setzero_ps(), _mm512_setzero_ps(), _mm512_setzero_ps()};
     float xi = (float)(t->x[i] - ox), yi = (float)(t->y[i] - oy), zi = (float)(t->z[i] - oz);
     p2p(t, L->np, xi, yi, zi, (float)t->s[i], &acc);
     m2p(t, L->nc, xi, yi, zi, &acc);
-    t->ax[i] = hsum(acc.x); t->ay[i] = hsum(acc.y); t->az[i] = hsum(acc.z);
+    t->ax[i] = hsum(acc.x);
+    t->ay[i] = hsum(acc.y);
+    t->az[i] = hsum(acc.z);
     t->phi[i] = hsum(acc.p);
   }
 }
@@ -413,7 +463,10 @@ static void gather(eng_tree *t, walk_lists *L)
   L->np = o;
   for (size_t k = 0; k < L->nlc; k++) {
     const eng_tree_cell *c = &t->cell[t->lc[k]];
-    t->cx[k] = c->cx; t->cy[k] = c->cy; t->cz[k] = c->cz; t->cm[k] = c->m;
+    t->cx[k] = c->cx;
+    t->cy[k] = c->cy;
+    t->cz[k] = c->cz;
+    t->cm[k] = c->m;
     for (int q = 0; q < 6; q++) t->cq[q][k] = c->q[q];
   }
   L->nc = L->nlc;
@@ -429,10 +482,15 @@ static void p2p(const eng_tree *t, size_t np, double xi, double yi, double zi, d
     if (r2 == 0.0) continue; /* the target itself */
     eng_grav_pair(r2, si + t->bs[j], &fac, &pot);
     double mf = t->bm[j] * fac;
-    ax += mf * dx; ay += mf * dy; az += mf * dz;
+    ax += mf * dx;
+    ay += mf * dy;
+    az += mf * dz;
     ph += t->bm[j] * pot;
   }
-  acc[0] += ax; acc[1] += ay; acc[2] += az; acc[3] += ph;
+  acc[0] += ax;
+  acc[1] += ay;
+  acc[2] += az;
+  acc[3] += ph;
 }
 
 static void m2p(const eng_tree *t, size_t nc, double xi, double yi, double zi, double acc[4])
@@ -449,10 +507,15 @@ static void m2p(const eng_tree *t, size_t nc, double xi, double yi, double zi, d
     double qz = q2[j] * dx + q4[j] * dy + q5[j] * dz;
     double rqr5 = (qx * dx + qy * dy + qz * dz) * ri5;
     double fr = t->cm[j] * ri3 + 2.5 * rqr5 * ri2;
-    ax += qx * ri5 - fr * dx; ay += qy * ri5 - fr * dy; az += qz * ri5 - fr * dz;
+    ax += qx * ri5 - fr * dx;
+    ay += qy * ri5 - fr * dy;
+    az += qz * ri5 - fr * dz;
     ph -= t->cm[j] * rinv + 0.5 * rqr5;
   }
-  acc[0] += ax; acc[1] += ay; acc[2] += az; acc[3] += ph;
+  acc[0] += ax;
+  acc[1] += ay;
+  acc[2] += az;
+  acc[3] += ph;
 }
 
 static void eval_group(eng_tree *t, const eng_tree_group *g, walk_lists *L)
@@ -462,19 +525,21 @@ static void eval_group(eng_tree *t, const eng_tree_group *g, walk_lists *L)
     double acc[4] = {0.0, 0.0, 0.0, 0.0};
     p2p(t, L->np, t->x[i], t->y[i], t->z[i], t->s[i], acc);
     m2p(t, L->nc, t->x[i], t->y[i], t->z[i], acc);
-    t->ax[i] = acc[0]; t->ay[i] = acc[1]; t->az[i] = acc[2]; t->phi[i] = acc[3];
+    t->ax[i] = acc[0];
+    t->ay[i] = acc[1];
+    t->az[i] = acc[2];
+    t->phi[i] = acc[3];
   }
 }
 #endif
 
 typedef struct hwalk {
-  size_t gi;        /* next group, in the order find_groups made them */
+  size_t gi; /* next group, in the order find_groups made them */
   double inv_t;
-  double p2p, m2p;  /* interaction counts */
+  double p2p, m2p; /* interaction counts */
 } hwalk;
 
-static void finish_group(eng_tree *t, hwalk *H, walk_lists *L, const uint32_t *in,
-                         size_t nin)
+static void finish_group(eng_tree *t, hwalk *H, walk_lists *L, const uint32_t *in, size_t nin)
 {
   const eng_tree_group *g = &t->group[H->gi++];
   box_t b = {{g->lo[0], g->lo[1], g->lo[2]}, {g->hi[0], g->hi[1], g->hi[2]}, g->smax};
@@ -525,22 +590,27 @@ static void descend(eng_tree *t, hwalk *H, walk_lists *L, uint32_t ci, const uin
 
 double eng_tree_kernel_eps(void) { return WALK_FLOAT ? 0x1.0p-24 : 0x1.0p-53; }
 
-eng_status eng_tree_accel(eng_tree *t, const eng_particles *p, double G, double theta,
-                          double *ax, double *ay, double *az, double *pot,
-                          char *err, size_t errlen)
+eng_status eng_tree_accel(eng_tree *t, const eng_particles *p, double G, double theta, double *ax,
+                          double *ay, double *az, double *pot, char *err, size_t errlen)
 {
   if (!(isfinite(G) && G > 0.0)) {
     if (err) snprintf(err, errlen, "G: must be > 0 and finite, got %g", G);
     return ENG_ERR_CONFIG;
   }
   if (!isfinite(theta) || theta <= 0.0 || theta > 1.5) {
-    if (err) snprintf(err, errlen, "theta: the tree opening angle must be in (0, 1.5], "
-                      "got %g", theta);
+    if (err)
+      snprintf(err, errlen,
+               "theta: the tree opening angle must be in (0, 1.5], "
+               "got %g",
+               theta);
     return ENG_ERR_CONFIG;
   }
   if (t->ncell == 0 || p->n != t->n) {
-    if (err) snprintf(err, errlen, "tree accel: built for %zu particles, given %zu "
-                      "(build first)", t->n, p->n);
+    if (err)
+      snprintf(err, errlen,
+               "tree accel: built for %zu particles, given %zu "
+               "(build first)",
+               t->n, p->n);
     return ENG_ERR_STATE;
   }
   if (reserve(t)) {
@@ -557,7 +627,9 @@ eng_status eng_tree_accel(eng_tree *t, const eng_particles *p, double G, double 
   double w = 0.0;
   for (size_t k = 0; k < t->n; k++) {
     uint32_t i = t->perm[k];
-    ax[i] = G * t->ax[k]; ay[i] = G * t->ay[k]; az[i] = G * t->az[k];
+    ax[i] = G * t->ax[k];
+    ay[i] = G * t->ay[k];
+    az[i] = G * t->az[k];
     w += t->m[k] * t->phi[k];
   }
   if (pot) *pot = 0.5 * G * w;

@@ -11,13 +11,15 @@
 
 /* The one canonical printer (worker/canon.c); a job description is a few kB, so running
  * out of memory there is not recovered from. */
-char *sch_canon_json(const cJSON *v) {
+char *sch_canon_json(const cJSON *v)
+{
   char *s = wrk_canon_print(v);
   if (!s) abort();
   return s;
 }
 
-cJSON *sch_job_identity(const cJSON *job) {
+cJSON *sch_job_identity(const cJSON *job)
+{
   cJSON *j = cJSON_Duplicate(job, 1);
   if (!j) return NULL;
   cJSON_DeleteItemFromObjectCaseSensitive(j, "id");
@@ -37,7 +39,8 @@ cJSON *sch_job_identity(const cJSON *job) {
   return j;
 }
 
-void sch_job_id(const cJSON *job, char out[33]) {
+void sch_job_id(const cJSON *job, char out[33])
+{
   cJSON *ident = sch_job_identity(job);
   char *canon = sch_canon_json(ident);
   cJSON_Delete(ident);

@@ -12,7 +12,8 @@
 
 #include "sch.h"
 
-int sch_snprintf(char *dst, size_t n, const char *fmt, ...) {
+int sch_snprintf(char *dst, size_t n, const char *fmt, ...)
+{
   va_list ap;
   va_start(ap, fmt);
   int r = vsnprintf(dst, n, fmt, ap);
@@ -20,22 +21,22 @@ int sch_snprintf(char *dst, size_t n, const char *fmt, ...) {
   return r;
 }
 
-const char *sch_default_db(void) {
+const char *sch_default_db(void)
+{
   const char *e = getenv("RUBBLE_DB");
   return e && *e ? e : "rubble.db";
 }
 
-static int executable(const char *p) {
-  return access(p, X_OK) == 0;
-}
+static int executable(const char *p) { return access(p, X_OK) == 0; }
 
-int sch_find_worker(const char *given, char *out, size_t outlen, char *err, size_t errlen) {
+int sch_find_worker(const char *given, char *out, size_t outlen, char *err, size_t errlen)
+{
   const char *env = getenv("RUBBLE_WORKER");
   const char *pick = given && *given ? given : env && *env ? env : NULL;
   if (pick) {
     if (!executable(pick)) {
-      snprintf(err, errlen, "%s %s: not an executable file", given && *given ? "--worker" : "RUBBLE_WORKER",
-               pick);
+      snprintf(err, errlen, "%s %s: not an executable file",
+               given && *given ? "--worker" : "RUBBLE_WORKER", pick);
       return -1;
     }
     snprintf(out, outlen, "%s", pick);
@@ -81,7 +82,8 @@ int sch_find_worker(const char *given, char *out, size_t outlen, char *err, size
   return -1;
 }
 
-int sch_open_db(const char *path, int mode, db **d) {
+int sch_open_db(const char *path, int mode, db **d)
+{
   char err[512];
   if (db_open(d, path, mode, err, sizeof err)) {
     fprintf(stderr, "rubble: %s\n", err);
@@ -90,7 +92,8 @@ int sch_open_db(const char *path, int mode, db **d) {
   return 0;
 }
 
-void sch_json_print(const cJSON *v) {
+void sch_json_print(const cJSON *v)
+{
   char *s = cJSON_Print(v);
   if (s) {
     fputs(s, stdout);
@@ -99,7 +102,8 @@ void sch_json_print(const cJSON *v) {
   free(s);
 }
 
-const char *sch_cell(const char *v, int type, char *buf, size_t buflen) {
+const char *sch_cell(const char *v, int type, char *buf, size_t buflen)
+{
   if (type == DB_NULL || !v) return "-";
   if (type == DB_REAL) {
     double x = strtod(v, NULL);
@@ -109,7 +113,8 @@ const char *sch_cell(const char *v, int type, char *buf, size_t buflen) {
   return v;
 }
 
-int sch_lock_db(const char *dbp, const char *who) {
+int sch_lock_db(const char *dbp, const char *who)
+{
   /* the lock is beside the file itself: a symlink or another spelling of the path to the
    * same database takes the same lock */
   char real[PATH_MAX], p[PATH_MAX + 8];
@@ -136,12 +141,14 @@ typedef struct left_ud {
   long long n;
 } left_ud;
 
-static int add_left(void *ud, const db_campaign_info *c) {
+static int add_left(void *ud, const db_campaign_info *c)
+{
   ((left_ud *)ud)->n += c->n_pending + c->n_running;
   return 0;
 }
 
-int sch_jobs_left(const char *dbp, const char *campaign, long long *n) {
+int sch_jobs_left(const char *dbp, const char *campaign, long long *n)
+{
   db *d;
   char err[512];
   left_ud u = {0};

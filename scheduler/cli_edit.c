@@ -9,24 +9,24 @@
 
 #include "sch.h"
 
-static void retry_help(FILE *f) {
-  fprintf(f,
-      "usage: rubble retry [--db FILE] [--campaign NAME] --failed\n"
-      "       rubble retry [--db FILE] JOB...\n\n"
-      "Puts failed jobs back to pending with their failure count reset, so that the next\n"
-      "`rubble run` tries them again (from their checkpoints). --failed: every failed job\n"
-      "(of NAME); JOB: ids or unique id prefixes, each of which must be failed. An event\n"
-      "'retry' is recorded per job.\n");
+static void retry_help(FILE *f)
+{
+  fprintf(f, "usage: rubble retry [--db FILE] [--campaign NAME] --failed\n"
+             "       rubble retry [--db FILE] JOB...\n\n"
+             "Puts failed jobs back to pending with their failure count reset, so that the next\n"
+             "`rubble run` tries them again (from their checkpoints). --failed: every failed job\n"
+             "(of NAME); JOB: ids or unique id prefixes, each of which must be failed. An event\n"
+             "'retry' is recorded per job.\n");
 }
 
-static void remove_help(FILE *f) {
-  fprintf(f,
-      "usage: rubble remove [--db FILE] JOB...\n"
-      "       rubble remove [--db FILE] --campaign NAME\n\n"
-      "Removes jobs (ids or unique prefixes, not running) with their results from the\n"
-      "database, from every campaign holding them; or a campaign with the jobs no other\n"
-      "campaign holds (shared jobs stay). An event 'removed' (or 'unlinked') is recorded\n"
-      "per job. Files under runs/<job-id>/ are left for you to delete.\n");
+static void remove_help(FILE *f)
+{
+  fprintf(f, "usage: rubble remove [--db FILE] JOB...\n"
+             "       rubble remove [--db FILE] --campaign NAME\n\n"
+             "Removes jobs (ids or unique prefixes, not running) with their results from the\n"
+             "database, from every campaign holding them; or a campaign with the jobs no other\n"
+             "campaign holds (shared jobs stay). An event 'removed' (or 'unlinked') is recorded\n"
+             "per job. Files under runs/<job-id>/ are left for you to delete.\n");
 }
 
 typedef struct edit_args {
@@ -34,7 +34,8 @@ typedef struct edit_args {
   int failed, json;
 } edit_args;
 
-static int parse(int argc, char **argv, int retry, edit_args *a) {
+static int parse(int argc, char **argv, int retry, edit_args *a)
+{
   static const struct option opts[] = {
       {"db", required_argument, NULL, 'd'}, {"campaign", required_argument, NULL, 'c'},
       {"failed", no_argument, NULL, 'F'},   {"json", no_argument, NULL, 'j'},
@@ -62,14 +63,16 @@ static int parse(int argc, char **argv, int retry, edit_args *a) {
   const char *who = retry ? "rubble retry" : "rubble remove";
   if (retry ? jobs == a->failed || (jobs && a->campaign) : jobs == !!a->campaign) {
     fprintf(stderr, "%s: give %s\n", who,
-            retry ? "--failed (with or without --campaign) or JOB ids" : "JOB ids or --campaign NAME");
+            retry ? "--failed (with or without --campaign) or JOB ids"
+                  : "JOB ids or --campaign NAME");
     help(stderr);
     return 2;
   }
   return -1;
 }
 
-static void report(const edit_args *a, const char *verb, size_t n, size_t kept) {
+static void report(const edit_args *a, const char *verb, size_t n, size_t kept)
+{
   if (a->json)
     printf("{\"%s\":%zu,\"kept\":%zu}\n", verb, n, kept);
   else if (kept)
@@ -78,7 +81,8 @@ static void report(const edit_args *a, const char *verb, size_t n, size_t kept) 
     printf("%zu job(s) %s\n", n, verb);
 }
 
-static int edit(int argc, char **argv, int retry) {
+static int edit(int argc, char **argv, int retry)
+{
   edit_args a = {0};
   int rc = parse(argc, argv, retry, &a);
   if (rc >= 0) return rc;
@@ -94,9 +98,12 @@ static int edit(int argc, char **argv, int retry) {
   size_t n = 0, kept = 0;
   const char *const *ids = optind < argc ? (const char *const *)argv + optind : NULL;
   size_t nid = (size_t)(argc - optind);
-  if (retry) rc = db_jobs_retry(d, a.campaign, ids, nid, &n, err, sizeof err);
-  else if (a.campaign) rc = db_campaign_remove(d, a.campaign, &n, &kept, err, sizeof err);
-  else rc = db_jobs_remove(d, ids, nid, &n, err, sizeof err);
+  if (retry)
+    rc = db_jobs_retry(d, a.campaign, ids, nid, &n, err, sizeof err);
+  else if (a.campaign)
+    rc = db_campaign_remove(d, a.campaign, &n, &kept, err, sizeof err);
+  else
+    rc = db_jobs_remove(d, ids, nid, &n, err, sizeof err);
   db_close(d);
   close(lock);
   if (rc) {
@@ -107,10 +114,6 @@ static int edit(int argc, char **argv, int retry) {
   return 0;
 }
 
-int sch_cli_retry(int argc, char **argv) {
-  return edit(argc, argv, 1);
-}
+int sch_cli_retry(int argc, char **argv) { return edit(argc, argv, 1); }
 
-int sch_cli_remove(int argc, char **argv) {
-  return edit(argc, argv, 0);
-}
+int sch_cli_remove(int argc, char **argv) { return edit(argc, argv, 0); }

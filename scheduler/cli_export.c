@@ -8,20 +8,25 @@
 
 #include "sch.h"
 
-static void help(FILE *f) {
-  fprintf(f,
-      "usage: rubble export [--db FILE] [--campaign NAME] [--what outcomes|fragments]\n"
-      "                     [--format csv|json] [--where ...] [-o FILE]\n\n"
-      "Every column of the outcomes view (or every fragment row with its campaign and job)\n"
-      "for pandas, R or a spreadsheet. Default: outcomes as CSV on stdout.\n");
+static void help(FILE *f)
+{
+  fprintf(f, "usage: rubble export [--db FILE] [--campaign NAME] [--what outcomes|fragments]\n"
+             "                     [--format csv|json] [--where ...] [-o FILE]\n\n"
+             "Every column of the outcomes view (or every fragment row with its campaign and job)\n"
+             "for pandas, R or a spreadsheet. Default: outcomes as CSV on stdout.\n");
 }
 
-int sch_cli_export(int argc, char **argv) {
-  static const struct option opts[] = {
-      {"db", required_argument, NULL, 'd'},     {"campaign", required_argument, NULL, 'c'},
-      {"what", required_argument, NULL, 'W'},   {"format", required_argument, NULL, 'f'},
-      {"where", required_argument, NULL, 'w'},  {"output", required_argument, NULL, 'o'},
-      {"json", no_argument, NULL, 'j'},         {"help", no_argument, NULL, 'h'}, {0, 0, 0, 0}};
+int sch_cli_export(int argc, char **argv)
+{
+  static const struct option opts[] = {{"db", required_argument, NULL, 'd'},
+                                       {"campaign", required_argument, NULL, 'c'},
+                                       {"what", required_argument, NULL, 'W'},
+                                       {"format", required_argument, NULL, 'f'},
+                                       {"where", required_argument, NULL, 'w'},
+                                       {"output", required_argument, NULL, 'o'},
+                                       {"json", no_argument, NULL, 'j'},
+                                       {"help", no_argument, NULL, 'h'},
+                                       {0, 0, 0, 0}};
   const char *dbp = sch_default_db(), *camp = NULL, *what = "outcomes", *outp = NULL;
   sch_fmt fmt = SCH_FMT_CSV;
   sch_where w = {0};

@@ -9,29 +9,31 @@
 #include "sch.h"
 #include "sch_demo_spec.h"
 
-static void help(FILE *f) {
+static void help(FILE *f)
+{
   fprintf(f,
-      "usage: rubble init SPEC.json [--db FILE] [--accuracy reference] [--json] [--dry-run]\n"
-      "       rubble init --demo [--db FILE] [--accuracy reference]\n\n"
-      "Validates a campaign spec (schemas/campaign.schema.json; every error names its JSON\n"
-      "path and leaves the database untouched), enumerates its grid and adds the jobs.\n"
-      "The same spec twice adds nothing; an extended spec adds only the new points.\n\n"
-      "  --db FILE   database (default $RUBBLE_DB or ./rubble.db), created if missing\n"
-      "  --demo      use the built-in default campaign (examples/campaign-demo.json)\n"
-      "  --print-demo  print the built-in default campaign and exit\n"
-      "  --accuracy reference  the same grid at the paper-faithful accuracy (h = t_c/50,\n"
-      "              theta 0.3, gravity every step, no skips, fixed end) as campaign\n"
-      "              NAME-reference; the spec must not sweep those numerics\n"
-      "  --dry-run   validate and list the jobs, write nothing\n"
-      "  --json      print the summary as JSON\n");
+          "usage: rubble init SPEC.json [--db FILE] [--accuracy reference] [--json] [--dry-run]\n"
+          "       rubble init --demo [--db FILE] [--accuracy reference]\n\n"
+          "Validates a campaign spec (schemas/campaign.schema.json; every error names its JSON\n"
+          "path and leaves the database untouched), enumerates its grid and adds the jobs.\n"
+          "The same spec twice adds nothing; an extended spec adds only the new points.\n\n"
+          "  --db FILE   database (default $RUBBLE_DB or ./rubble.db), created if missing\n"
+          "  --demo      use the built-in default campaign (examples/campaign-demo.json)\n"
+          "  --print-demo  print the built-in default campaign and exit\n"
+          "  --accuracy reference  the same grid at the paper-faithful accuracy (h = t_c/50,\n"
+          "              theta 0.3, gravity every step, no skips, fixed end) as campaign\n"
+          "              NAME-reference; the spec must not sweep those numerics\n"
+          "  --dry-run   validate and list the jobs, write nothing\n"
+          "  --json      print the summary as JSON\n");
 }
 
-int sch_cli_init(int argc, char **argv) {
+int sch_cli_init(int argc, char **argv)
+{
   static const struct option opts[] = {
-      {"db", required_argument, NULL, 'd'}, {"json", no_argument, NULL, 'j'},
-      {"dry-run", no_argument, NULL, 'n'},  {"demo", no_argument, NULL, 'D'},
+      {"db", required_argument, NULL, 'd'},   {"json", no_argument, NULL, 'j'},
+      {"dry-run", no_argument, NULL, 'n'},    {"demo", no_argument, NULL, 'D'},
       {"print-demo", no_argument, NULL, 'P'}, {"accuracy", required_argument, NULL, 'a'},
-      {"help", no_argument, NULL, 'h'}, {0, 0, 0, 0}};
+      {"help", no_argument, NULL, 'h'},       {0, 0, 0, 0}};
   const char *dbp = sch_default_db();
   int json = 0, dry = 0, demo = 0, ref = 0, c;
   while ((c = getopt_long(argc, argv, "hd:", opts, NULL)) != -1) {
@@ -42,7 +44,8 @@ int sch_cli_init(int argc, char **argv) {
     case 'D': demo = 1; break;
     case 'a':
       if (strcmp(optarg, "reference") && strcmp(optarg, "default")) {
-        fprintf(stderr, "rubble init: --accuracy: must be reference or default, got '%s'\n", optarg);
+        fprintf(stderr, "rubble init: --accuracy: must be reference or default, got '%s'\n",
+                optarg);
         return 2;
       }
       ref = !strcmp(optarg, "reference");
@@ -66,7 +69,8 @@ int sch_cli_init(int argc, char **argv) {
     return 1;
   }
   if (dry) {
-    for (size_t i = 0; i < camp.n_points; i++) printf("%s %s\n", camp.points[i].id, camp.points[i].params);
+    for (size_t i = 0; i < camp.n_points; i++)
+      printf("%s %s\n", camp.points[i].id, camp.points[i].params);
     sch_campaign_free(&camp);
     return 0;
   }
@@ -80,8 +84,8 @@ int sch_cli_init(int argc, char **argv) {
     jobs[i].id = camp.points[i].id;
     jobs[i].params = camp.points[i].params;
   }
-  db_campaign_def def = {camp.name, camp.spec_text, camp.axes_json, camp.retries, camp.heartbeat_s,
-                         ENG_PHYSICS_VERSION};
+  db_campaign_def def = {camp.name,    camp.spec_text,   camp.axes_json,
+                         camp.retries, camp.heartbeat_s, ENG_PHYSICS_VERSION};
   size_t n_new = 0, n_linked = 0;
   rc = db_campaign_upsert(d, &def, jobs, camp.n_points, &n_new, &n_linked, err, sizeof err);
   free(jobs);
@@ -99,7 +103,8 @@ int sch_cli_init(int argc, char **argv) {
     cJSON_Delete(o);
   } else {
     printf("campaign %s: %zu points, %zu new jobs, %zu added to the campaign, %zu already there "
-           "(database %s)\n", camp.name, camp.n_points, n_new, n_linked, camp.n_points - n_linked, dbp);
+           "(database %s)\n",
+           camp.name, camp.n_points, n_new, n_linked, camp.n_points - n_linked, dbp);
   }
   db_close(d);
   sch_campaign_free(&camp);

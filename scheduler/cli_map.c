@@ -7,21 +7,27 @@
 
 #include "sch.h"
 
-static void help(FILE *f) {
+static void help(FILE *f)
+{
   fprintf(f,
-      "usage: rubble map [--db FILE] [--campaign NAME] [-o OUT.png|OUT.svg] [--d-limit Q] [--json]\n\n"
-      "Panels of M_lr/M0, eps_lr and P_lr/P0 over (V_inf, q), one row per combination of\n"
-      "the other swept parameters (material, packing, N, ...), with colour bars and axis\n"
-      "labels. Points not done yet are drawn hatched grey. --d-limit Q draws the theory's\n"
-      "tidal failure distance (planet radii; see `rubble theory d-limit`). Replicas (seeds)\n"
-      "are averaged. Default output: CAMPAIGN-map.png.\n");
+          "usage: rubble map [--db FILE] [--campaign NAME] [-o OUT.png|OUT.svg] [--d-limit Q] "
+          "[--json]\n\n"
+          "Panels of M_lr/M0, eps_lr and P_lr/P0 over (V_inf, q), one row per combination of\n"
+          "the other swept parameters (material, packing, N, ...), with colour bars and axis\n"
+          "labels. Points not done yet are drawn hatched grey. --d-limit Q draws the theory's\n"
+          "tidal failure distance (planet radii; see `rubble theory d-limit`). Replicas (seeds)\n"
+          "are averaged. Default output: CAMPAIGN-map.png.\n");
 }
 
-int sch_cli_map(int argc, char **argv) {
-  static const struct option opts[] = {
-      {"db", required_argument, NULL, 'd'},     {"campaign", required_argument, NULL, 'c'},
-      {"output", required_argument, NULL, 'o'}, {"d-limit", required_argument, NULL, 'L'},
-      {"json", no_argument, NULL, 'j'},         {"help", no_argument, NULL, 'h'}, {0, 0, 0, 0}};
+int sch_cli_map(int argc, char **argv)
+{
+  static const struct option opts[] = {{"db", required_argument, NULL, 'd'},
+                                       {"campaign", required_argument, NULL, 'c'},
+                                       {"output", required_argument, NULL, 'o'},
+                                       {"d-limit", required_argument, NULL, 'L'},
+                                       {"json", no_argument, NULL, 'j'},
+                                       {"help", no_argument, NULL, 'h'},
+                                       {0, 0, 0, 0}};
   const char *dbp = sch_default_db();
   sch_map_opts o = {0};
   int c;

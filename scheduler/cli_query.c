@@ -7,18 +7,19 @@
 
 #include "sch.h"
 
-static void help(FILE *f) {
-  fprintf(f,
-      "usage: rubble query [--db FILE] [--campaign NAME] [--where NAME=V|LO:HI|A,B ...]\n"
-      "                    [--columns a,b,...|all] [--sort a,b] [--format table|csv|json] [--json]\n\n"
-      "Outcomes (the `outcomes` view: swept parameters beside results) of the jobs that\n"
-      "match every --where. NAME is a view column (q, v_inf, mu_s, beta, packing, N,\n"
-      "seed, state, outcome_class, ...) or a job field path (encounter.q). Numbers match\n"
-      "to a relative 1e-9; LO:HI is inclusive; A,B matches any. Values are bound, never\n"
-      "pasted into SQL. Default columns: campaign, job, state, the swept parameters and\n"
-      "m_lr_over_m0, eps_lr, p_lr_over_p0, outcome_class.\n"
-      "  --sort a,b       order rows by these columns (default: dispatch order)\n"
-      "  --list-columns   print the column names and exit\n");
+static void help(FILE *f)
+{
+  fprintf(f, "usage: rubble query [--db FILE] [--campaign NAME] [--where NAME=V|LO:HI|A,B ...]\n"
+             "                    [--columns a,b,...|all] [--sort a,b] [--format table|csv|json] "
+             "[--json]\n\n"
+             "Outcomes (the `outcomes` view: swept parameters beside results) of the jobs that\n"
+             "match every --where. NAME is a view column (q, v_inf, mu_s, beta, packing, N,\n"
+             "seed, state, outcome_class, ...) or a job field path (encounter.q). Numbers match\n"
+             "to a relative 1e-9; LO:HI is inclusive; A,B matches any. Values are bound, never\n"
+             "pasted into SQL. Default columns: campaign, job, state, the swept parameters and\n"
+             "m_lr_over_m0, eps_lr, p_lr_over_p0, outcome_class.\n"
+             "  --sort a,b       order rows by these columns (default: dispatch order)\n"
+             "  --list-columns   print the column names and exit\n");
 }
 
 typedef struct cols {
@@ -27,7 +28,8 @@ typedef struct cols {
   char *store;
 } cols;
 
-static void add_col(cols *c, const char *name) {
+static void add_col(cols *c, const char *name)
+{
   for (size_t i = 0; i < c->n; i++)
     if (!strcmp(c->v[i], name)) return;
   if (c->n < 128) c->v[c->n++] = name;
@@ -38,7 +40,8 @@ typedef struct axes_ud {
   cJSON *keep;
 } axes_ud;
 
-static int add_axes(void *ud, const db_campaign_info *ci) {
+static int add_axes(void *ud, const db_campaign_info *ci)
+{
   axes_ud *a = ud;
   cJSON *arr = cJSON_Parse(ci->axes);
   for (const cJSON *x = arr ? arr->child : NULL; x; x = x->next)
@@ -47,7 +50,8 @@ static int add_axes(void *ud, const db_campaign_info *ci) {
   return 0;
 }
 
-int sch_cli_query(int argc, char **argv) {
+int sch_cli_query(int argc, char **argv)
+{
   static const struct option opts[] = {
       {"db", required_argument, NULL, 'd'},     {"campaign", required_argument, NULL, 'c'},
       {"where", required_argument, NULL, 'w'},  {"columns", required_argument, NULL, 'C'},
@@ -79,8 +83,14 @@ int sch_cli_query(int argc, char **argv) {
       break;
     case 'j': fmt = SCH_FMT_JSON; break;
     case 'L': list = 1; break;
-    case 'h': help(stdout); sch_where_free(&w); return 0;
-    default: help(stderr); sch_where_free(&w); return 2;
+    case 'h':
+      help(stdout);
+      sch_where_free(&w);
+      return 0;
+    default:
+      help(stderr);
+      sch_where_free(&w);
+      return 2;
     }
   }
   if (optind < argc) {

@@ -12,8 +12,10 @@
 
 #include "sch.h"
 
-static void help(FILE *f) {
-  fprintf(f,
+static void help(FILE *f)
+{
+  fprintf(
+      f,
       "usage: rubble run [--db FILE] [--workers K] [--campaign NAME] [--worker PATH]\n"
       "                  [--retries N] [--heartbeat S] [--grace S] [--json]\n"
       "       rubble run --backend slurm [--partition P] [--account A] [--time HH:MM:SS]\n"
@@ -42,18 +44,28 @@ static void help(FILE *f) {
       "database. See README.md, \"On a cluster\".\n");
 }
 
-int sch_cli_run(int argc, char **argv) {
+int sch_cli_run(int argc, char **argv)
+{
   static const struct option opts[] = {
-      {"db", required_argument, NULL, 'd'},       {"workers", required_argument, NULL, 'k'},
-      {"campaign", required_argument, NULL, 'c'}, {"worker", required_argument, NULL, 'W'},
-      {"retries", required_argument, NULL, 'r'},  {"heartbeat", required_argument, NULL, 'b'},
-      {"grace", required_argument, NULL, 'g'},    {"json", no_argument, NULL, 'j'},
-      {"help", no_argument, NULL, 'h'},           {"backend", required_argument, NULL, 'B'},
+      {"db", required_argument, NULL, 'd'},
+      {"workers", required_argument, NULL, 'k'},
+      {"campaign", required_argument, NULL, 'c'},
+      {"worker", required_argument, NULL, 'W'},
+      {"retries", required_argument, NULL, 'r'},
+      {"heartbeat", required_argument, NULL, 'b'},
+      {"grace", required_argument, NULL, 'g'},
+      {"json", no_argument, NULL, 'j'},
+      {"help", no_argument, NULL, 'h'},
+      {"backend", required_argument, NULL, 'B'},
       /* the Slurm backend's options, handed to sch_slurm_opt by name */
-      {"partition", required_argument, NULL, 'S'}, {"account", required_argument, NULL, 'S'},
-      {"time", required_argument, NULL, 'S'},     {"cpus-per-task", required_argument, NULL, 'S'},
-      {"array-limit", required_argument, NULL, 'S'}, {"jobs-per-task", required_argument, NULL, 'S'},
-      {"sbatch-arg", required_argument, NULL, 'S'}, {"poll", required_argument, NULL, 'S'},
+      {"partition", required_argument, NULL, 'S'},
+      {"account", required_argument, NULL, 'S'},
+      {"time", required_argument, NULL, 'S'},
+      {"cpus-per-task", required_argument, NULL, 'S'},
+      {"array-limit", required_argument, NULL, 'S'},
+      {"jobs-per-task", required_argument, NULL, 'S'},
+      {"sbatch-arg", required_argument, NULL, 'S'},
+      {"poll", required_argument, NULL, 'S'},
       {0, 0, 0, 0}};
   sch_run_opts o = {0};
   o.db_path = sch_default_db();
@@ -146,7 +158,8 @@ int sch_cli_run(int argc, char **argv) {
     return 1;
   }
   if (recovered)
-    fprintf(stderr, "rubble run: %zu job(s) left running by a stopped scheduler are pending again\n",
+    fprintf(stderr,
+            "rubble run: %zu job(s) left running by a stopped scheduler are pending again\n",
             recovered);
   sch_run_stats st;
   int rc = slurm ? sch_slurm_run(d, &o, &so, &st, err, sizeof err)
@@ -162,12 +175,13 @@ int sch_cli_run(int argc, char **argv) {
     rc = 3; /* never a success line while jobs wait: added meanwhile, or taken by another run */
   if (o.json)
     printf("{\"type\":\"summary\",\"total\":%lld,\"done\":%lld,\"failed\":%lld,\"retried\":%lld,"
-           "\"requeued\":%lld,\"interrupted\":%s,\"left\":%lld,\"wall_s\":%.3f}\n", st.total, st.done,
-           st.failed, st.retried, st.requeued, st.interrupted ? "true" : "false", left, st.wall_s);
+           "\"requeued\":%lld,\"interrupted\":%s,\"left\":%lld,\"wall_s\":%.3f}\n",
+           st.total, st.done, st.failed, st.retried, st.requeued, st.interrupted ? "true" : "false",
+           left, st.wall_s);
   else if (left > 0)
     printf("rubble run: not finished: %lld job(s) of %s still pending or running (this run: %lld "
-           "done, %lld failed in %.1f s); run `rubble run` again\n", left,
-           o.campaign ? o.campaign : "the database", st.done, st.failed, st.wall_s);
+           "done, %lld failed in %.1f s); run `rubble run` again\n",
+           left, o.campaign ? o.campaign : "the database", st.done, st.failed, st.wall_s);
   else
     printf("rubble run: %lld of %lld jobs done, %lld failed, %lld retried%s in %.1f s\n", st.done,
            st.total, st.failed, st.retried, st.interrupted ? " (interrupted)" : "", st.wall_s);

@@ -11,12 +11,12 @@
 
 #include "sch.h"
 
-static void help(FILE *f) {
-  fprintf(f,
-      "usage: rubble show JOB [--db FILE] [--json]\n\n"
-      "JOB is a job id or a unique prefix of one. Prints the job's parameters (canonical\n"
-      "job JSON), state, attempts and last error, its result and fragments, its history\n"
-      "and the files under runs/JOB/ beside the database. Times are ISO 8601 UTC.\n");
+static void help(FILE *f)
+{
+  fprintf(f, "usage: rubble show JOB [--db FILE] [--json]\n\n"
+             "JOB is a job id or a unique prefix of one. Prints the job's parameters (canonical\n"
+             "job JSON), state, attempts and last error, its result and fragments, its history\n"
+             "and the files under runs/JOB/ beside the database. Times are ISO 8601 UTC.\n");
 }
 
 typedef struct show {
@@ -24,7 +24,8 @@ typedef struct show {
 } show;
 
 static int job_row(void *ud, int ncol, const char *const *names, const char *const *vals,
-                   const int *types) {
+                   const int *types)
+{
   show *s = ud;
   s->job = sch_row_object(ncol, names, vals, types);
   cJSON *p = cJSON_GetObjectItemCaseSensitive(s->job, "params");
@@ -36,7 +37,8 @@ static int job_row(void *ud, int ncol, const char *const *names, const char *con
 }
 
 static int result_row(void *ud, int ncol, const char *const *names, const char *const *vals,
-                      const int *types) {
+                      const int *types)
+{
   show *s = ud;
   s->result = sch_row_object(ncol, names, vals, types);
   cJSON_DeleteItemFromObjectCaseSensitive(s->result, "raw");
@@ -49,17 +51,20 @@ static int result_row(void *ud, int ncol, const char *const *names, const char *
 }
 
 static int frag_row(void *ud, int ncol, const char *const *names, const char *const *vals,
-                    const int *types) {
+                    const int *types)
+{
   return sch_row_json(((show *)ud)->frags, ncol, names, vals, types);
 }
 
 static int event_row(void *ud, int ncol, const char *const *names, const char *const *vals,
-                     const int *types) {
+                     const int *types)
+{
   return sch_row_json(((show *)ud)->events, ncol, names, vals, types);
 }
 
 /* obj.key, Unix seconds in the database, as ISO 8601 UTC to the millisecond. */
-static void iso_utc(cJSON *obj, const char *key) {
+static void iso_utc(cJSON *obj, const char *key)
+{
   cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
   if (!cJSON_IsNumber(v) || !isfinite(v->valuedouble)) return;
   double t = floor(v->valuedouble * 1e3 + 0.5) / 1e3;
@@ -67,11 +72,13 @@ static void iso_utc(cJSON *obj, const char *key) {
   struct tm tm;
   char b[64];
   if (!gmtime_r(&s, &tm) || !strftime(b, 32, "%Y-%m-%dT%H:%M:%S", &tm)) return;
-  snprintf(b + strlen(b), sizeof b - strlen(b), ".%03dZ", (int)((t - (double)s) * 1e3 + 0.5) % 1000);
+  snprintf(b + strlen(b), sizeof b - strlen(b), ".%03dZ",
+           (int)((t - (double)s) * 1e3 + 0.5) % 1000);
   cJSON_ReplaceItemInObjectCaseSensitive(obj, key, cJSON_CreateString(b));
 }
 
-static cJSON *list_files(const char *dbp, const char *id, char *dir, size_t dirlen) {
+static cJSON *list_files(const char *dbp, const char *id, char *dir, size_t dirlen)
+{
   char *dup = strdup(dbp);
   snprintf(dir, dirlen, "%s/runs/%s", dirname(dup), id);
   free(dup);
@@ -84,10 +91,12 @@ static cJSON *list_files(const char *dbp, const char *id, char *dir, size_t dirl
   return arr;
 }
 
-int sch_cli_show(int argc, char **argv) {
+int sch_cli_show(int argc, char **argv)
+{
   static const struct option opts[] = {{"db", required_argument, NULL, 'd'},
                                        {"json", no_argument, NULL, 'j'},
-                                       {"help", no_argument, NULL, 'h'}, {0, 0, 0, 0}};
+                                       {"help", no_argument, NULL, 'h'},
+                                       {0, 0, 0, 0}};
   const char *dbp = sch_default_db();
   int c, json = 0;
   while ((c = getopt_long(argc, argv, "hd:", opts, NULL)) != -1) {
@@ -106,8 +115,8 @@ int sch_cli_show(int argc, char **argv) {
   if (sch_open_db(dbp, DB_READ, &d)) return 1;
   char err[1024];
   show s = {NULL, NULL, cJSON_CreateArray(), cJSON_CreateArray()};
-  int rc = db_job_show(d, argv[optind], job_row, result_row, frag_row, event_row, &s, err,
-                       sizeof err);
+  int rc =
+      db_job_show(d, argv[optind], job_row, result_row, frag_row, event_row, &s, err, sizeof err);
   db_close(d);
   if (rc) {
     fprintf(stderr, "rubble show: %s\n", err);
@@ -122,8 +131,10 @@ int sch_cli_show(int argc, char **argv) {
   const cJSON *id = cJSON_GetObjectItemCaseSensitive(o, "id");
   char dir[4096];
   cJSON *files = list_files(dbp, cJSON_IsString(id) ? id->valuestring : "", dir, sizeof dir);
-  if (s.result) cJSON_AddItemToObject(o, "result", s.result);
-  else cJSON_AddNullToObject(o, "result");
+  if (s.result)
+    cJSON_AddItemToObject(o, "result", s.result);
+  else
+    cJSON_AddNullToObject(o, "result");
   cJSON_AddItemToObject(o, "fragments", s.frags);
   cJSON_AddItemToObject(o, "events", s.events);
   cJSON_AddStringToObject(o, "files_dir", dir);
@@ -131,12 +142,14 @@ int sch_cli_show(int argc, char **argv) {
   if (json) {
     sch_json_print(o);
   } else {
-    static const char *const keys[] = {"id", "campaigns", "state", "attempts", "failures",
-                                       "last_error", "worker", "started_at", "finished_at",
-                                       "run_s", "progress", NULL};
+    static const char *const keys[] = {"id",          "campaigns",  "state",    "attempts",
+                                       "failures",    "last_error", "worker",   "started_at",
+                                       "finished_at", "run_s",      "progress", NULL};
     for (const char *const *k = keys; *k; k++) {
       cJSON *v = cJSON_GetObjectItemCaseSensitive(o, *k);
-      char *t = v && !cJSON_IsNull(v) ? (cJSON_IsString(v) ? strdup(v->valuestring) : cJSON_PrintUnformatted(v)) : NULL;
+      char *t = v && !cJSON_IsNull(v)
+                    ? (cJSON_IsString(v) ? strdup(v->valuestring) : cJSON_PrintUnformatted(v))
+                    : NULL;
       printf("%-12s %s\n", *k, t ? t : "-");
       free(t);
     }
@@ -153,7 +166,8 @@ int sch_cli_show(int argc, char **argv) {
     }
     printf("fragments    %d\n", cJSON_GetArraySize(s.frags));
     for (cJSON *e = s.events->child; e; e = e->next) {
-      cJSON *k = cJSON_GetObjectItemCaseSensitive(e, "kind"), *m = cJSON_GetObjectItemCaseSensitive(e, "message");
+      cJSON *k = cJSON_GetObjectItemCaseSensitive(e, "kind"),
+            *m = cJSON_GetObjectItemCaseSensitive(e, "message");
       cJSON *at = cJSON_GetObjectItemCaseSensitive(e, "at");
       printf("event        %s %s: %s\n", cJSON_IsString(at) ? at->valuestring : "-",
              cJSON_IsString(k) ? k->valuestring : "?", cJSON_IsString(m) ? m->valuestring : "");

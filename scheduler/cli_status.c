@@ -7,12 +7,12 @@
 
 #include "sch.h"
 
-static void help(FILE *f) {
-  fprintf(f,
-      "usage: rubble status [--db FILE] [--campaign NAME] [--json]\n\n"
-      "Pending, running, done and failed jobs per campaign; per backend (local, slurm) the\n"
-      "jobs running (Slurm: queued or running) and done with their mean and longest run\n"
-      "time; then each failed job with the reason of its last attempt.\n");
+static void help(FILE *f)
+{
+  fprintf(f, "usage: rubble status [--db FILE] [--campaign NAME] [--json]\n\n"
+             "Pending, running, done and failed jobs per campaign; per backend (local, slurm) the\n"
+             "jobs running (Slurm: queued or running) and done with their mean and longest run\n"
+             "time; then each failed job with the reason of its last attempt.\n");
 }
 
 typedef struct st_ud {
@@ -24,14 +24,16 @@ typedef struct st_ud {
   db *d;
 } st_ud;
 
-static void backend_flush(st_ud *s) {
+static void backend_flush(st_ud *s)
+{
   if (*s->line) printf("  %-8s%s\n", s->backend, s->line);
   s->line[0] = '\0';
 }
 
 /* One db_backends row: campaign, backend, state, jobs, mean_run_s, max_run_s. */
 static int backend_row(void *ud, int ncol, const char *const *names, const char *const *vals,
-                       const int *types) {
+                       const int *types)
+{
   st_ud *s = ud;
   (void)names;
   (void)types;
@@ -61,7 +63,8 @@ static int backend_row(void *ud, int ncol, const char *const *names, const char 
   return 0;
 }
 
-static int one(void *ud, const db_campaign_info *c) {
+static int one(void *ud, const db_campaign_info *c)
+{
   st_ud *s = ud;
   if (s->json) {
     cJSON *o = cJSON_CreateObject();
@@ -88,11 +91,13 @@ static int one(void *ud, const db_campaign_info *c) {
   return 0;
 }
 
-int sch_cli_status(int argc, char **argv) {
+int sch_cli_status(int argc, char **argv)
+{
   static const struct option opts[] = {{"db", required_argument, NULL, 'd'},
                                        {"campaign", required_argument, NULL, 'c'},
                                        {"json", no_argument, NULL, 'j'},
-                                       {"help", no_argument, NULL, 'h'}, {0, 0, 0, 0}};
+                                       {"help", no_argument, NULL, 'h'},
+                                       {0, 0, 0, 0}};
   const char *dbp = sch_default_db(), *camp = NULL;
   int c, json = 0;
   while ((c = getopt_long(argc, argv, "hd:c:", opts, NULL)) != -1) {

@@ -20,79 +20,84 @@ static const sch_unit u_km[] = {{"km", 1}, {"m", 1e-3}, {NULL, 0}};
 static const sch_unit u_kg[] = {{"kg", 1}, {NULL, 0}};
 static const sch_unit u_rp[] = {{"R_p", 1}, {"planet_radii", 1}, {NULL, 0}};
 static const sch_unit u_kms[] = {{"km/s", 1}, {"m/s", 1e-3}, {NULL, 0}};
-static const sch_unit u_h[] = {{"h", 1}, {"min", 1.0 / 60}, {"s", 1.0 / 3600}, {"d", 24}, {NULL, 0}};
-static const sch_unit u_s[] = {{"s", 1}, {"ms", 1e-3}, {"min", 60}, {"h", 3600}, {"d", 86400}, {NULL, 0}};
-static const sch_unit u_gcc[] = {{"g/cm^3", 1}, {"g/cm3", 1}, {"kg/m^3", 1e-3}, {"kg/m3", 1e-3}, {NULL, 0}};
+static const sch_unit u_h[] = {
+    {"h", 1}, {"min", 1.0 / 60}, {"s", 1.0 / 3600}, {"d", 24}, {NULL, 0}};
+static const sch_unit u_s[] = {{"s", 1},    {"ms", 1e-3}, {"min", 60},
+                               {"h", 3600}, {"d", 86400}, {NULL, 0}};
+static const sch_unit u_gcc[] = {
+    {"g/cm^3", 1}, {"g/cm3", 1}, {"kg/m^3", 1e-3}, {"kg/m3", 1e-3}, {NULL, 0}};
 static const sch_unit u_npm[] = {{"N/m", 1}, {"kN/m", 1e3}, {"MN/m", 1e6}, {NULL, 0}};
 
-
 static const sch_field fields[] = {
-  {"planet.name", SCH_ENUM, "", NULL, 1, "planet"},
-  {"planet.mass", SCH_NUM, "kg", u_kg, 1, "planet_mass"},
-  {"planet.radius", SCH_NUM, "km", u_km, 1, "planet_radius"},
-  {"encounter.q", SCH_NUM, "R_p", u_rp, 1, "q"},
-  {"encounter.v_inf", SCH_NUM, "km/s", u_kms, 1, "v_inf"},
-  {"encounter.e", SCH_NUM, "", NULL, 1, "e"},
-  {"encounter.d_limit", SCH_NUM, "R_p", u_rp, 1, "d_limit"},
-  {"encounter.start_factor", SCH_NUM, "", NULL, 1, "start_factor"},
-  {"encounter.start_distance", SCH_NUM, "R_p", u_rp, 1, "start_distance"},
-  {"body.packing", SCH_ENUM, "", NULL, 1, "packing"},
-  {"body.N", SCH_INT, "", NULL, 1, "n_particles"},
-  {"body.particle_radius", SCH_NUM, "m", u_m, 1, "particle_radius"},
-  {"body.radius", SCH_NUM, "m", u_m, 1, "body_radius"},
-  {"body.particle_density", SCH_NUM, "g/cm^3", u_gcc, 1, "particle_density"},
-  {"body.bulk_density", SCH_NUM, "g/cm^3", u_gcc, 1, "bulk_density"},
-  {"body.period", SCH_NUM, "h", u_h, 1, "period"},
-  {"body.spin_axis", SCH_SPIN, "", NULL, 1, NULL},
-  {"body.seed", SCH_INT, "", NULL, 1, "seed"},
-  {"body.perturb_m", SCH_NUM, "m", u_m, 1, "perturb_m"},
-  {"material.preset", SCH_ENUM, "", NULL, 1, "preset"},
-  {"material.k_n", SCH_NUM, "N/m", u_npm, 1, "k_n"},
-  {"material.k_s", SCH_NUM, "N/m", u_npm, 1, "k_s"},
-  {"material.eps_n", SCH_NUM, "", NULL, 1, "eps_n"},
-  {"material.eps_s", SCH_NUM, "", NULL, 1, "eps_s"},
-  {"material.mu_s", SCH_NUM, "", NULL, 1, "mu_s"},
-  {"material.mu_r", SCH_NUM, "", NULL, 1, "mu_r"},
-  {"material.mu_t", SCH_NUM, "", NULL, 1, "mu_t"},
-  {"material.beta", SCH_NUM, "", NULL, 1, "beta"},
-  {"numerics.h", SCH_NUM, "s", u_s, 1, "h"},
-  {"numerics.steps_per_contact", SCH_NUM, "", NULL, 1, "steps_per_contact"},
-  {"numerics.theta", SCH_NUM, "", NULL, 1, "theta"},
-  {"numerics.gravity", SCH_ENUM, "", NULL, 1, "gravity"},
-  {"numerics.gravity_every", SCH_INT, "", NULL, 1, "gravity_every"},
-  {"numerics.skin", SCH_NUM, "m", u_m, 1, "skin"},
-  {"numerics.accuracy", SCH_ENUM, "", NULL, 1, "accuracy"},
-  {"numerics.approach_f", SCH_NUM, "", NULL, 1, "approach_f"},
-  {"numerics.approach_dlimit", SCH_NUM, "", NULL, 1, "approach_dlimit"},
-  {"numerics.departure_f", SCH_NUM, "", NULL, 1, "departure_f"},
-  {"run.end_after_periapse", SCH_NUM, "h", u_h, 1, "end_after_periapse"},
-  {"run.snapshot_every", SCH_NUM, "s", u_s, 1, "snapshot_every"},
-  {"run.series_every", SCH_NUM, "s", u_s, 1, NULL},
-  {"run.end", SCH_ENUM, "", NULL, 1, "run_end"},
-  {"run.settle_tol", SCH_NUM, "", NULL, 1, NULL},
-  {"run.settle_window", SCH_NUM, "s", u_s, 1, NULL},
-  {"run.settle_min_after_periapse", SCH_NUM, "h", u_h, 1, NULL},
-  /* wall-clock knobs and the output place change no result: not part of the job id */
-  {"run.checkpoint_every", SCH_NUM, "s", u_s, 0, NULL},
-  {"run.max_wall", SCH_NUM, "s", u_s, 0, NULL},
-  {"output.dir", SCH_STR, "", NULL, 0, NULL},
+    {"planet.name", SCH_ENUM, "", NULL, 1, "planet"},
+    {"planet.mass", SCH_NUM, "kg", u_kg, 1, "planet_mass"},
+    {"planet.radius", SCH_NUM, "km", u_km, 1, "planet_radius"},
+    {"encounter.q", SCH_NUM, "R_p", u_rp, 1, "q"},
+    {"encounter.v_inf", SCH_NUM, "km/s", u_kms, 1, "v_inf"},
+    {"encounter.e", SCH_NUM, "", NULL, 1, "e"},
+    {"encounter.d_limit", SCH_NUM, "R_p", u_rp, 1, "d_limit"},
+    {"encounter.start_factor", SCH_NUM, "", NULL, 1, "start_factor"},
+    {"encounter.start_distance", SCH_NUM, "R_p", u_rp, 1, "start_distance"},
+    {"body.packing", SCH_ENUM, "", NULL, 1, "packing"},
+    {"body.N", SCH_INT, "", NULL, 1, "n_particles"},
+    {"body.particle_radius", SCH_NUM, "m", u_m, 1, "particle_radius"},
+    {"body.radius", SCH_NUM, "m", u_m, 1, "body_radius"},
+    {"body.particle_density", SCH_NUM, "g/cm^3", u_gcc, 1, "particle_density"},
+    {"body.bulk_density", SCH_NUM, "g/cm^3", u_gcc, 1, "bulk_density"},
+    {"body.period", SCH_NUM, "h", u_h, 1, "period"},
+    {"body.spin_axis", SCH_SPIN, "", NULL, 1, NULL},
+    {"body.seed", SCH_INT, "", NULL, 1, "seed"},
+    {"body.perturb_m", SCH_NUM, "m", u_m, 1, "perturb_m"},
+    {"material.preset", SCH_ENUM, "", NULL, 1, "preset"},
+    {"material.k_n", SCH_NUM, "N/m", u_npm, 1, "k_n"},
+    {"material.k_s", SCH_NUM, "N/m", u_npm, 1, "k_s"},
+    {"material.eps_n", SCH_NUM, "", NULL, 1, "eps_n"},
+    {"material.eps_s", SCH_NUM, "", NULL, 1, "eps_s"},
+    {"material.mu_s", SCH_NUM, "", NULL, 1, "mu_s"},
+    {"material.mu_r", SCH_NUM, "", NULL, 1, "mu_r"},
+    {"material.mu_t", SCH_NUM, "", NULL, 1, "mu_t"},
+    {"material.beta", SCH_NUM, "", NULL, 1, "beta"},
+    {"numerics.h", SCH_NUM, "s", u_s, 1, "h"},
+    {"numerics.steps_per_contact", SCH_NUM, "", NULL, 1, "steps_per_contact"},
+    {"numerics.theta", SCH_NUM, "", NULL, 1, "theta"},
+    {"numerics.gravity", SCH_ENUM, "", NULL, 1, "gravity"},
+    {"numerics.gravity_every", SCH_INT, "", NULL, 1, "gravity_every"},
+    {"numerics.skin", SCH_NUM, "m", u_m, 1, "skin"},
+    {"numerics.accuracy", SCH_ENUM, "", NULL, 1, "accuracy"},
+    {"numerics.approach_f", SCH_NUM, "", NULL, 1, "approach_f"},
+    {"numerics.approach_dlimit", SCH_NUM, "", NULL, 1, "approach_dlimit"},
+    {"numerics.departure_f", SCH_NUM, "", NULL, 1, "departure_f"},
+    {"run.end_after_periapse", SCH_NUM, "h", u_h, 1, "end_after_periapse"},
+    {"run.snapshot_every", SCH_NUM, "s", u_s, 1, "snapshot_every"},
+    {"run.series_every", SCH_NUM, "s", u_s, 1, NULL},
+    {"run.end", SCH_ENUM, "", NULL, 1, "run_end"},
+    {"run.settle_tol", SCH_NUM, "", NULL, 1, NULL},
+    {"run.settle_window", SCH_NUM, "s", u_s, 1, NULL},
+    {"run.settle_min_after_periapse", SCH_NUM, "h", u_h, 1, NULL},
+    /* wall-clock knobs and the output place change no result: not part of the job id */
+    {"run.checkpoint_every", SCH_NUM, "s", u_s, 0, NULL},
+    {"run.max_wall", SCH_NUM, "s", u_s, 0, NULL},
+    {"output.dir", SCH_STR, "", NULL, 0, NULL},
 };
 #define N_FIELDS (sizeof fields / sizeof fields[0])
 
-const sch_field *sch_field_find(const char *path) {
+const sch_field *sch_field_find(const char *path)
+{
   for (size_t i = 0; i < N_FIELDS; i++)
     if (!strcmp(fields[i].path, path)) return &fields[i];
   return NULL;
 }
 
-int sch_field_is_group(const char *name) {
+int sch_field_is_group(const char *name)
+{
   size_t n = strlen(name);
   for (size_t i = 0; i < N_FIELDS; i++)
     if (!strncmp(fields[i].path, name, n) && fields[i].path[n] == '.') return 1;
   return 0;
 }
 
-void sch_field_names(const char *group, char *out, size_t outlen) {
+void sch_field_names(const char *group, char *out, size_t outlen)
+{
   size_t n = group ? strlen(group) : 0, o = 0;
   out[0] = '\0';
   const char *last = "";
@@ -110,20 +115,23 @@ void sch_field_names(const char *group, char *out, size_t outlen) {
   }
 }
 
-double sch_round12(double x) {
+double sch_round12(double x)
+{
   if (x == 0 || !isfinite(x)) return x == 0 ? 0.0 : x;
   char buf[40];
   snprintf(buf, sizeof buf, "%.12g", x);
   return strtod(buf, NULL);
 }
 
-static const sch_unit *find_unit(const sch_field *f, const char *name) {
+static const sch_unit *find_unit(const sch_field *f, const char *name)
+{
   for (const sch_unit *u = f->units; u && u->name; u++)
     if (!strcmp(u->name, name)) return u;
   return NULL;
 }
 
-static void unit_list(const sch_field *f, char *out, size_t outlen) {
+static void unit_list(const sch_field *f, char *out, size_t outlen)
+{
   size_t o = 0;
   out[0] = '\0';
   for (const sch_unit *u = f->units; u && u->name && o + 1 < outlen; u++)
@@ -132,7 +140,8 @@ static void unit_list(const sch_field *f, char *out, size_t outlen) {
 
 static int err_set(char *err, size_t errlen, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
-static int err_set(char *err, size_t errlen, const char *fmt, ...) {
+static int err_set(char *err, size_t errlen, const char *fmt, ...)
+{
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(err, errlen, fmt, ap);
@@ -141,7 +150,8 @@ static int err_set(char *err, size_t errlen, const char *fmt, ...) {
 }
 
 /* "3 km/s" -> 3 and "km/s"; whitespace between is optional. */
-static int split_quantity(const char *s, double *x, char *unit, size_t unitlen) {
+static int split_quantity(const char *s, double *x, char *unit, size_t unitlen)
+{
   char *end;
   *x = strtod(s, &end);
   if (end == s) return -1;
@@ -152,7 +162,8 @@ static int split_quantity(const char *s, double *x, char *unit, size_t unitlen) 
 
 /* Converts a number in unit_given (NULL/"": the field's unit) to the field's unit. */
 static int convert(const sch_field *f, double *x, const char *unit_given, const char *where,
-                   char *err, size_t errlen) {
+                   char *err, size_t errlen)
+{
   char units[160];
   if (!isfinite(*x)) return err_set(err, errlen, "%s: must be a finite number, got %g", where, *x);
   if (unit_given && *unit_given) {
@@ -170,8 +181,9 @@ static int convert(const sch_field *f, double *x, const char *unit_given, const 
   return 0;
 }
 
-int sch_field_number(const sch_field *f, const cJSON *v, const char *axis_unit,
-                     const char *where, double *x, char *err, size_t errlen) {
+int sch_field_number(const sch_field *f, const cJSON *v, const char *axis_unit, const char *where,
+                     double *x, char *err, size_t errlen)
+{
   char unit[64];
   if (cJSON_IsNumber(v)) {
     *x = v->valuedouble;
@@ -190,19 +202,22 @@ int sch_field_number(const sch_field *f, const cJSON *v, const char *axis_unit,
   return err_set(err, errlen, "%s: expected a number%s%s", where, *f->unit ? " in " : "", f->unit);
 }
 
-const cJSON *sch_field_schema(const char *path) {
+const cJSON *sch_field_schema(const char *path)
+{
   const char *dot = strchr(path, '.');
   if (!dot) return NULL;
   char group[64];
   snprintf(group, sizeof group, "%.*s", (int)(dot - path), path);
   const cJSON *props = cJSON_GetObjectItemCaseSensitive(wrk_job_schema(), "properties");
   const cJSON *g = cJSON_GetObjectItemCaseSensitive(props, group);
-  return cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(g, "properties"), dot + 1);
+  return cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(g, "properties"),
+                                          dot + 1);
 }
 
 /* v against the field's schema: "where: path reason (in unit)". */
 static int schema_check(const sch_field *f, const cJSON *v, const char *where, char *err,
-                        size_t errlen) {
+                        size_t errlen)
+{
   const cJSON *fs = sch_field_schema(f->path);
   if (!fs) return err_set(err, errlen, "%s: %s is not in the job schema", where, f->path);
   wrk_errlist e;
@@ -218,15 +233,17 @@ static int schema_check(const sch_field *f, const cJSON *v, const char *where, c
   return rc;
 }
 
-int sch_field_check(const sch_field *f, double x, const char *where, char *err, size_t errlen) {
+int sch_field_check(const sch_field *f, double x, const char *where, char *err, size_t errlen)
+{
   cJSON *v = cJSON_CreateNumber(x);
   int rc = v ? schema_check(f, v, where, err, errlen) : err_set(err, errlen, "out of memory");
   cJSON_Delete(v);
   return rc;
 }
 
-cJSON *sch_field_value(const sch_field *f, const cJSON *v, const char *axis_unit,
-                       const char *where, char *err, size_t errlen) {
+cJSON *sch_field_value(const sch_field *f, const cJSON *v, const char *axis_unit, const char *where,
+                       char *err, size_t errlen)
+{
   double x;
   switch (f->kind) {
   case SCH_NUM:
@@ -246,7 +263,8 @@ cJSON *sch_field_value(const sch_field *f, const cJSON *v, const char *axis_unit
     if (schema_check(f, v, where, err, errlen)) return NULL;
     return cJSON_CreateString(v->valuestring);
   case SCH_SPIN:
-    if (cJSON_IsString(v) && !strcmp(v->valuestring, "prograde")) return cJSON_CreateString("prograde");
+    if (cJSON_IsString(v) && !strcmp(v->valuestring, "prograde"))
+      return cJSON_CreateString("prograde");
     if (cJSON_IsArray(v) && cJSON_GetArraySize(v) == 3) {
       double a[3], n2 = 0;
       for (int i = 0; i < 3; i++) {

@@ -10,9 +10,10 @@
 /* Level of each index of an axis of size d under binary subdivision: the two ends are
  * level 0, the midpoint of each interval of level k is level k + 1. rank[] is the BFS
  * position, the tie-break inside a level. */
-static void axis_levels(size_t d, int *level, size_t *rank) {
+static void axis_levels(size_t d, int *level, size_t *rank)
+{
   for (size_t i = 0; i < d; i++) level[i] = -1;
-  size_t (*q)[2] = malloc((2 * d + 2) * sizeof *q);
+  size_t(*q)[2] = malloc((2 * d + 2) * sizeof *q);
   if (!q) abort();
   size_t head = 0, tail = 0, r = 0;
   level[0] = 0;
@@ -49,7 +50,8 @@ typedef struct key {
 
 static size_t g_na;
 
-static int key_cmp(const void *a, const void *b) {
+static int key_cmp(const void *a, const void *b)
+{
   const key *x = a, *y = b;
   if (x->maxlv != y->maxlv) return x->maxlv < y->maxlv ? -1 : 1;
   if (x->sumlv != y->sumlv) return x->sumlv < y->sumlv ? -1 : 1;
@@ -58,7 +60,8 @@ static int key_cmp(const void *a, const void *b) {
   return x->point < y->point ? -1 : x->point > y->point;
 }
 
-void sch_grid_interleave(size_t n, size_t na, const size_t *idx, const size_t *dims, size_t *perm) {
+void sch_grid_interleave(size_t n, size_t na, const size_t *idx, const size_t *dims, size_t *perm)
+{
   int **lv = calloc(na + 1, sizeof *lv);
   size_t **rk = calloc(na + 1, sizeof *rk);
   key *k = calloc(n + 1, sizeof *k);

@@ -11,15 +11,17 @@
 #include "sch.h"
 #include "validate.h"
 
-int sch_job_check(const cJSON *job, char *err, size_t errlen) {
+int sch_job_check(const cJSON *job, char *err, size_t errlen)
+{
   wrk_job j;
   wrk_errlist e;
   wrk_errlist_init(&e);
   int rc = wrk_job_check(job, &j, &e);
   if (rc == 0 && j.out_dir && j.out_dir[0] == '/') {
-    wrk_errlist_add(&e, "output.dir",
-                    "must be relative (files stay in the run tree beside the database), got \"%.60s\"",
-                    j.out_dir);
+    wrk_errlist_add(
+        &e, "output.dir",
+        "must be relative (files stay in the run tree beside the database), got \"%.60s\"",
+        j.out_dir);
     rc = -1;
   }
   if (rc != 0) {

@@ -24,13 +24,15 @@ static const struct {
 };
 #define N_CMDS (sizeof cmds / sizeof cmds[0])
 
-static void usage(FILE *f) {
+static void usage(FILE *f)
+{
   fprintf(f, "usage: rubble COMMAND [options]   (rubble COMMAND --help for each)\n\ncommands:\n");
   for (size_t i = 0; i < N_CMDS; i++) fprintf(f, "  %-10s %s\n", cmds[i].name, cmds[i].what);
   fprintf(f, "\nThe database is --db FILE, else $RUBBLE_DB, else ./rubble.db.\n");
 }
 
-int main(int argc, char **argv) {
+int main(int argc, char **argv)
+{
   if (argc < 2) {
     usage(stderr);
     return 2;

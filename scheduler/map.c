@@ -17,10 +17,22 @@
 #include "sch.h"
 
 /* layout, pixels (sch_map_size is the contract the tests check) */
-enum { ML = 70, PW = 260, MR = 30, CW = ML + PW + MR, TOP = 60, RL = 24, PH = 200, RB = 42,
-       RH = RL + PH + RB, CB = 74, NQ = 3 };
+enum {
+  ML = 70,
+  PW = 260,
+  MR = 30,
+  CW = ML + PW + MR,
+  TOP = 60,
+  RL = 24,
+  PH = 200,
+  RB = 42,
+  RH = RL + PH + RB,
+  CB = 74,
+  NQ = 3
+};
 
-void sch_map_size(int rows, int cols, int *width, int *height) {
+void sch_map_size(int rows, int cols, int *width, int *height)
+{
   *width = cols * CW + 20;
   *height = TOP + rows * RH + CB;
 }
@@ -33,18 +45,19 @@ typedef struct cell {
 } cell;
 
 typedef struct mapdata {
-  const char *const *axes;  /* group axes (not q, v_inf, seed) */
+  const char *const *axes; /* group axes (not q, v_inf, seed) */
   size_t ngroup_axes;
   double qs[512], vs[512];
   size_t nq, nv;
   char *groups[64];
   size_t ng;
-  cell *cells;              /* ng * nq * nv, allocated after the first pass */
+  cell *cells; /* ng * nq * nv, allocated after the first pass */
   int pass;
   int overflow;
 } mapdata;
 
-static size_t add_val(double *arr, size_t *n, double x) {
+static size_t add_val(double *arr, size_t *n, double x)
+{
   for (size_t i = 0; i < *n; i++)
     if (fabs(arr[i] - x) <= 1e-9 * fabs(x) + 1e-12) return i;
   if (*n >= 512) return (size_t)-1;
@@ -52,17 +65,20 @@ static size_t add_val(double *arr, size_t *n, double x) {
   return (*n)++;
 }
 
-static int dbl_cmp(const void *a, const void *b) {
+static int dbl_cmp(const void *a, const void *b)
+{
   double x = *(const double *)a, y = *(const double *)b;
   return (x > y) - (x < y);
 }
 
-static int str_cmp(const void *a, const void *b) {
+static int str_cmp(const void *a, const void *b)
+{
   return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
 static void group_key(const mapdata *m, const char *const *vals, const int *types, char *key,
-                      size_t keylen) {
+                      size_t keylen)
+{
   size_t o = 0;
   key[0] = '\0';
   for (size_t i = 0; i < m->ngroup_axes && o + 1 < keylen; i++) {
@@ -74,7 +90,8 @@ static void group_key(const mapdata *m, const char *const *vals, const int *type
 
 /* Rows come as: group axes..., q, v_inf, state, m_lr_over_m0, eps_lr, p_lr_over_p0. */
 static int row_cb(void *ud, int ncol, const char *const *names, const char *const *vals,
-                  const int *types) {
+                  const int *types)
+{
   mapdata *m = ud;
   (void)names;
   size_t g0 = m->ngroup_axes;
@@ -86,22 +103,20 @@ static int row_cb(void *ud, int ncol, const char *const *names, const char *cons
     if (add_val(m->qs, &m->nq, q) == (size_t)-1 || add_val(m->vs, &m->nv, v) == (size_t)-1)
       m->overflow = 1;
     size_t i;
-    for (i = 0; i < m->ng && strcmp(m->groups[i], key); i++) {
-    }
+    for (i = 0; i < m->ng && strcmp(m->groups[i], key); i++) {}
     if (i == m->ng) {
-      if (m->ng < 64) m->groups[m->ng++] = strdup(key);
-      else m->overflow = 1;
+      if (m->ng < 64)
+        m->groups[m->ng++] = strdup(key);
+      else
+        m->overflow = 1;
     }
     return 0;
   }
   if (strcmp(vals[g0 + 2] ? vals[g0 + 2] : "", "done")) return 0;
   size_t gi, qi, vi;
-  for (gi = 0; gi < m->ng && strcmp(m->groups[gi], key); gi++) {
-  }
-  for (qi = 0; qi < m->nq && fabs(m->qs[qi] - q) > 1e-9 * fabs(q) + 1e-12; qi++) {
-  }
-  for (vi = 0; vi < m->nv && fabs(m->vs[vi] - v) > 1e-9 * fabs(v) + 1e-12; vi++) {
-  }
+  for (gi = 0; gi < m->ng && strcmp(m->groups[gi], key); gi++) {}
+  for (qi = 0; qi < m->nq && fabs(m->qs[qi] - q) > 1e-9 * fabs(q) + 1e-12; qi++) {}
+  for (vi = 0; vi < m->nv && fabs(m->vs[vi] - v) > 1e-9 * fabs(v) + 1e-12; vi++) {}
   if (gi == m->ng || qi == m->nq || vi == m->nv) return 0;
   cell *c = &m->cells[(gi * m->nq + qi) * m->nv + vi];
   for (int k = 0; k < NQ; k++)
@@ -111,10 +126,12 @@ static int row_cb(void *ud, int ncol, const char *const *names, const char *cons
 }
 
 /* viridis, sampled at 9 points and interpolated */
-static void colour(double t, double *r, double *g, double *b) {
-  static const double cm[9][3] = {{0.267, 0.005, 0.329}, {0.283, 0.141, 0.458}, {0.254, 0.265, 0.530},
-                                  {0.207, 0.372, 0.553}, {0.164, 0.471, 0.558}, {0.128, 0.567, 0.551},
-                                  {0.135, 0.659, 0.518}, {0.478, 0.821, 0.318}, {0.993, 0.906, 0.144}};
+static void colour(double t, double *r, double *g, double *b)
+{
+  static const double cm[9][3] = {
+      {0.267, 0.005, 0.329}, {0.283, 0.141, 0.458}, {0.254, 0.265, 0.530},
+      {0.207, 0.372, 0.553}, {0.164, 0.471, 0.558}, {0.128, 0.567, 0.551},
+      {0.135, 0.659, 0.518}, {0.478, 0.821, 0.318}, {0.993, 0.906, 0.144}};
   if (!isfinite(t)) t = 0;
   t = fmin(1, fmax(0, t)) * 8;
   int i = (int)floor(t);
@@ -125,7 +142,8 @@ static void colour(double t, double *r, double *g, double *b) {
   *b = cm[i][2] + f * (cm[i + 1][2] - cm[i][2]);
 }
 
-static void text(cairo_t *cr, double x, double y, double size, double align, const char *s) {
+static void text(cairo_t *cr, double x, double y, double size, double align, const char *s)
+{
   cairo_text_extents_t e;
   cairo_set_font_size(cr, size);
   cairo_text_extents(cr, s, &e);
@@ -133,7 +151,8 @@ static void text(cairo_t *cr, double x, double y, double size, double align, con
   cairo_show_text(cr, s);
 }
 
-static void text_vertical(cairo_t *cr, double x, double y, double size, const char *s) {
+static void text_vertical(cairo_t *cr, double x, double y, double size, const char *s)
+{
   cairo_save(cr);
   cairo_translate(cr, x, y);
   cairo_rotate(cr, -M_PI / 2);
@@ -141,7 +160,8 @@ static void text_vertical(cairo_t *cr, double x, double y, double size, const ch
   cairo_restore(cr);
 }
 
-static void hatch(cairo_t *cr, double x, double y, double w, double h) {
+static void hatch(cairo_t *cr, double x, double y, double w, double h)
+{
   cairo_save(cr);
   cairo_rectangle(cr, x, y, w, h);
   cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
@@ -158,7 +178,8 @@ static void hatch(cairo_t *cr, double x, double y, double w, double h) {
 }
 
 static void panel(cairo_t *cr, const mapdata *m, size_t g, int k, double lo, double hi, double x0,
-                  double y0, double d_limit) {
+                  double y0, double d_limit)
+{
   double cw = (double)PW / (double)m->nv, chh = (double)PH / (double)m->nq;
   for (size_t qi = 0; qi < m->nq; qi++)
     for (size_t vi = 0; vi < m->nv; vi++) {
@@ -201,7 +222,8 @@ static void panel(cairo_t *cr, const mapdata *m, size_t g, int k, double lo, dou
         pos = (double)i + 0.5 + (d_limit - m->qs[i]) / (m->qs[i + 1] - m->qs[i]);
     /* within the outer half cells: extrapolate with the edge spacing */
     if (m->nq > 1 && d_limit > m->qs[m->nq - 1])
-      pos = (double)m->nq - 0.5 + (d_limit - m->qs[m->nq - 1]) / (m->qs[m->nq - 1] - m->qs[m->nq - 2]);
+      pos = (double)m->nq - 0.5 +
+            (d_limit - m->qs[m->nq - 1]) / (m->qs[m->nq - 1] - m->qs[m->nq - 2]);
     if (m->nq > 1 && d_limit < m->qs[0]) pos = 0.5 - (m->qs[0] - d_limit) / (m->qs[1] - m->qs[0]);
     if (!(pos >= 0 && pos <= (double)m->nq)) pos = NAN;
     if (isfinite(pos)) {
@@ -220,7 +242,8 @@ static void panel(cairo_t *cr, const mapdata *m, size_t g, int k, double lo, dou
   }
 }
 
-static void colour_bar(cairo_t *cr, double x0, double y0, double lo, double hi, const char *title) {
+static void colour_bar(cairo_t *cr, double x0, double y0, double lo, double hi, const char *title)
+{
   for (int i = 0; i < PW; i++) {
     double r, g, b;
     colour((double)i / (PW - 1), &r, &g, &b);
@@ -246,7 +269,8 @@ typedef struct camp_ud {
   int n;
 } camp_ud;
 
-static int camp_cb(void *ud, const db_campaign_info *c) {
+static int camp_cb(void *ud, const db_campaign_info *c)
+{
   camp_ud *u = ud;
   u->n++;
   snprintf(u->name, sizeof u->name, "%s", c->name);
@@ -255,7 +279,8 @@ static int camp_cb(void *ud, const db_campaign_info *c) {
 }
 
 static int draw(const mapdata *m, const sch_map_opts *o, const char *campaign, sch_map_info *info,
-                char *err, size_t errlen) {
+                char *err, size_t errlen)
+{
   int W, H, rows = (int)m->ng;
   sch_map_size(rows, NQ, &W, &H);
   size_t len = strlen(o->out);
@@ -268,7 +293,8 @@ static int draw(const mapdata *m, const sch_map_opts *o, const char *campaign, s
   cairo_paint(cr);
   cairo_set_source_rgb(cr, 0, 0, 0);
   char title[512];
-  snprintf(title, sizeof title, "rubble outcome map: campaign %s (%d of %d cells done; hatched: no result yet)",
+  snprintf(title, sizeof title,
+           "rubble outcome map: campaign %s (%d of %d cells done; hatched: no result yet)",
            campaign, info->points - info->missing, info->points);
   text(cr, 20, 24, 14, 0, title);
   /* colour ranges per quantity: M_lr/M0 on [0, 1] as in the paper, the others on the data */
@@ -284,7 +310,8 @@ static int draw(const mapdata *m, const sch_map_opts *o, const char *campaign, s
   if (!(hi[1] > lo[1])) hi[1] = lo[1] + 1;
   if (!isfinite(lo[2])) lo[2] = 0.5, hi[2] = 1.5;
   if (!(hi[2] > lo[2])) lo[2] -= 0.5, hi[2] += 0.5;
-  for (int k = 0; k < NQ; k++) text(cr, 20 + k * CW + ML + PW / 2.0, TOP - 12, 13, 0.5, q_titles[k]);
+  for (int k = 0; k < NQ; k++)
+    text(cr, 20 + k * CW + ML + PW / 2.0, TOP - 12, 13, 0.5, q_titles[k]);
   for (int g = 0; g < rows; g++) {
     double y0 = TOP + g * RH;
     cairo_set_source_rgb(cr, 0, 0, 0);
@@ -317,7 +344,8 @@ static int draw(const mapdata *m, const sch_map_opts *o, const char *campaign, s
   return 0;
 }
 
-int sch_map_draw(db *d, const sch_map_opts *o, sch_map_info *info, char *err, size_t errlen) {
+int sch_map_draw(db *d, const sch_map_opts *o, sch_map_info *info, char *err, size_t errlen)
+{
   camp_ud cu = {0};
   if (db_campaign_list(d, o->campaign, camp_cb, &cu, err, errlen)) return -1;
   if (cu.n == 0) {
@@ -334,16 +362,20 @@ int sch_map_draw(db *d, const sch_map_opts *o, sch_map_info *info, char *err, si
   int has_q = 0, has_v = 0;
   for (const cJSON *a = axes ? axes->child : NULL; a && nc < 60; a = a->next) {
     if (!cJSON_IsString(a)) continue;
-    if (!strcmp(a->valuestring, "q")) has_q = 1;
-    else if (!strcmp(a->valuestring, "v_inf")) has_v = 1;
-    else if (strcmp(a->valuestring, "seed")) cols[nc++] = a->valuestring;
+    if (!strcmp(a->valuestring, "q"))
+      has_q = 1;
+    else if (!strcmp(a->valuestring, "v_inf"))
+      has_v = 1;
+    else if (strcmp(a->valuestring, "seed"))
+      cols[nc++] = a->valuestring;
   }
   (void)has_q;
   (void)has_v;
   mapdata m = {0};
   m.axes = cols;
   m.ngroup_axes = nc;
-  static const char *const tail[] = {"q", "v_inf", "state", "m_lr_over_m0", "eps_lr", "p_lr_over_p0"};
+  static const char *const tail[] = {"q",      "v_inf",       "state", "m_lr_over_m0",
+                                     "eps_lr", "p_lr_over_p0"};
   for (size_t i = 0; i < 6; i++) cols[nc + i] = tail[i];
   int rc = 0;
   if (db_outcomes(d, cu.name, cols, nc + 6, NULL, 0, NULL, 0, row_cb, &m, err, errlen)) rc = -1;

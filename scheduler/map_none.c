@@ -3,12 +3,14 @@
 
 #include "sch.h"
 
-void sch_map_size(int rows, int cols, int *width, int *height) {
+void sch_map_size(int rows, int cols, int *width, int *height)
+{
   *width = cols;
   *height = rows;
 }
 
-int sch_map_draw(db *d, const sch_map_opts *o, sch_map_info *info, char *err, size_t errlen) {
+int sch_map_draw(db *d, const sch_map_opts *o, sch_map_info *info, char *err, size_t errlen)
+{
   (void)d;
   (void)o;
   (void)info;

@@ -36,7 +36,7 @@ typedef enum op_kind { OP_START, OP_DONE, OP_FAIL, OP_REQUEUE } op_kind;
 typedef struct op {
   op_kind kind;
   long j;
-  char *text;          /* result line or reason */
+  char *text; /* result line or reason */
   double run_s;
   int retries, permanent;
   char name[64];
@@ -49,7 +49,7 @@ typedef struct worker {
   int slot;
   uv_process_t proc;
   uv_pipe_t in, out, err;
-  int handles;        /* closes issued whose callback has not run */
+  int handles; /* closes issued whose callback has not run */
   int exited, out_eof, spawned, finished;
   int64_t exit_status;
   int term_signal;
@@ -57,16 +57,16 @@ typedef struct worker {
   size_t len, cap;
   char errtail[ERRTAIL];
   size_t errn;
-  long job;           /* index into pool->q, -1 when idle */
+  long job; /* index into pool->q, -1 when idle */
   double job_start, last_seen, spawned_at;
   double fraction, sim_t, eta_s;
   int progress_dirty;
-  int lines;          /* lines received from this process */
-  int job_lines;      /* lines about the current job */
-  int after_error;    /* the last job ended with an error line */
+  int lines;       /* lines received from this process */
+  int job_lines;   /* lines about the current job */
+  int after_error; /* the last job ended with an error line */
   char kill_reason[512];
   int stop_sent;
-  int line_over;      /* a line passed SCH_LINE_MAX: the worker is being killed */
+  int line_over; /* a line passed SCH_LINE_MAX: the worker is being killed */
   long long pid;
   char pstart[32];
 } worker;
@@ -77,12 +77,12 @@ struct pool {
   const sch_run_opts *o;
   db_queued *q;
   size_t nq;
-  size_t *fifo;       /* indices into q; requeued jobs go to the back */
+  size_t *fifo; /* indices into q; requeued jobs go to the back */
   size_t fhead, ftail, fcap;
   worker *w;
   int nw, alive;
   uv_timer_t tick;
-  uv_check_t commit;  /* group commit after each poll phase */
+  uv_check_t commit; /* group commit after each poll phase */
   int tx_open;
   uv_signal_t sigint, sigterm;
   uv_timer_t grace;
@@ -94,25 +94,27 @@ struct pool {
   double t0, last_flush;
   int fatal;
   char fatal_err[1024];
-  op *ops;            /* writes not yet committed */
+  op *ops; /* writes not yet committed */
   size_t nops, capops;
-  int full;           /* the disk refused a write: stopping; ops are kept to write again */
+  int full; /* the disk refused a write: stopping; ops are kept to write again */
   int full_seen;
   char full_err[600];
-  char done_err[600];  /* why the last result line could not be stored */
+  char done_err[600];          /* why the last result line could not be stored */
   char reserve[PATH_MAX + 16]; /* FILE.reserve: room for the last writes on a full disk */
   char worker_path[PATH_MAX];
   char cwd[PATH_MAX];
   FILE *log;
 };
 
-static double now_s(void) {
+static double now_s(void)
+{
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-void sch_proc_start(long long pid, char *out, size_t outlen) {
+void sch_proc_start(long long pid, char *out, size_t outlen)
+{
   char p[64], buf[1024];
   out[0] = '\0';
   snprintf(p, sizeof p, "/proc/%lld/stat", pid);
@@ -136,7 +138,8 @@ void sch_proc_start(long long pid, char *out, size_t outlen) {
   snprintf(out, outlen, "%.*s", (int)l, s);
 }
 
-static void fatal(pool *pl, const char *fmt, const char *a) {
+static void fatal(pool *pl, const char *fmt, const char *a)
+{
   if (!pl->fatal) sch_snprintf(pl->fatal_err, sizeof pl->fatal_err, fmt, a);
   pl->fatal = 1;
 }
@@ -147,7 +150,8 @@ static void stop_workers(pool *pl);
  * not committed are kept (op_do) and made again once there is room (the reserve file
  * beside the database is given up for them once the workers are gone, so that their
  * last checkpoints cannot take its room). */
-static void disk_full(pool *pl, const char *why) {
+static void disk_full(pool *pl, const char *why)
+{
   if (!pl->full_seen) sch_snprintf(pl->full_err, sizeof pl->full_err, "%s", why);
   pl->full = pl->full_seen = 1;
   if (pl->tx_open) { /* its writes are kept in ops: made again all together */
@@ -159,13 +163,15 @@ static void disk_full(pool *pl, const char *why) {
 
 /* Free space where the workers write, below which a worker's I/O error is the disk's. */
 #define SCH_DISK_LOW (4.0 * 1024 * 1024)
-static int disk_low(const pool *pl) {
+static int disk_low(const pool *pl)
+{
   struct statvfs v;
   return statvfs(pl->cwd, &v) == 0 && (double)v.f_bavail * (double)v.f_frsize < SCH_DISK_LOW;
 }
 
 /* ---- the FIFO of jobs to dispatch ---- */
-static void fifo_push(pool *pl, size_t i) {
+static void fifo_push(pool *pl, size_t i)
+{
   if (pl->ftail == pl->fcap) {
     size_t live = pl->ftail - pl->fhead;
     if (pl->fhead > 0) {
@@ -182,17 +188,20 @@ static void fifo_push(pool *pl, size_t i) {
   pl->fifo[pl->ftail++] = i;
 }
 
-static int fifo_pop(pool *pl, size_t *i) {
+static int fifo_pop(pool *pl, size_t *i)
+{
   if (pl->fhead == pl->ftail) return 0;
   *i = pl->fifo[pl->fhead++];
   return 1;
 }
 
-static int job_retries(const pool *pl, long j) {
+static int job_retries(const pool *pl, long j)
+{
   return pl->o->retries >= 0 ? pl->o->retries : pl->q[j].retries;
 }
 
-static double job_heartbeat(const pool *pl, long j) {
+static double job_heartbeat(const pool *pl, long j)
+{
   return pl->o->heartbeat_s > 0 ? pl->o->heartbeat_s : pl->q[j].heartbeat_s;
 }
 
@@ -202,14 +211,16 @@ typedef struct wreq {
   uv_buf_t buf;
 } wreq;
 
-static void write_done(uv_write_t *req, int status) {
+static void write_done(uv_write_t *req, int status)
+{
   (void)status; /* a dead worker's EPIPE is handled by its exit */
   wreq *r = (wreq *)req;
   free(r->buf.base);
   free(r);
 }
 
-static void send_line(worker *w, char *text) {
+static void send_line(worker *w, char *text)
+{
   if (w->in.type != UV_NAMED_PIPE || uv_is_closing((uv_handle_t *)&w->in)) {
     free(text);
     return;
@@ -225,7 +236,8 @@ static void send_line(worker *w, char *text) {
   }
 }
 
-static char *with_newline_room(char *s) {
+static char *with_newline_room(char *s)
+{
   size_t n = strlen(s);
   char *t = realloc(s, n + 2);
   if (!t) abort();
@@ -237,19 +249,19 @@ static void handle_closed(uv_handle_t *h);
 
 /* Every close goes through handle_closed so the worker slot is reused only after libuv
  * has released all four handles. */
-static void close_handle(worker *w, uv_handle_t *h) {
+static void close_handle(worker *w, uv_handle_t *h)
+{
   if (uv_is_closing(h)) return;
   h->data = w;
   w->handles++;
   uv_close(h, handle_closed);
 }
 
-static void close_stdin(worker *w) {
-  close_handle(w, (uv_handle_t *)&w->in);
-}
+static void close_stdin(worker *w) { close_handle(w, (uv_handle_t *)&w->in); }
 
 /* ---- dispatch ---- */
-static void log_line(pool *pl, const char *fmt, const char *a, const char *b) {
+static void log_line(pool *pl, const char *fmt, const char *a, const char *b)
+{
   if (!pl->log) return;
   fprintf(pl->log, fmt, a, b);
   fputc('\n', pl->log);
@@ -260,45 +272,54 @@ static void log_line(pool *pl, const char *fmt, const char *a, const char *b) {
  * FULL) by commit_cb right after the poll phase, so results that arrive together cost
  * one fsync. A result is committed before the loop waits again; the worker already has
  * its next job by then (a crash in that window only reruns the job). */
-static int tx_join(pool *pl) {
+static int tx_join(pool *pl)
+{
   char err[512];
   if (pl->tx_open) return 0;
   int rc = db_tx_begin(pl->d, err, sizeof err);
   if (rc) {
-    if (rc == DB_ERR_FULL) disk_full(pl, err);
-    else fatal(pl, "%s", err);
+    if (rc == DB_ERR_FULL)
+      disk_full(pl, err);
+    else
+      fatal(pl, "%s", err);
     return -1;
   }
   pl->tx_open = 1;
   return 0;
 }
 
-static void ops_clear(pool *pl) {
+static void ops_clear(pool *pl)
+{
   for (size_t i = 0; i < pl->nops; i++) free(pl->ops[i].text);
   pl->nops = 0;
 }
 
-static void tx_flush(pool *pl) {
+static void tx_flush(pool *pl)
+{
   char err[512];
   if (!pl->tx_open) return;
   pl->tx_open = 0;
   int rc = db_tx_commit(pl->d, err, sizeof err);
   if (rc) {
     db_tx_rollback(pl->d);
-    if (rc == DB_ERR_FULL) disk_full(pl, err);
-    else fatal(pl, "%s", err);
+    if (rc == DB_ERR_FULL)
+      disk_full(pl, err);
+    else
+      fatal(pl, "%s", err);
     return;
   }
   ops_clear(pl);
 }
 
-static void commit_cb(uv_check_t *c) {
+static void commit_cb(uv_check_t *c)
+{
   pool *pl = c->data;
   if (!pl->full) tx_flush(pl);
 }
 
 /* Makes one write; *ns gets a failed attempt's new state. */
-static int op_exec(pool *pl, const op *o, const char **ns, char *err, size_t errlen) {
+static int op_exec(pool *pl, const op *o, const char **ns, char *err, size_t errlen)
+{
   const char *id = pl->q[o->j].id;
   int recorded = 0;
   *ns = "failed";
@@ -308,8 +329,7 @@ static int op_exec(pool *pl, const op *o, const char **ns, char *err, size_t err
     int rc = db_job_done(pl->d, id, o->text, o->run_s, &recorded, err, errlen);
     return rc ? rc : recorded ? DB_OK : DB_ERR_NOTFOUND; /* a duplicate: nothing written */
   }
-  case OP_FAIL:
-    return db_job_fail(pl->d, id, o->text, o->retries, o->permanent, ns, err, errlen);
+  case OP_FAIL: return db_job_fail(pl->d, id, o->text, o->retries, o->permanent, ns, err, errlen);
   case OP_REQUEUE: return db_job_requeue(pl->d, id, o->text, err, errlen);
   }
   return DB_ERR_ARG;
@@ -317,7 +337,8 @@ static int op_exec(pool *pl, const op *o, const char **ns, char *err, size_t err
 
 /* Records a write in the open transaction (kept for a replay); while the disk is full it
  * is only kept. Returns the db code (DB_ERR_FULL when kept for later). */
-static int op_do(pool *pl, op o, const char **ns) {
+static int op_do(pool *pl, op o, const char **ns)
+{
   char err[512];
   *ns = o.kind == OP_FAIL ? "failed" : "pending";
   if (pl->nops == pl->capops) {
@@ -346,7 +367,8 @@ static int op_do(pool *pl, op o, const char **ns) {
 }
 
 /* Every kept write again in one transaction (after the disk refused them). */
-static int ops_replay(pool *pl) {
+static int ops_replay(pool *pl)
+{
   char err[512];
   const char *ns;
   if (!pl->nops) {
@@ -369,7 +391,8 @@ static int ops_replay(pool *pl) {
   return 0;
 }
 
-static void flush_progress(pool *pl) {
+static void flush_progress(pool *pl)
+{
   char err[512];
   int any = 0;
   for (int i = 0; i < pl->nw; i++) any |= pl->w[i].progress_dirty && pl->w[i].job >= 0;
@@ -384,7 +407,8 @@ static void flush_progress(pool *pl) {
 
 /* Gives the worker its next job, or tells it to finish. Runs inside the caller's
  * transaction when there is one. */
-static void dispatch(worker *w) {
+static void dispatch(worker *w)
+{
   pool *pl = w->pl;
   size_t j;
   w->job = -1;
@@ -425,17 +449,22 @@ static void dispatch(worker *w) {
   close_stdin(w);
 }
 
-static void job_finished(worker *w) {
+static void job_finished(worker *w)
+{
   if (w->job >= 0) w->pl->running--;
   w->job = -1;
 }
 
-static void fail_job(worker *w, const char *reason, int permanent) {
+static void fail_job(worker *w, const char *reason, int permanent)
+{
   pool *pl = w->pl;
   const char *ns = "failed";
   long j = w->job;
   if (j < 0) return;
-  op o = {.kind = OP_FAIL, .j = j, .text = (char *)reason, .retries = job_retries(pl, j),
+  op o = {.kind = OP_FAIL,
+          .j = j,
+          .text = (char *)reason,
+          .retries = job_retries(pl, j),
           .permanent = permanent};
   int rc = op_do(pl, o, &ns);
   if (rc && rc != DB_ERR_FULL) return;
@@ -449,7 +478,8 @@ static void fail_job(worker *w, const char *reason, int permanent) {
   job_finished(w);
 }
 
-static void requeue_job(worker *w, const char *reason) {
+static void requeue_job(worker *w, const char *reason)
+{
   pool *pl = w->pl;
   const char *ns;
   long j = w->job;
@@ -464,12 +494,14 @@ static void requeue_job(worker *w, const char *reason) {
 }
 
 /* ---- reading a worker's lines ---- */
-static double num(const cJSON *o, const char *k, double dflt) {
+static double num(const cJSON *o, const char *k, double dflt)
+{
   const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, k);
   return cJSON_IsNumber(v) && isfinite(v->valuedouble) ? v->valuedouble : dflt;
 }
 
-static void on_result(worker *w, const char *line) {
+static void on_result(worker *w, const char *line)
+{
   pool *pl = w->pl;
   const char *ns;
   op o = {.kind = OP_DONE, .j = w->job, .text = (char *)line, .run_s = now_s() - w->job_start};
@@ -489,11 +521,13 @@ static void on_result(worker *w, const char *line) {
 
 /* bad input and a numerical failure repeat identically (the run is deterministic): no
  * retry. io, internal and timeout (max_wall spent, checkpointed) are retried. */
-int sch_error_permanent(const char *kind) {
+int sch_error_permanent(const char *kind)
+{
   return !strcmp(kind, "bad_input") || !strcmp(kind, "numerical") || !strcmp(kind, "physical");
 }
 
-static void on_line(worker *w, char *line) {
+static void on_line(worker *w, char *line)
+{
   pool *pl = w->pl;
   w->last_seen = now_s();
   w->lines++;
@@ -526,7 +560,8 @@ static void on_line(worker *w, char *line) {
     /* bad input and a numerical failure repeat identically (the run is deterministic):
      * no retry. io, internal and timeout (max_wall spent, checkpointed) are retried; an
      * io error on a full disk is the disk's, not the job's: it waits, the run stops. */
-    int full = !strcmp(kind, "io") && (pl->full || disk_low(pl) || strstr(reason, strerror(ENOSPC)));
+    int full =
+        !strcmp(kind, "io") && (pl->full || disk_low(pl) || strstr(reason, strerror(ENOSPC)));
     if (full) {
       char r2[1100];
       sch_snprintf(r2, sizeof r2, "disk full: %s", reason);
@@ -543,7 +578,8 @@ static void on_line(worker *w, char *line) {
   cJSON_Delete(m);
 }
 
-static void alloc_cb(uv_handle_t *h, size_t suggested, uv_buf_t *buf) {
+static void alloc_cb(uv_handle_t *h, size_t suggested, uv_buf_t *buf)
+{
   (void)h;
   buf->base = malloc(suggested);
   buf->len = buf->base ? suggested : 0;
@@ -551,7 +587,8 @@ static void alloc_cb(uv_handle_t *h, size_t suggested, uv_buf_t *buf) {
 
 static void finish_worker(worker *w);
 
-static void out_read(uv_stream_t *s, ssize_t n, const uv_buf_t *buf) {
+static void out_read(uv_stream_t *s, ssize_t n, const uv_buf_t *buf)
+{
   worker *w = s->data;
   if (n > 0) {
     for (ssize_t i = 0; i < n; i++) {
@@ -593,7 +630,8 @@ static void out_read(uv_stream_t *s, ssize_t n, const uv_buf_t *buf) {
   }
 }
 
-static void err_read(uv_stream_t *s, ssize_t n, const uv_buf_t *buf) {
+static void err_read(uv_stream_t *s, ssize_t n, const uv_buf_t *buf)
+{
   worker *w = s->data;
   if (n > 0) {
     if (w->pl->log) {
@@ -617,7 +655,8 @@ static void err_read(uv_stream_t *s, ssize_t n, const uv_buf_t *buf) {
 /* ---- process lifetime ---- */
 static int spawn_worker(worker *w);
 
-static void maybe_done(pool *pl) {
+static void maybe_done(pool *pl)
+{
   if (pl->alive > 0) return;
   if (!pl->full) tx_flush(pl);
   uv_timer_stop(&pl->tick);
@@ -630,7 +669,8 @@ static void maybe_done(pool *pl) {
   pl->grace_on = 0;
 }
 
-static void handle_closed(uv_handle_t *h) {
+static void handle_closed(uv_handle_t *h)
+{
   worker *w = h->data;
   pool *pl = w->pl;
   if (--w->handles > 0 || !w->finished) return;
@@ -642,7 +682,8 @@ static void handle_closed(uv_handle_t *h) {
   maybe_done(pl);
 }
 
-static void close_worker_handles(worker *w) {
+static void close_worker_handles(worker *w)
+{
   w->finished = 1;
   w->handles++; /* hold the slot while the four closes are issued */
   close_handle(w, (uv_handle_t *)&w->proc);
@@ -652,13 +693,15 @@ static void close_worker_handles(worker *w) {
   handle_closed((uv_handle_t *)&w->proc);
 }
 
-static void finish_worker(worker *w) {
+static void finish_worker(worker *w)
+{
   if (!w->exited || !w->out_eof) return;
   pool *pl = w->pl;
   if (w->job >= 0) {
     char reason[2048], how[128];
     if (w->term_signal)
-      snprintf(how, sizeof how, "killed by signal %d (%s)", w->term_signal, strsignal(w->term_signal));
+      snprintf(how, sizeof how, "killed by signal %d (%s)", w->term_signal,
+               strsignal(w->term_signal));
     else
       snprintf(how, sizeof how, "exited with status %lld", (long long)w->exit_status);
     if (pl->stopping && w->stop_sent) {
@@ -672,7 +715,8 @@ static void finish_worker(worker *w) {
     } else if (w->after_error && w->job_lines == 0) {
       /* a worker that reported an error and then exited never started the job it was
        * handed meanwhile: that job is not to blame */
-      snprintf(reason, sizeof reason, "worker %s after an error in its previous job; not started", how);
+      snprintf(reason, sizeof reason, "worker %s after an error in its previous job; not started",
+               how);
       requeue_job(w, reason);
     } else {
       /* the last stderr line is usually the cause */
@@ -685,7 +729,7 @@ static void finish_worker(worker *w) {
         snprintf(tail, sizeof tail, "; stderr: %.*s", (int)(e - b), b);
       }
       sch_snprintf(reason, sizeof reason, "%s%sworker pid %lld %s%s", w->kill_reason,
-               *w->kill_reason ? "; " : "", w->pid, how, tail);
+                   *w->kill_reason ? "; " : "", w->pid, how, tail);
       fail_job(w, reason, (w->exit_status == 65 && !w->term_signal) || w->line_over);
     }
   }
@@ -700,7 +744,8 @@ static void finish_worker(worker *w) {
   close_worker_handles(w);
 }
 
-static void exit_cb(uv_process_t *p, int64_t status, int sig) {
+static void exit_cb(uv_process_t *p, int64_t status, int sig)
+{
   worker *w = p->data;
   w->exited = 1;
   w->exit_status = status;
@@ -708,7 +753,8 @@ static void exit_cb(uv_process_t *p, int64_t status, int sig) {
   finish_worker(w);
 }
 
-static int spawn_worker(worker *w) {
+static int spawn_worker(worker *w)
+{
   pool *pl = w->pl;
   char *args[] = {pl->worker_path, NULL};
   uv_stdio_container_t io[3];
@@ -761,7 +807,8 @@ static int spawn_worker(worker *w) {
 }
 
 /* ---- timers and signals ---- */
-static void tick_cb(uv_timer_t *t) {
+static void tick_cb(uv_timer_t *t)
+{
   pool *pl = t->data;
   double now = now_s();
   double frac = 0;
@@ -772,7 +819,8 @@ static void tick_cb(uv_timer_t *t) {
     double hb = job_heartbeat(pl, w->job);
     if (!*w->kill_reason && now - w->last_seen > hb) {
       snprintf(w->kill_reason, sizeof w->kill_reason,
-               "no message from the worker for %.1f s (heartbeat timeout %g s): killed", now - w->last_seen, hb);
+               "no message from the worker for %.1f s (heartbeat timeout %g s): killed",
+               now - w->last_seen, hb);
       uv_process_kill(&w->proc, SIGKILL);
     }
   }
@@ -786,7 +834,8 @@ static void tick_cb(uv_timer_t *t) {
   if (pl->full) ops_replay(pl);
 }
 
-static void stop_workers(pool *pl) {
+static void stop_workers(pool *pl)
+{
   if (pl->stopping) return;
   pl->stopping = 1;
   for (int i = 0; i < pl->nw; i++)
@@ -797,13 +846,15 @@ static void stop_workers(pool *pl) {
     }
 }
 
-static void grace_cb(uv_timer_t *t) {
+static void grace_cb(uv_timer_t *t)
+{
   pool *pl = t->data;
   for (int i = 0; i < pl->nw; i++)
     if (pl->w[i].spawned && !pl->w[i].exited) uv_process_kill(&pl->w[i].proc, SIGKILL);
 }
 
-static void signal_cb(uv_signal_t *s, int signum) {
+static void signal_cb(uv_signal_t *s, int signum)
+{
   pool *pl = s->data;
   pl->nsig++;
   pl->st->interrupted = 1;
@@ -835,7 +886,8 @@ typedef struct orphans {
 } orphans;
 
 /* a job left running whose worker (same pid, same start stamp) is still alive */
-static int collect_orphan(void *ud, const char *id, long long pid, const char *start) {
+static int collect_orphan(void *ud, const char *id, long long pid, const char *start)
+{
   orphans *o = ud;
   char now[32];
   (void)id;
@@ -849,7 +901,8 @@ static int collect_orphan(void *ud, const char *id, long long pid, const char *s
   return 0;
 }
 
-static int orphans_alive(const orphans *o, int kill_them) {
+static int orphans_alive(const orphans *o, int kill_them)
+{
   int alive = 0;
   for (int i = 0; i < o->n; i++) {
     char s[32];
@@ -861,7 +914,8 @@ static int orphans_alive(const orphans *o, int kill_them) {
   return alive;
 }
 
-int sch_pool_recover(db *d, double wait_s, size_t *n, char *err, size_t errlen) {
+int sch_pool_recover(db *d, double wait_s, size_t *n, char *err, size_t errlen)
+{
   orphans o;
   o.n = 0;
   if (db_queue_running(d, collect_orphan, &o, err, errlen)) return -1;
@@ -882,7 +936,8 @@ int sch_pool_recover(db *d, double wait_s, size_t *n, char *err, size_t errlen) 
 /* FILE.reserve: 256 KiB taken at the start and given back when the disk fills, so that
  * the last events and state changes of the run can still be written. */
 #define SCH_RESERVE (256 * 1024)
-static void make_reserve(pool *pl) {
+static void make_reserve(pool *pl)
+{
   sch_snprintf(pl->reserve, sizeof pl->reserve, "%s.reserve", pl->o->db_path);
   int fd = open(pl->reserve, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd >= 0 && posix_fallocate(fd, 0, SCH_RESERVE) == 0) {
@@ -896,18 +951,23 @@ static void make_reserve(pool *pl) {
 
 /* After a full disk: what was kept, or every write that could not be made (the jobs they
  * name stay running in the database and go back to pending on the next run). */
-static int full_report(pool *pl, char *err, size_t errlen) {
+static int full_report(pool *pl, char *err, size_t errlen)
+{
   static const char *const kinds[] = {"start", "done", "failure", "interrupted"};
   for (size_t i = 0; i < pl->nops; i++)
-    fprintf(stderr, "rubble run: not recorded (disk full): job %s %s%s%.300s\n", pl->q[pl->ops[i].j].id,
-            kinds[pl->ops[i].kind], pl->ops[i].text ? ": " : "", pl->ops[i].text ? pl->ops[i].text : "");
-  sch_snprintf(err, errlen, "disk full (%s): stopped cleanly, %s; make room and run "
-               "`rubble run` again to finish the jobs", pl->full_err,
+    fprintf(stderr, "rubble run: not recorded (disk full): job %s %s%s%.300s\n",
+            pl->q[pl->ops[i].j].id, kinds[pl->ops[i].kind], pl->ops[i].text ? ": " : "",
+            pl->ops[i].text ? pl->ops[i].text : "");
+  sch_snprintf(err, errlen,
+               "disk full (%s): stopped cleanly, %s; make room and run "
+               "`rubble run` again to finish the jobs",
+               pl->full_err,
                pl->nops ? "the writes listed above could not be made" : "every event was recorded");
   return -2;
 }
 
-int sch_pool_run(db *d, const sch_run_opts *o, sch_run_stats *st, char *err, size_t errlen) {
+int sch_pool_run(db *d, const sch_run_opts *o, sch_run_stats *st, char *err, size_t errlen)
+{
   pool pl = {0};
   memset(st, 0, sizeof *st);
   pl.d = d;

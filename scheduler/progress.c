@@ -19,16 +19,19 @@ struct sch_progress {
   int drawn;
 };
 
-static double mono(void) {
+static double mono(void)
+{
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-sch_progress *sch_progress_new(long long total, int json) {
+sch_progress *sch_progress_new(long long total, int json)
+{
   sch_progress *p = calloc(1, sizeof *p);
   if (!p) abort();
-  const char *nc = getenv("NO_COLOR"), *term = getenv("TERM"), *ev = getenv("RUBBLE_PROGRESS_EVERY");
+  const char *nc = getenv("NO_COLOR"), *term = getenv("TERM"),
+             *ev = getenv("RUBBLE_PROGRESS_EVERY");
   p->total = total;
   p->json = json;
   p->tty = !json && isatty(STDERR_FILENO) && !(nc && *nc) && !(term && !strcmp(term, "dumb"));
@@ -37,15 +40,21 @@ sch_progress *sch_progress_new(long long total, int json) {
   return p;
 }
 
-static void fmt_eta(double s, char *out, size_t n) {
-  if (!isfinite(s) || s < 0) snprintf(out, n, "--");
-  else if (s < 90) snprintf(out, n, "%.0fs", s);
-  else if (s < 5400) snprintf(out, n, "%.0fm%02.0fs", floor(s / 60), fmod(s, 60));
-  else snprintf(out, n, "%.0fh%02.0fm", floor(s / 3600), floor(fmod(s, 3600) / 60));
+static void fmt_eta(double s, char *out, size_t n)
+{
+  if (!isfinite(s) || s < 0)
+    snprintf(out, n, "--");
+  else if (s < 90)
+    snprintf(out, n, "%.0fs", s);
+  else if (s < 5400)
+    snprintf(out, n, "%.0fm%02.0fs", floor(s / 60), fmod(s, 60));
+  else
+    snprintf(out, n, "%.0fh%02.0fm", floor(s / 3600), floor(fmod(s, 3600) / 60));
 }
 
 void sch_progress_update(sch_progress *p, long long done, long long running, long long failed,
-                         long long pending, double running_fraction, int force) {
+                         long long pending, double running_fraction, int force)
+{
   double now = mono();
   if (!force && now - p->last < p->every) return;
   p->last = now;
@@ -60,8 +69,9 @@ void sch_progress_update(sch_progress *p, long long done, long long running, lon
   char e[32];
   fmt_eta(eta, e, sizeof e);
   if (p->json) {
-    fprintf(stderr, "{\"type\":\"progress\",\"done\":%lld,\"running\":%lld,\"failed\":%lld,"
-                    "\"pending\":%lld,\"total\":%lld,\"elapsed_s\":%.1f,\"eta_s\":%.1f}\n",
+    fprintf(stderr,
+            "{\"type\":\"progress\",\"done\":%lld,\"running\":%lld,\"failed\":%lld,"
+            "\"pending\":%lld,\"total\":%lld,\"elapsed_s\":%.1f,\"eta_s\":%.1f}\n",
             done, running, failed, pending, p->total, el, isfinite(eta) ? eta : -1.0);
   } else if (p->tty) {
     int width = 30, fill = p->total > 0 ? (int)(width * (work / (double)p->total)) : width;
@@ -73,16 +83,17 @@ void sch_progress_update(sch_progress *p, long long done, long long running, lon
             p->total, running, failed, e);
     p->drawn = 1;
   } else {
-    fprintf(stderr, "rubble run: %lld/%lld done, %lld running, %lld failed, %lld pending, "
-                    "elapsed %.0fs, ETA %s\n", done, p->total, running, failed, pending, el, e);
+    fprintf(stderr,
+            "rubble run: %lld/%lld done, %lld running, %lld failed, %lld pending, "
+            "elapsed %.0fs, ETA %s\n",
+            done, p->total, running, failed, pending, el, e);
   }
   fflush(stderr);
 }
 
-void sch_progress_finish(sch_progress *p) {
+void sch_progress_finish(sch_progress *p)
+{
   if (p->tty && p->drawn) fputc('\n', stderr);
 }
 
-void sch_progress_free(sch_progress *p) {
-  free(p);
-}
+void sch_progress_free(sch_progress *p) { free(p); }

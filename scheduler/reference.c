@@ -10,18 +10,26 @@
 
 #include "sch.h"
 
-static const char *const fixed[] = {"numerics.h", "numerics.steps_per_contact", "numerics.theta",
-                                    "numerics.gravity_every", "numerics.approach_f",
-                                    "numerics.approach_dlimit", "numerics.departure_f",
-                                    "numerics.accuracy", "run.end", NULL};
+static const char *const fixed[] = {"numerics.h",
+                                    "numerics.steps_per_contact",
+                                    "numerics.theta",
+                                    "numerics.gravity_every",
+                                    "numerics.approach_f",
+                                    "numerics.approach_dlimit",
+                                    "numerics.departure_f",
+                                    "numerics.accuracy",
+                                    "run.end",
+                                    NULL};
 
-static int is_fixed(const char *path) {
+static int is_fixed(const char *path)
+{
   for (int i = 0; fixed[i]; i++)
     if (!strcmp(fixed[i], path)) return 1;
   return 0;
 }
 
-static int refuse_swept(const cJSON *axes, char *err, size_t errlen) {
+static int refuse_swept(const cJSON *axes, char *err, size_t errlen)
+{
   int i = 0;
   for (const cJSON *a = cJSON_IsArray(axes) ? axes->child : NULL; a; a = a->next, i++) {
     const cJSON *f = cJSON_GetObjectItemCaseSensitive(a, "field");
@@ -35,15 +43,16 @@ static int refuse_swept(const cJSON *axes, char *err, size_t errlen) {
     for (const cJSON *c = cJSON_IsArray(cases) ? cases->child : NULL; c; c = c->next, k++)
       for (const cJSON *g = cJSON_IsObject(c) ? c->child : NULL; g; g = g->next)
         if (is_fixed(g->string)) {
-          snprintf(err, errlen, "axes[%d].cases[%d].%s: fixed by --accuracy reference; drop it", i, k,
-                   g->string);
+          snprintf(err, errlen, "axes[%d].cases[%d].%s: fixed by --accuracy reference; drop it", i,
+                   k, g->string);
           return -1;
         }
   }
   return 0;
 }
 
-int sch_spec_reference(cJSON *root, char *err, size_t errlen) {
+int sch_spec_reference(cJSON *root, char *err, size_t errlen)
+{
   if (!cJSON_IsObject(root)) return 0; /* the parser names what is wrong */
   if (refuse_swept(cJSON_GetObjectItemCaseSensitive(root, "axes"), err, errlen)) return -1;
   cJSON *name = cJSON_GetObjectItemCaseSensitive(root, "name");

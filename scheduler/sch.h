@@ -17,11 +17,11 @@ int sch_snprintf(char *dst, size_t n, const char *fmt, ...) __attribute__((forma
 
 /* ---- fields.c: every job JSON field the scheduler knows (schemas/job.schema.json) ---- */
 typedef enum sch_kind {
-  SCH_NUM,   /* finite number in the field's unit */
-  SCH_INT,   /* integer */
-  SCH_ENUM,  /* one of a list of strings */
-  SCH_STR,   /* any string */
-  SCH_SPIN   /* "prograde" or [x, y, z] */
+  SCH_NUM,  /* finite number in the field's unit */
+  SCH_INT,  /* integer */
+  SCH_ENUM, /* one of a list of strings */
+  SCH_STR,  /* any string */
+  SCH_SPIN  /* "prograde" or [x, y, z] */
 } sch_kind;
 
 typedef struct sch_unit {
@@ -30,12 +30,12 @@ typedef struct sch_unit {
 } sch_unit;
 
 typedef struct sch_field {
-  const char *path;        /* "encounter.v_inf" */
+  const char *path; /* "encounter.v_inf" */
   sch_kind kind;
-  const char *unit;        /* the field's unit as written in the schema, "" = none */
-  const sch_unit *units;   /* accepted units (NULL-name terminated), NULL = none */
-  int identity;            /* 0: does not change results (not part of the job id) */
-  const char *column;      /* outcomes view column, NULL = none */
+  const char *unit;      /* the field's unit as written in the schema, "" = none */
+  const sch_unit *units; /* accepted units (NULL-name terminated), NULL = none */
+  int identity;          /* 0: does not change results (not part of the job id) */
+  const char *column;    /* outcomes view column, NULL = none */
 } sch_field;
 
 const sch_field *sch_field_find(const char *path);
@@ -45,11 +45,11 @@ int sch_field_is_group(const char *name);
 /* Validates one value of a field (number, "3 km/s", enum string) and returns it as a new
  * cJSON item in the field's unit. axis_unit: a unit given for a whole axis, or NULL.
  * Errors name `where` (the JSON path). */
-cJSON *sch_field_value(const sch_field *f, const cJSON *v, const char *axis_unit,
-                       const char *where, char *err, size_t errlen);
+cJSON *sch_field_value(const sch_field *f, const cJSON *v, const char *axis_unit, const char *where,
+                       char *err, size_t errlen);
 /* A number, or "<number> <unit>", converted to the field's unit; no range check. */
-int sch_field_number(const sch_field *f, const cJSON *v, const char *axis_unit,
-                     const char *where, double *x, char *err, size_t errlen);
+int sch_field_number(const sch_field *f, const cJSON *v, const char *axis_unit, const char *where,
+                     double *x, char *err, size_t errlen);
 /* Integer and range check of a value in the field's unit, by the job schema's validator
  * (the field's range is the schema's, nowhere else). */
 int sch_field_check(const sch_field *f, double x, const char *where, char *err, size_t errlen);
@@ -75,16 +75,16 @@ cJSON *sch_job_identity(const cJSON *job);
 /* ---- spec.c + grid.c ---- */
 typedef struct sch_point {
   char id[33];
-  char *params;  /* canonical job JSON */
+  char *params; /* canonical job JSON */
 } sch_point;
 
 typedef struct sch_campaign {
   char *name;
-  char *spec_text;     /* the spec as parsed, compact JSON */
-  char *axes_json;     /* JSON array of swept columns */
+  char *spec_text; /* the spec as parsed, compact JSON */
+  char *axes_json; /* JSON array of swept columns */
   int retries;
   double heartbeat_s;
-  sch_point *points;   /* in dispatch order */
+  sch_point *points; /* in dispatch order */
   size_t n_points;
 } sch_campaign;
 
@@ -106,13 +106,13 @@ void sch_grid_interleave(size_t n, size_t na, const size_t *idx, const size_t *d
 /* ---- pool.c ---- */
 typedef struct sch_run_opts {
   const char *db_path;
-  const char *campaign;  /* NULL: all */
-  const char *worker;    /* worker executable */
+  const char *campaign; /* NULL: all */
+  const char *worker;   /* worker executable */
   int workers;
-  int retries;           /* -1: the campaign's */
-  double heartbeat_s;    /* <= 0: the campaign's */
-  double stop_grace_s;   /* after SIGINT, wait this long before SIGKILL */
-  int json;              /* progress as JSON lines */
+  int retries;         /* -1: the campaign's */
+  double heartbeat_s;  /* <= 0: the campaign's */
+  double stop_grace_s; /* after SIGINT, wait this long before SIGKILL */
+  int json;            /* progress as JSON lines */
 } sch_run_opts;
 
 typedef struct sch_run_stats {
@@ -161,8 +161,8 @@ void sch_progress_free(sch_progress *p);
 /* ---- map.c ---- */
 typedef struct sch_map_opts {
   const char *campaign;
-  const char *out;        /* .png or .svg */
-  double d_limit;         /* > 0: draw q = d_limit (planet radii) */
+  const char *out; /* .png or .svg */
+  double d_limit;  /* > 0: draw q = d_limit (planet radii) */
   int json;
 } sch_map_opts;
 typedef struct sch_map_info {
@@ -226,7 +226,7 @@ int sch_cli_export(int argc, char **argv);
 int sch_cli_show(int argc, char **argv);
 int sch_cli_map(int argc, char **argv);
 int sch_cli_theory(int argc, char **argv);
-int sch_cli_retry(int argc, char **argv);  /* cli_edit.c */
+int sch_cli_retry(int argc, char **argv); /* cli_edit.c */
 int sch_cli_remove(int argc, char **argv);
 int sch_cli_slurm_task(int argc, char **argv);
 

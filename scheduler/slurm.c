@@ -38,7 +38,8 @@ static const char task_script[] =
     "exec \"$1\" slurm-task \"$2\" \"$SLURM_ARRAY_TASK_ID\"\n";
 
 /* ---- options ---- */
-int sch_slurm_opt(sch_slurm_opts *so, const char *name, const char *arg, char *err, size_t errlen) {
+int sch_slurm_opt(sch_slurm_opts *so, const char *name, const char *arg, char *err, size_t errlen)
+{
   char *end;
   long v = 0;
   int is_int = !strcmp(name, "cpus-per-task") || !strcmp(name, "array-limit") ||
@@ -54,20 +55,28 @@ int sch_slurm_opt(sch_slurm_opts *so, const char *name, const char *arg, char *e
     sch_snprintf(err, errlen, "--%s: must not be empty", name);
     return -1;
   }
-  if (!strcmp(name, "partition")) so->partition = arg;
-  else if (!strcmp(name, "account")) so->account = arg;
-  else if (!strcmp(name, "cpus-per-task")) so->cpus_per_task = (int)v;
-  else if (!strcmp(name, "array-limit")) so->array_limit = (int)v;
-  else if (!strcmp(name, "jobs-per-task")) so->jobs_per_task = (int)v;
+  if (!strcmp(name, "partition"))
+    so->partition = arg;
+  else if (!strcmp(name, "account"))
+    so->account = arg;
+  else if (!strcmp(name, "cpus-per-task"))
+    so->cpus_per_task = (int)v;
+  else if (!strcmp(name, "array-limit"))
+    so->array_limit = (int)v;
+  else if (!strcmp(name, "jobs-per-task"))
+    so->jobs_per_task = (int)v;
   else if (!strcmp(name, "time")) {
     if (strspn(arg, "0123456789:-") != strlen(arg) || !strpbrk(arg, "0123456789")) {
-      sch_snprintf(err, errlen, "--time %s: expected a Slurm time limit such as HH:MM:SS, MM or D-HH:MM:SS", arg);
+      sch_snprintf(err, errlen,
+                   "--time %s: expected a Slurm time limit such as HH:MM:SS, MM or D-HH:MM:SS",
+                   arg);
       return -1;
     }
     so->time = arg;
   } else if (!strcmp(name, "sbatch-arg")) {
     if (arg[0] != '-' || so->n_extra >= SCH_SLURM_EXTRA) {
-      sch_snprintf(err, errlen, "--sbatch-arg %s: expected an sbatch option (starting with '-'), at most %d",
+      sch_snprintf(err, errlen,
+                   "--sbatch-arg %s: expected an sbatch option (starting with '-'), at most %d",
                    arg, SCH_SLURM_EXTRA);
       return -1;
     }
@@ -91,7 +100,8 @@ typedef struct buf {
   size_t n, cap;
 } buf;
 
-static void buf_add(buf *b, const char *s, size_t n) {
+static void buf_add(buf *b, const char *s, size_t n)
+{
   if (b->n + n + 1 > b->cap) {
     b->cap = 2 * b->cap + n + 4096;
     b->s = realloc(b->s, b->cap);
@@ -104,7 +114,8 @@ static void buf_add(buf *b, const char *s, size_t n) {
 
 /* Runs argv; stdout and stderr into out and errout (caller frees .s). Returns the exit
  * status, or -1 if it could not run (errout says why). */
-static int capture(char *const argv[], buf *out, buf *errout) {
+static int capture(char *const argv[], buf *out, buf *errout)
+{
   int po[2], pe[2];
   memset(out, 0, sizeof *out);
   memset(errout, 0, sizeof *errout);
@@ -159,41 +170,46 @@ static int capture(char *const argv[], buf *out, buf *errout) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-static void chomp(char *s) {
+static void chomp(char *s)
+{
   size_t n = strlen(s);
   while (n && (s[n - 1] == '\n' || s[n - 1] == '\r' || s[n - 1] == ' ')) s[--n] = '\0';
 }
 
 /* ---- the queue as squeue shows it ---- */
 typedef struct qtask {
-  char task[64];   /* "<array job>_<index>" */
-  char state[24];  /* PENDING, RUNNING, ... */
-  char comment[32];/* "sub-NNNNNN": which manifest */
+  char task[64];    /* "<array job>_<index>" */
+  char state[24];   /* PENDING, RUNNING, ... */
+  char comment[32]; /* "sub-NNNNNN": which manifest */
 } qtask;
 
 typedef struct snapshot {
   qtask *t;
   size_t n;
-  int ok;          /* 0: squeue failed; nothing is known to have left the queue */
+  int ok; /* 0: squeue failed; nothing is known to have left the queue */
 } snapshot;
 
-static int qtask_cmp(const void *a, const void *b) {
+static int qtask_cmp(const void *a, const void *b)
+{
   return strcmp(((const qtask *)a)->task, ((const qtask *)b)->task);
 }
 
-static const qtask *snap_find(const snapshot *s, const char *task) {
+static const qtask *snap_find(const snapshot *s, const char *task)
+{
   qtask key;
   if (!s->ok || !s->n) return NULL;
   snprintf(key.task, sizeof key.task, "%s", task);
   return bsearch(&key, s->t, s->n, sizeof *s->t, qtask_cmp);
 }
 
-static void snap_free(snapshot *s) {
+static void snap_free(snapshot *s)
+{
   free(s->t);
   memset(s, 0, sizeof *s);
 }
 
-static void squeue(const char *name, snapshot *s, char *why, size_t whylen) {
+static void squeue(const char *name, snapshot *s, char *why, size_t whylen)
+{
   char nm[128];
   snprintf(nm, sizeof nm, "--name=%s", name);
   char *argv[] = {"squeue", "--noheader", "--array", nm, "--format=%i|%T|%k", NULL};
@@ -231,28 +247,31 @@ typedef struct slurm_run {
   const sch_run_opts *o;
   const sch_slurm_opts *so;
   sch_run_stats *st;
-  char dir[PATH_MAX];       /* run directory */
-  char rubble[PATH_MAX];    /* this binary, for the task script */
+  char dir[PATH_MAX];    /* run directory */
+  char rubble[PATH_MAX]; /* this binary, for the task script */
   char worker[PATH_MAX];
-  char name[32];            /* Slurm job name: rubble-<hash of the database path> */
+  char name[32]; /* Slurm job name: rubble-<hash of the database path> */
   int next_sub;
-  snapshot prev;            /* the previous poll's queue */
+  snapshot prev; /* the previous poll's queue */
   int squeue_warned;
 } slurm_run;
 
 static volatile sig_atomic_t g_stop;
-static void on_stop(int sig) {
+static void on_stop(int sig)
+{
   (void)sig;
   g_stop++;
 }
 
-static double mono(void) {
+static double mono(void)
+{
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static int mkdirs(const slurm_run *r, char *err, size_t errlen) {
+static int mkdirs(const slurm_run *r, char *err, size_t errlen)
+{
   static const char *const sub[] = {"jobs", "results", "slurm", "slurm/logs"};
   for (size_t i = 0; i < sizeof sub / sizeof *sub; i++) {
     char p[PATH_MAX + 16];
@@ -265,7 +284,8 @@ static int mkdirs(const slurm_run *r, char *err, size_t errlen) {
   return 0;
 }
 
-static int next_submission(const slurm_run *r) {
+static int next_submission(const slurm_run *r)
+{
   char p[PATH_MAX + 16];
   int max = 0;
   sch_snprintf(p, sizeof p, "%s/slurm", r->dir);
@@ -280,7 +300,8 @@ static int next_submission(const slurm_run *r) {
   return max + 1;
 }
 
-static char *slurp(const char *path) {
+static char *slurp(const char *path)
+{
   FILE *f = fopen(path, "r");
   if (!f) return NULL;
   buf b = {0};
@@ -292,7 +313,8 @@ static char *slurp(const char *path) {
   return b.s;
 }
 
-static int write_job_file(const slurm_run *r, const db_queued *q, char *err, size_t errlen) {
+static int write_job_file(const slurm_run *r, const db_queued *q, char *err, size_t errlen)
+{
   char p[PATH_MAX + 64];
   struct stat sb;
   sch_snprintf(p, sizeof p, "%s/jobs/%s.json", r->dir, q->id);
@@ -316,7 +338,8 @@ static int write_job_file(const slurm_run *r, const db_queued *q, char *err, siz
 }
 
 static int write_manifest(const slurm_run *r, int sub, const db_queued *q, size_t n, char *path,
-                          size_t pathlen, char *err, size_t errlen) {
+                          size_t pathlen, char *err, size_t errlen)
+{
   cJSON *m = cJSON_CreateObject();
   cJSON_AddNumberToObject(m, "submission", sub);
   cJSON_AddStringToObject(m, "job_name", r->name);
@@ -345,7 +368,8 @@ typedef struct args {
 } args;
 
 static void arg_fmt(args *a, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void arg_fmt(args *a, const char *fmt, ...) {
+static void arg_fmt(args *a, const char *fmt, ...)
+{
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(a->store[a->ns], sizeof a->store[a->ns], fmt, ap);
@@ -354,15 +378,18 @@ static void arg_fmt(args *a, const char *fmt, ...) {
 }
 
 static void sbatch_args(const slurm_run *r, int sub, size_t ntask, const char *script,
-                        const char *manifest, args *a) {
+                        const char *manifest, args *a)
+{
   const sch_slurm_opts *so = r->so;
   a->n = a->ns = 0;
   a->v[a->n++] = "sbatch";
   a->v[a->n++] = "--parsable";
   arg_fmt(a, "--job-name=%s", r->name);
   arg_fmt(a, "--comment=sub-%06d", sub);
-  if (so->array_limit > 0) arg_fmt(a, "--array=0-%zu%%%d", ntask - 1, so->array_limit);
-  else arg_fmt(a, "--array=0-%zu", ntask - 1);
+  if (so->array_limit > 0)
+    arg_fmt(a, "--array=0-%zu%%%d", ntask - 1, so->array_limit);
+  else
+    arg_fmt(a, "--array=0-%zu", ntask - 1);
   arg_fmt(a, "--chdir=%s", r->dir);
   arg_fmt(a, "--output=%s/slurm/logs/%%A_%%a.out", r->dir);
   arg_fmt(a, "--error=%s/slurm/logs/%%A_%%a.err", r->dir);
@@ -378,7 +405,8 @@ static void sbatch_args(const slurm_run *r, int sub, size_t ntask, const char *s
 }
 
 /* Runs sbatch; the array job's id, or 0 with err set. */
-static long long sbatch(const args *a, char *err, size_t errlen) {
+static long long sbatch(const args *a, char *err, size_t errlen)
+{
   buf out, er;
   int rc = capture((char *const *)a->v, &out, &er);
   long long array = rc == 0 ? strtoll(out.s, NULL, 10) : 0;
@@ -397,7 +425,8 @@ static long long sbatch(const args *a, char *err, size_t errlen) {
 /* One sbatch array for jobs q[0..n-1] (n <= MAX_ARRAY * jobs_per_task); the jobs are
  * marked running under their tasks in the transaction that holds the submission, so a
  * failed sbatch leaves them pending. */
-static int submit(slurm_run *r, const db_queued *q, size_t n, char *err, size_t errlen) {
+static int submit(slurm_run *r, const db_queued *q, size_t n, char *err, size_t errlen)
+{
   int per = r->so->jobs_per_task, sub = r->next_sub;
   size_t ntask = (n + (size_t)per - 1) / (size_t)per;
   char manifest[PATH_MAX + 64], script[PATH_MAX + 32];
@@ -432,20 +461,24 @@ static int submit(slurm_run *r, const db_queued *q, size_t n, char *err, size_t 
     db_tx_rollback(r->d);
     return -1;
   }
-  fprintf(stderr, "rubble run: submitted %zu job(s) as Slurm array %lld (%zu task(s), manifest slurm/sub-%06d.json)\n",
+  fprintf(stderr,
+          "rubble run: submitted %zu job(s) as Slurm array %lld (%zu task(s), manifest "
+          "slurm/sub-%06d.json)\n",
           n, array, ntask, sub);
   return 0;
 }
 
 /* Jobs still pending whose task is in the queue (a scheduler stopped between sbatch and
  * its commit): marked running under that task again, by the manifest the task names. */
-static int adopt(slurm_run *r, const snapshot *s, char *err, size_t errlen) {
+static int adopt(slurm_run *r, const snapshot *s, char *err, size_t errlen)
+{
   if (!s->ok) return 0;
   int rc = 0;
   for (size_t i = 0; i < s->n && !rc; i++) {
     int sub, idx;
     char *us = strrchr(s->t[i].task, '_');
-    if (!us || sscanf(s->t[i].comment, "sub-%d", &sub) != 1 || sscanf(us + 1, "%d", &idx) != 1) continue;
+    if (!us || sscanf(s->t[i].comment, "sub-%d", &sub) != 1 || sscanf(us + 1, "%d", &idx) != 1)
+      continue;
     char p[PATH_MAX + 48];
     sch_snprintf(p, sizeof p, "%s/slurm/sub-%06d.json", r->dir, sub);
     char *text = slurp(p);
@@ -460,8 +493,11 @@ static int adopt(slurm_run *r, const snapshot *s, char *err, size_t errlen) {
         const cJSON *id = cJSON_GetArrayItem(jobs, j);
         if (!cJSON_IsString(id)) continue;
         rc = db_job_start(r->d, id->valuestring, label, 0, "queued", err, errlen);
-        if (rc == DB_ERR_NOTFOUND) rc = 0; /* not pending: nothing to adopt */
-        else if (!rc) fprintf(stderr, "rubble run: job %s found in Slurm task %s\n", id->valuestring, s->t[i].task);
+        if (rc == DB_ERR_NOTFOUND)
+          rc = 0; /* not pending: nothing to adopt */
+        else if (!rc)
+          fprintf(stderr, "rubble run: job %s found in Slurm task %s\n", id->valuestring,
+                  s->t[i].task);
       }
     }
     cJSON_Delete(m);
@@ -471,12 +507,13 @@ static int adopt(slurm_run *r, const snapshot *s, char *err, size_t errlen) {
 
 /* The reason a task left the queue without a result: sacct (when accounting exists) and
  * the last line of its stderr file. */
-static void vanished_reason(const slurm_run *r, const char *task, char *out, size_t outlen) {
+static void vanished_reason(const slurm_run *r, const char *task, char *out, size_t outlen)
+{
   char acct[200] = "", tail[600] = "", p[PATH_MAX + 96];
   char jarg[80];
   snprintf(jarg, sizeof jarg, "--jobs=%s", task);
-  char *argv[] = {"sacct", "--noheader", "--parsable2", "--allocations", jarg,
-                  "--format=State,ExitCode", NULL};
+  char *argv[] = {
+      "sacct", "--noheader", "--parsable2", "--allocations", jarg, "--format=State,ExitCode", NULL};
   buf o, e;
   if (capture(argv, &o, &e) == 0) {
     chomp(o.s);
@@ -508,7 +545,8 @@ typedef struct published {
   double run_s;
 } published;
 
-static int read_result(const slurm_run *r, const char *id, const char *task, published *pb) {
+static int read_result(const slurm_run *r, const char *id, const char *task, published *pb)
+{
   char p[PATH_MAX + 64];
   memset(pb, 0, sizeof *pb);
   sch_snprintf(p, sizeof p, "%s/results/%s.json", r->dir, id);
@@ -544,7 +582,8 @@ static int read_result(const slurm_run *r, const char *id, const char *task, pub
   return 1;
 }
 
-static void published_free(published *pb) {
+static void published_free(published *pb)
+{
   free(pb->line);
   free(pb->message);
 }
@@ -556,11 +595,13 @@ typedef struct listing {
   size_t n;
 } listing;
 
-static int str_cmp(const void *a, const void *b) {
+static int str_cmp(const void *a, const void *b)
+{
   return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-static void list_results(const slurm_run *r, listing *l) {
+static void list_results(const slurm_run *r, listing *l)
+{
   char p[PATH_MAX + 16];
   size_t cap = 0;
   memset(l, 0, sizeof *l);
@@ -582,13 +623,15 @@ static void list_results(const slurm_run *r, listing *l) {
   if (l->n) qsort(l->name, l->n, sizeof *l->name, str_cmp);
 }
 
-static int listed(const listing *l, const char *id) {
+static int listed(const listing *l, const char *id)
+{
   char key[128], *k = key;
   snprintf(key, sizeof key, "%s.json", id);
   return l->n && bsearch(&k, l->name, l->n, sizeof *l->name, str_cmp) != NULL;
 }
 
-static void listing_free(listing *l) {
+static void listing_free(listing *l)
+{
   for (size_t i = 0; i < l->n; i++) free(l->name[i]);
   free(l->name);
 }
@@ -600,7 +643,8 @@ typedef struct counts {
 /* One job held by Slurm: its result, its failure, or its queue state. Inside the poll's
  * transaction. *ingested: its results file may go once committed. */
 static int poll_job(slurm_run *r, const db_queued *q, const snapshot *s, const listing *l,
-                    counts *c, int *ingested, char *err, size_t errlen) {
+                    counts *c, int *ingested, char *err, size_t errlen)
+{
   const char *task = q->worker + 6; /* after "slurm:" */
   const qtask *in = snap_find(s, task);
   published pb;
@@ -626,15 +670,18 @@ static int poll_job(slurm_run *r, const db_queued *q, const snapshot *s, const l
       const char *ns = "failed";
       int permanent = 0;
       if (have) {
-        sch_snprintf(reason, sizeof reason, "Slurm task %s: worker error (%s): %s", task, pb.kind, pb.message);
+        sch_snprintf(reason, sizeof reason, "Slurm task %s: worker error (%s): %s", task, pb.kind,
+                     pb.message);
         permanent = sch_error_permanent(pb.kind);
       } else {
         vanished_reason(r, task, reason, sizeof reason);
       }
       rc = db_job_fail(r->d, q->id, reason, retries, permanent, &ns, err, errlen);
       if (!rc) {
-        if (!strcmp(ns, "pending")) r->st->retried++;
-        else r->st->failed++;
+        if (!strcmp(ns, "pending"))
+          r->st->retried++;
+        else
+          r->st->failed++;
         fprintf(stderr, "rubble run: job %s: %s\n", q->id, reason);
       }
     }
@@ -648,12 +695,15 @@ static int poll_job(slurm_run *r, const db_queued *q, const snapshot *s, const l
   if (in && strcmp(note, q->note ? q->note : "")) {
     rc = db_job_relabel(r->d, q->id, q->worker, note, err, errlen);
   }
-  if (!strcmp(note, "running")) c->running++;
-  else c->queued++;
+  if (!strcmp(note, "running"))
+    c->running++;
+  else
+    c->queued++;
   return rc;
 }
 
-static int poll_once(slurm_run *r, counts *c, char *err, size_t errlen) {
+static int poll_once(slurm_run *r, counts *c, char *err, size_t errlen)
+{
   snapshot s;
   char why[1024] = "";
   memset(c, 0, sizeof *c);
@@ -697,7 +747,8 @@ static int poll_once(slurm_run *r, counts *c, char *err, size_t errlen) {
 
 /* Submits every pending job; *submitted: how many, *left: pending and not sent (Ctrl-C). */
 static int submit_pending(slurm_run *r, long long *submitted, long long *left, char *err,
-                          size_t errlen) {
+                          size_t errlen)
+{
   db_queued *q;
   size_t n, i;
   *submitted = *left = 0;
@@ -714,7 +765,8 @@ static int submit_pending(slurm_run *r, long long *submitted, long long *left, c
   return rc;
 }
 
-static int setup(slurm_run *r, char *err, size_t errlen) {
+static int setup(slurm_run *r, char *err, size_t errlen)
+{
   char *dbdup = strdup(r->o->db_path), *slash = strrchr(dbdup, '/');
   if (slash) *slash = '\0';
   if (!realpath(slash ? (*dbdup ? dbdup : "/") : ".", r->dir)) {
@@ -743,13 +795,15 @@ static int setup(slurm_run *r, char *err, size_t errlen) {
   return 0;
 }
 
-static void nap(double s) {
+static void nap(double s)
+{
   double end = mono() + s;
   while (!g_stop && mono() < end) usleep(20000);
 }
 
 int sch_slurm_run(db *d, const sch_run_opts *o, const sch_slurm_opts *so, sch_run_stats *st,
-                  char *err, size_t errlen) {
+                  char *err, size_t errlen)
+{
   slurm_run r = {0};
   memset(st, 0, sizeof *st);
   r.d = d;
@@ -796,8 +850,10 @@ int sch_slurm_run(db *d, const sch_run_opts *o, const sch_slurm_opts *so, sch_ru
   }
   if (g_stop) {
     st->interrupted = 1;
-    fprintf(stderr, "\nrubble run: stopped; %lld job(s) stay queued or running on Slurm: "
-                    "`rubble run --backend slurm` again collects them\n", c.held);
+    fprintf(stderr,
+            "\nrubble run: stopped; %lld job(s) stay queued or running on Slurm: "
+            "`rubble run --backend slurm` again collects them\n",
+            c.held);
   }
   if (prog) {
     sch_progress_update(prog, st->done, c.running, st->failed, c.queued + pending, 0, 1);

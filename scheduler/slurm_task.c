@@ -31,18 +31,21 @@
 static volatile sig_atomic_t g_term;
 static volatile pid_t g_child;
 
-static void on_term(int sig) {
+static void on_term(int sig)
+{
   g_term = 1;
   if (g_child > 0) kill(g_child, sig == SIGINT ? SIGINT : SIGTERM);
 }
 
-static double mono(void) {
+static double mono(void)
+{
   struct timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int sch_write_atomic(const char *path, const char *text, char *err, size_t errlen) {
+int sch_write_atomic(const char *path, const char *text, char *err, size_t errlen)
+{
   char tmp[4200];
   sch_snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
   int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -78,13 +81,14 @@ int sch_write_atomic(const char *path, const char *text, char *err, size_t errle
 }
 
 typedef struct outcome {
-  char *line;        /* last result or error line, or NULL */
-  double silent_s;   /* > 0: killed after this long without a line (heartbeat) */
-  char tail[TAIL];   /* the end of the worker's stderr */
+  char *line;      /* last result or error line, or NULL */
+  double silent_s; /* > 0: killed after this long without a line (heartbeat) */
+  char tail[TAIL]; /* the end of the worker's stderr */
   size_t tn;
 } outcome;
 
-static void keep_tail(outcome *o, const char *buf, size_t n) {
+static void keep_tail(outcome *o, const char *buf, size_t n)
+{
   for (size_t i = 0; i < n; i++) {
     if (o->tn == TAIL - 1) {
       memmove(o->tail, o->tail + 1, TAIL - 2);
@@ -95,7 +99,8 @@ static void keep_tail(outcome *o, const char *buf, size_t n) {
   o->tail[o->tn] = '\0';
 }
 
-static void take_line(outcome *o, const char *line) {
+static void take_line(outcome *o, const char *line)
+{
   if (strstr(line, "\"type\":\"result\"") || strstr(line, "\"type\":\"error\"")) {
     free(o->line);
     o->line = strdup(line);
@@ -105,7 +110,8 @@ static void take_line(outcome *o, const char *line) {
 /* Reads the worker's stdout (protocol lines) and stderr (copied to ours, its tail kept)
  * until both close. Any stdout line is a heartbeat: a worker silent for longer than hb_s
  * (> 0) is killed, as the local pool does. */
-static void pump(int out, int errfd, pid_t pid, double hb_s, outcome *o) {
+static void pump(int out, int errfd, pid_t pid, double hb_s, outcome *o)
+{
   char buf[8192], *acc = NULL;
   size_t an = 0, acap = 0;
   double seen = mono();
@@ -130,7 +136,8 @@ static void pump(int out, int errfd, pid_t pid, double hb_s, outcome *o) {
         continue;
       }
       if (k == 1) {
-        if (write(STDERR_FILENO, buf, (size_t)n) < 0) { /* the log is best effort */ }
+        if (write(STDERR_FILENO, buf, (size_t)n) < 0) { /* the log is best effort */
+        }
         keep_tail(o, buf, (size_t)n);
         continue;
       }
@@ -155,7 +162,8 @@ static void pump(int out, int errfd, pid_t pid, double hb_s, outcome *o) {
 }
 
 /* The last stderr line, for a crash's reason. */
-static void last_line(const outcome *o, char *out, size_t outlen) {
+static void last_line(const outcome *o, char *out, size_t outlen)
+{
   const char *e = o->tail + o->tn;
   while (e > o->tail && (e[-1] == '\n' || e[-1] == '\r')) e--;
   const char *b = e;
@@ -164,19 +172,22 @@ static void last_line(const outcome *o, char *out, size_t outlen) {
 }
 
 static int publish(const char *id, const char *line, const char *task, double run_s, int status,
-                   char *err, size_t errlen) {
+                   char *err, size_t errlen)
+{
   char path[256];
   size_t n = strlen(line) + 256;
   char *text = malloc(n);
   if (!text) abort();
-  snprintf(text, n, "%s\n{\"task\":\"%s\",\"run_s\":%.6f,\"exit\":%d}\n", line, task, run_s, status);
+  snprintf(text, n, "%s\n{\"task\":\"%s\",\"run_s\":%.6f,\"exit\":%d}\n", line, task, run_s,
+           status);
   snprintf(path, sizeof path, "results/%s.json", id);
   int rc = sch_write_atomic(path, text, err, errlen);
   free(text);
   return rc;
 }
 
-static char *interrupted_line(const char *id, const char *why) {
+static char *interrupted_line(const char *id, const char *why)
+{
   cJSON *m = cJSON_CreateObject();
   cJSON_AddStringToObject(m, "type", "interrupted");
   cJSON_AddStringToObject(m, "job", id);
@@ -186,7 +197,8 @@ static char *interrupted_line(const char *id, const char *why) {
   return s;
 }
 
-static char *error_line(const char *id, const char *kind, const char *why) {
+static char *error_line(const char *id, const char *kind, const char *why)
+{
   cJSON *m = cJSON_CreateObject();
   cJSON_AddStringToObject(m, "type", "error");
   cJSON_AddStringToObject(m, "job", id);
@@ -199,7 +211,8 @@ static char *error_line(const char *id, const char *kind, const char *why) {
 
 /* One job: 0 done (published), 1 interrupted (published), -1 could not publish. */
 static int run_one(const char *worker, const char *id, double hb_s, const char *task, char *err,
-                   size_t errlen) {
+                   size_t errlen)
+{
   char jobpath[256];
   int po[2], pe[2];
   snprintf(jobpath, sizeof jobpath, "jobs/%s.json", id);
@@ -245,13 +258,15 @@ static int run_one(const char *worker, const char *id, double hb_s, const char *
     char why[1400], tail[1100];
     last_line(&o, tail, sizeof tail);
     if (o.silent_s > 0) {
-      sch_snprintf(why, sizeof why, "no message from the worker for %.1f s (heartbeat timeout %g s): killed%s%s",
+      sch_snprintf(why, sizeof why,
+                   "no message from the worker for %.1f s (heartbeat timeout %g s): killed%s%s",
                    o.silent_s, hb_s, *tail ? "; stderr: " : "", tail);
       line = error_line(id, "crash", why);
     } else if (g_term || code == 75) {
       stopped = 1;
-      sch_snprintf(why, sizeof why, "task stopped (scancel, time limit or preemption); worker exit %d%s%s",
-                   code, *tail ? "; stderr: " : "", tail);
+      sch_snprintf(why, sizeof why,
+                   "task stopped (scancel, time limit or preemption); worker exit %d%s%s", code,
+                   *tail ? "; stderr: " : "", tail);
       line = interrupted_line(id, why);
     } else {
       if (WIFSIGNALED(status))
@@ -270,7 +285,8 @@ static int run_one(const char *worker, const char *id, double hb_s, const char *
 }
 
 /* A result already published for this job (a task that Slurm requeued): nothing to do. */
-static int published(const char *id) {
+static int published(const char *id)
+{
   char path[256], head[64] = "";
   snprintf(path, sizeof path, "results/%s.json", id);
   FILE *f = fopen(path, "r");
@@ -281,7 +297,8 @@ static int published(const char *id) {
   return strstr(head, "\"type\":\"result\"") != NULL;
 }
 
-static cJSON *load_manifest(const char *path, char *err, size_t errlen) {
+static cJSON *load_manifest(const char *path, char *err, size_t errlen)
+{
   FILE *f = fopen(path, "r");
   if (!f) {
     sch_snprintf(err, errlen, "%s: %s", path, strerror(errno));
@@ -306,7 +323,8 @@ static cJSON *load_manifest(const char *path, char *err, size_t errlen) {
   return m;
 }
 
-int sch_cli_slurm_task(int argc, char **argv) {
+int sch_cli_slurm_task(int argc, char **argv)
+{
   char err[1024];
   if (argc < 2 || argc > 3 || !strcmp(argv[1], "--help")) {
     fprintf(argc < 2 ? stderr : stdout,
@@ -321,8 +339,10 @@ int sch_cli_slurm_task(int argc, char **argv) {
   char *end;
   long t = ts ? strtol(ts, &end, 10) : -1;
   if (!ts || *end || t < 0) {
-    fprintf(stderr, "rubble slurm-task: TASK: expected an array index >= 0 (or $SLURM_ARRAY_TASK_ID), got %s\n",
-            ts ? ts : "nothing");
+    fprintf(
+        stderr,
+        "rubble slurm-task: TASK: expected an array index >= 0 (or $SLURM_ARRAY_TASK_ID), got %s\n",
+        ts ? ts : "nothing");
     return 2;
   }
   cJSON *m = load_manifest(argv[1], err, sizeof err);
@@ -330,8 +350,10 @@ int sch_cli_slurm_task(int argc, char **argv) {
   const cJSON *wk = cJSON_GetObjectItemCaseSensitive(m, "worker");
   const cJSON *per = cJSON_GetObjectItemCaseSensitive(m, "jobs_per_task");
   const cJSON *hbs = cJSON_GetObjectItemCaseSensitive(m, "heartbeat_s"); /* one per job */
-  if (!m || !cJSON_IsArray(jobs) || !cJSON_IsString(wk) || !cJSON_IsNumber(per) || per->valueint < 1) {
-    fprintf(stderr, "rubble slurm-task: %s\n", m ? "manifest: needs jobs, worker, jobs_per_task" : err);
+  if (!m || !cJSON_IsArray(jobs) || !cJSON_IsString(wk) || !cJSON_IsNumber(per) ||
+      per->valueint < 1) {
+    fprintf(stderr, "rubble slurm-task: %s\n",
+            m ? "manifest: needs jobs, worker, jobs_per_task" : err);
     cJSON_Delete(m);
     return 66;
   }
@@ -347,7 +369,8 @@ int sch_cli_slurm_task(int argc, char **argv) {
   int n = cJSON_GetArraySize(jobs), rc = 0;
   for (long i = t * per->valueint; i < (t + 1) * per->valueint && i < n; i++) {
     const cJSON *id = cJSON_GetArrayItem(jobs, (int)i);
-    if (!cJSON_IsString(id) || strlen(id->valuestring) > 64 || strchr(id->valuestring, '/')) continue;
+    if (!cJSON_IsString(id) || strlen(id->valuestring) > 64 || strchr(id->valuestring, '/'))
+      continue;
     if (published(id->valuestring)) continue;
     int r;
     if (g_term) {

@@ -15,13 +15,13 @@
 #define MAX_POINTS 1000000
 static size_t max_points = MAX_POINTS;
 
-void sch_spec_set_max_points(size_t n) {
-  max_points = n && n < MAX_POINTS ? n : MAX_POINTS;
-}
+void sch_spec_set_max_points(size_t n) { max_points = n && n < MAX_POINTS ? n : MAX_POINTS; }
 #define SCH_NAME_MAX 128 /* campaign name length */
 
-static int fail(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static int fail(char *err, size_t errlen, const char *fmt, ...) {
+static int fail(char *err, size_t errlen, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static int fail(char *err, size_t errlen, const char *fmt, ...)
+{
   va_list ap;
   va_start(ap, fmt);
   vsnprintf(err, errlen, fmt, ap);
@@ -46,7 +46,8 @@ typedef struct axis {
   size_t n;
 } axis;
 
-static void axes_free(axis *ax, size_t na) {
+static void axes_free(axis *ax, size_t na)
+{
   for (size_t a = 0; a < na; a++) {
     for (size_t i = 0; i < ax[a].n; i++) {
       for (size_t k = 0; k < ax[a].pts[i].n; k++) cJSON_Delete(ax[a].pts[i].as[k].v);
@@ -63,7 +64,8 @@ static void axes_free(axis *ax, size_t na) {
  * *nul gets the first "\u0000" escape inside a string (cJSON would cut the string there),
  * or NULL. */
 #define NONFINITE '\x01'
-static char *quote_nonfinite(const char *t, const char **nul) {
+static char *quote_nonfinite(const char *t, const char **nul)
+{
   size_t n = strlen(t);
   char *o = malloc(9 * n + 1), *w = o;
   if (!o) return NULL;
@@ -74,8 +76,10 @@ static char *quote_nonfinite(const char *t, const char **nul) {
     if (in_str) {
       if (c == '\\' && !*nul && !strncmp(t + i + 1, "u0000", 5)) *nul = t + i;
       *w++ = c;
-      if (c == '\\' && i + 1 < n) *w++ = t[++i];
-      else if (c == '"') in_str = 0;
+      if (c == '\\' && i + 1 < n)
+        *w++ = t[++i];
+      else if (c == '"')
+        in_str = 0;
       i++;
       continue;
     }
@@ -102,22 +106,26 @@ static char *quote_nonfinite(const char *t, const char **nul) {
 }
 
 /* The first bare NaN or Infinity in the tree, by its JSON path. */
-static int nonfinite_check(const cJSON *v, const char *where, char *err, size_t errlen) {
+static int nonfinite_check(const cJSON *v, const char *where, char *err, size_t errlen)
+{
   if (cJSON_IsString(v) && v->valuestring[0] == NONFINITE)
     return fail(err, errlen, "%s: must be a finite number, got %s (JSON has no NaN or Infinity)",
                 *where ? where : "(top level)", v->valuestring + 1);
   int i = 0;
   for (const cJSON *c = v->child; c; c = c->next, i++) {
     char w[512];
-    if (cJSON_IsArray(v)) sch_snprintf(w, sizeof w, "%s[%d]", where, i);
-    else sch_snprintf(w, sizeof w, "%s%s%s", where, *where ? "." : "", c->string);
+    if (cJSON_IsArray(v))
+      sch_snprintf(w, sizeof w, "%s[%d]", where, i);
+    else
+      sch_snprintf(w, sizeof w, "%s%s%s", where, *where ? "." : "", c->string);
     if (nonfinite_check(c, w, err, errlen)) return -1;
   }
   return 0;
 }
 
 static int syntax_error(const char *text, const char *source, const char *at, char *err,
-                        size_t errlen) {
+                        size_t errlen)
+{
   int line = 1, col = 1;
   for (const char *p = text; at && p < at && *p; p++) {
     if (*p == '\n') {
@@ -134,11 +142,12 @@ static int syntax_error(const char *text, const char *source, const char *at, ch
   return fail(err, errlen, "%s:%d:%d: invalid JSON near '%s'", source, line, col, near);
 }
 
-static const char *const top_keys[] = {"name", "description", "base", "axes", "replicas",
-                                       "order", "retries", "heartbeat_s", "$schema", NULL};
+static const char *const top_keys[] = {"name",  "description", "base",        "axes",    "replicas",
+                                       "order", "retries",     "heartbeat_s", "$schema", NULL};
 
 static int check_keys(const cJSON *o, const char *const *keys, const char *where, char *err,
-                      size_t errlen) {
+                      size_t errlen)
+{
   for (const cJSON *c = o->child; c; c = c->next) {
     int ok = 0;
     for (const char *const *k = keys; *k; k++) ok |= !strcmp(*k, c->string);
@@ -155,7 +164,8 @@ static int check_keys(const cJSON *o, const char *const *keys, const char *where
 }
 
 /* base: {group: {field: value}} with every field known; normalised into *out. */
-static int parse_base(const cJSON *base, cJSON **out, char *err, size_t errlen) {
+static int parse_base(const cJSON *base, cJSON **out, char *err, size_t errlen)
+{
   char where[256], names[512];
   *out = cJSON_CreateObject();
   if (!base) return 0;
@@ -184,7 +194,8 @@ static int parse_base(const cJSON *base, cJSON **out, char *err, size_t errlen) 
   return 0;
 }
 
-static const sch_field *axis_field(const cJSON *f, const char *where, char *err, size_t errlen) {
+static const sch_field *axis_field(const cJSON *f, const char *where, char *err, size_t errlen)
+{
   char names[512];
   if (!cJSON_IsString(f)) {
     fail(err, errlen, "%s: expected a job field path such as \"encounter.q\"", where);
@@ -208,16 +219,21 @@ static const sch_field *axis_field(const cJSON *f, const char *where, char *err,
   return fd;
 }
 
-static int value_cmp_num(const void *a, const void *b) {
-  double x = ((const apoint *)a)->as[0].v->valuedouble, y = ((const apoint *)b)->as[0].v->valuedouble;
+static int value_cmp_num(const void *a, const void *b)
+{
+  double x = ((const apoint *)a)->as[0].v->valuedouble,
+         y = ((const apoint *)b)->as[0].v->valuedouble;
   return (x > y) - (x < y);
 }
 
-static int value_cmp_str(const void *a, const void *b) {
-  return strcmp(((const apoint *)a)->as[0].v->valuestring, ((const apoint *)b)->as[0].v->valuestring);
+static int value_cmp_str(const void *a, const void *b)
+{
+  return strcmp(((const apoint *)a)->as[0].v->valuestring,
+                ((const apoint *)b)->as[0].v->valuestring);
 }
 
-static int add_point(axis *ax, const sch_field *f, cJSON *v) {
+static int add_point(axis *ax, const sch_field *f, cJSON *v)
+{
   apoint *np = realloc(ax->pts, (ax->n + 1) * sizeof *np);
   if (!np) return -1;
   ax->pts = np;
@@ -231,11 +247,13 @@ static int add_point(axis *ax, const sch_field *f, cJSON *v) {
 }
 
 static int parse_range(const cJSON *r, const sch_field *f, const char *unit, const char *where,
-                       axis *ax, char *err, size_t errlen) {
+                       axis *ax, char *err, size_t errlen)
+{
   static const char *const keys[] = {"start", "stop", "step", NULL};
   char w[300];
   double x[3];
-  if (!cJSON_IsObject(r)) return fail(err, errlen, "%s: expected {\"start\", \"stop\", \"step\"}", where);
+  if (!cJSON_IsObject(r))
+    return fail(err, errlen, "%s: expected {\"start\", \"stop\", \"step\"}", where);
   if (check_keys(r, keys, where, err, errlen)) return -1;
   for (int i = 0; i < 3; i++) {
     sch_snprintf(w, sizeof w, "%s.%s", where, keys[i]);
@@ -247,7 +265,8 @@ static int parse_range(const cJSON *r, const sch_field *f, const char *unit, con
   if (x[1] < x[0])
     return fail(err, errlen, "%s: empty axis: stop %.17g < start %.17g", where, x[1], x[0]);
   double span = (x[1] - x[0]) / x[2];
-  if (span > (double)max_points) return fail(err, errlen, "%s: more than %zu values", where, max_points);
+  if (span > (double)max_points)
+    return fail(err, errlen, "%s: more than %zu values", where, max_points);
   /* inclusive of stop up to rounding: 1.1:2.5:0.2 has 8 values */
   size_t n = (size_t)floor(span + 1e-9) + 1;
   for (size_t i = 0; i < n; i++) {
@@ -264,7 +283,8 @@ typedef struct canon_pt {
   size_t idx;
 } canon_pt;
 
-static int canon_pt_cmp(const void *a, const void *b) {
+static int canon_pt_cmp(const void *a, const void *b)
+{
   const canon_pt *x = a, *y = b;
   int c = strcmp(x->text, y->text);
   return c ? c : (x->idx > y->idx) - (x->idx < y->idx);
@@ -272,7 +292,8 @@ static int canon_pt_cmp(const void *a, const void *b) {
 
 /* Two entries of one axis that normalise to the same point (1.3 and 1.30) are an error:
  * sorted canonical texts, neighbours compared, O(n log n). */
-static int dup_check(const axis *ax, const char *where, char *err, size_t errlen) {
+static int dup_check(const axis *ax, const char *where, char *err, size_t errlen)
+{
   canon_pt *c = calloc(ax->n + 1, sizeof *c);
   if (!c) return fail(err, errlen, "out of memory");
   for (size_t i = 0; i < ax->n; i++) {
@@ -287,13 +308,15 @@ static int dup_check(const axis *ax, const char *where, char *err, size_t errlen
   int rc = 0;
   for (size_t i = 1; i < ax->n && !rc; i++)
     if (!strcmp(c[i].text, c[i - 1].text))
-      rc = fail(err, errlen, "%s: entries %zu and %zu are the same point", where, c[i - 1].idx, c[i].idx);
+      rc = fail(err, errlen, "%s: entries %zu and %zu are the same point", where, c[i - 1].idx,
+                c[i].idx);
   for (size_t i = 0; i < ax->n; i++) free(c[i].text);
   free(c);
   return rc;
 }
 
-static int parse_cases(const cJSON *cases, const char *where, axis *ax, char *err, size_t errlen) {
+static int parse_cases(const cJSON *cases, const char *where, axis *ax, char *err, size_t errlen)
+{
   char w[300];
   if (!cJSON_IsArray(cases)) return fail(err, errlen, "%s: expected an array of objects", where);
   int i = 0;
@@ -334,8 +357,10 @@ static int parse_cases(const cJSON *cases, const char *where, axis *ax, char *er
   return 0;
 }
 
-static int parse_axis(const cJSON *a, const char *where, axis *ax, char *err, size_t errlen) {
-  static const char *const keys[] = {"field", "values", "range", "unit", "order", "cases", "name", NULL};
+static int parse_axis(const cJSON *a, const char *where, axis *ax, char *err, size_t errlen)
+{
+  static const char *const keys[] = {"field", "values", "range", "unit",
+                                     "order", "cases",  "name",  NULL};
   char w[300];
   if (!cJSON_IsObject(a)) return fail(err, errlen, "%s: expected an object", where);
   if (check_keys(a, keys, where, err, errlen)) return -1;
@@ -363,8 +388,8 @@ static int parse_axis(const cJSON *a, const char *where, axis *ax, char *err, si
       double one = 1;
       if (fd->kind != SCH_NUM && fd->kind != SCH_INT)
         return fail(err, errlen, "%s: %s takes no unit, got '%s'", w, fd->path, u);
-      if (sch_field_number(fd, &(cJSON){.type = cJSON_Number, .valuedouble = one}, u, w, &one,
-                           err, errlen))
+      if (sch_field_number(fd, &(cJSON){.type = cJSON_Number, .valuedouble = one}, u, w, &one, err,
+                           errlen))
         return -1;
     }
     if (!!values == !!range)
@@ -394,11 +419,13 @@ static int parse_axis(const cJSON *a, const char *where, axis *ax, char *err, si
     int asc = !strcmp(o, "ascending"), desc = !strcmp(o, "descending"), given = !strcmp(o, "given"),
         rev = !strcmp(o, "reverse");
     if (!asc && !desc && !given && !rev)
-      return fail(err, errlen, "%s: expected \"given\", \"reverse\", \"ascending\" or \"descending\"", w);
+      return fail(err, errlen,
+                  "%s: expected \"given\", \"reverse\", \"ascending\" or \"descending\"", w);
     if ((asc || desc) && cases)
       return fail(err, errlen, "%s: a \"cases\" axis is ordered \"given\" or \"reverse\"", w);
-    if (asc || desc) qsort(ax->pts, ax->n, sizeof *ax->pts,
-                           cJSON_IsNumber(ax->pts[0].as[0].v) ? value_cmp_num : value_cmp_str);
+    if (asc || desc)
+      qsort(ax->pts, ax->n, sizeof *ax->pts,
+            cJSON_IsNumber(ax->pts[0].as[0].v) ? value_cmp_num : value_cmp_str);
     if (desc || rev)
       for (size_t i = 0; i < ax->n / 2; i++) {
         apoint t = ax->pts[i];
@@ -409,7 +436,8 @@ static int parse_axis(const cJSON *a, const char *where, axis *ax, char *err, si
   return 0;
 }
 
-static int parse_replicas(const cJSON *r, axis *ax, char *err, size_t errlen) {
+static int parse_replicas(const cJSON *r, axis *ax, char *err, size_t errlen)
+{
   static const char *const keys[] = {"count", "seed_start", NULL};
   double count, start = 1;
   const cJSON *c = r, *s = NULL;
@@ -434,19 +462,22 @@ static int parse_replicas(const cJSON *r, axis *ax, char *err, size_t errlen) {
   return 0;
 }
 
-static void set_field(cJSON *job, const sch_field *f, const cJSON *v) {
+static void set_field(cJSON *job, const sch_field *f, const cJSON *v)
+{
   char group[64];
   const char *dot = strchr(f->path, '.');
   snprintf(group, sizeof group, "%.*s", (int)(dot - f->path), f->path);
   cJSON *g = cJSON_GetObjectItemCaseSensitive(job, group);
   if (!g) g = cJSON_AddObjectToObject(job, group);
-  if (cJSON_GetObjectItemCaseSensitive(g, dot + 1)) cJSON_DeleteItemFromObjectCaseSensitive(g, dot + 1);
+  if (cJSON_GetObjectItemCaseSensitive(g, dot + 1))
+    cJSON_DeleteItemFromObjectCaseSensitive(g, dot + 1);
   cJSON_AddItemToObject(g, dot + 1, cJSON_Duplicate(v, 1));
 }
 
 /* The worker's validator on job k of n (sch_job_check): its message, with the job's
  * fields so that the axis point can be found. */
-static int job_error(const cJSON *job, size_t k, size_t n, char *err, size_t errlen) {
+static int job_error(const cJSON *job, size_t k, size_t n, char *err, size_t errlen)
+{
   char why[1024];
   if (sch_job_check(job, why, sizeof why) == 0) return 0;
   char *text = sch_canon_json(job);
@@ -456,7 +487,8 @@ static int job_error(const cJSON *job, size_t k, size_t n, char *err, size_t err
 }
 
 static int enumerate(const cJSON *base, axis *ax, size_t na, int interleaved, sch_campaign *c,
-                     char *err, size_t errlen) {
+                     char *err, size_t errlen)
+{
   size_t n = 1;
   size_t *dims = calloc(na + 1, sizeof *dims);
   for (size_t a = 0; a < na; a++) {
@@ -506,7 +538,8 @@ static int enumerate(const cJSON *base, axis *ax, size_t na, int interleaved, sc
 }
 
 /* The view columns swept, in axis order, each once. */
-static char *axes_columns(const axis *ax, size_t na) {
+static char *axes_columns(const axis *ax, size_t na)
+{
   cJSON *arr = cJSON_CreateArray();
   for (size_t a = 0; a < na; a++)
     for (size_t m = 0; ax[a].n && m < ax[a].pts[0].n; m++) {
@@ -521,7 +554,8 @@ static char *axes_columns(const axis *ax, size_t na) {
   return s;
 }
 
-static int swept_twice(const axis *ax, size_t na, char *err, size_t errlen) {
+static int swept_twice(const axis *ax, size_t na, char *err, size_t errlen)
+{
   for (size_t a = 0; a < na; a++)
     for (size_t b = 0; b < a; b++)
       for (size_t m = 0; m < ax[a].pts[0].n; m++)
@@ -532,7 +566,8 @@ static int swept_twice(const axis *ax, size_t na, char *err, size_t errlen) {
   return 0;
 }
 
-static int parse_tree(const cJSON *root, sch_campaign *c, char *err, size_t errlen) {
+static int parse_tree(const cJSON *root, sch_campaign *c, char *err, size_t errlen)
+{
   char w[64];
   if (!cJSON_IsObject(root)) return fail(err, errlen, "(top level): expected a campaign object");
   if (check_keys(root, top_keys, "", err, errlen)) return -1;
@@ -607,7 +642,8 @@ static int parse_tree(const cJSON *root, sch_campaign *c, char *err, size_t errl
 }
 
 int sch_spec_parse(const char *text, const char *source, int reference, sch_campaign *c, char *err,
-                   size_t errlen) {
+                   size_t errlen)
+{
   memset(c, 0, sizeof *c);
   const char *nul;
   char *t = quote_nonfinite(text, &nul);
@@ -615,7 +651,9 @@ int sch_spec_parse(const char *text, const char *source, int reference, sch_camp
   if (nul) {
     syntax_error(text, source, nul, err, errlen);
     char *colon = strstr(err, ": invalid JSON");
-    if (colon) sch_snprintf(colon, errlen - (size_t)(colon - err), ": \\u0000 (NUL) in a string would cut it short");
+    if (colon)
+      sch_snprintf(colon, errlen - (size_t)(colon - err),
+                   ": \\u0000 (NUL) in a string would cut it short");
     free(t);
     return -1;
   }
@@ -635,7 +673,8 @@ int sch_spec_parse(const char *text, const char *source, int reference, sch_camp
   return rc;
 }
 
-int sch_spec_load(const char *path, int reference, sch_campaign *c, char *err, size_t errlen) {
+int sch_spec_load(const char *path, int reference, sch_campaign *c, char *err, size_t errlen)
+{
   FILE *f = fopen(path, "rb");
   if (!f) return fail(err, errlen, "%s: %s", path, strerror(errno));
   size_t cap = 4096, n = 0;
@@ -656,7 +695,8 @@ int sch_spec_load(const char *path, int reference, sch_campaign *c, char *err, s
   return rc;
 }
 
-void sch_campaign_free(sch_campaign *c) {
+void sch_campaign_free(sch_campaign *c)
+{
   for (size_t i = 0; i < c->n_points; i++) free(c->points[i].params);
   free(c->points);
   free(c->name);

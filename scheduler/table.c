@@ -17,7 +17,8 @@ struct sch_table {
   cJSON *json;
 };
 
-sch_table *sch_table_new(sch_fmt fmt, FILE *out) {
+sch_table *sch_table_new(sch_fmt fmt, FILE *out)
+{
   sch_table *t = calloc(1, sizeof *t);
   if (!t) abort();
   t->fmt = fmt;
@@ -26,7 +27,8 @@ sch_table *sch_table_new(sch_fmt fmt, FILE *out) {
   return t;
 }
 
-static void csv_field(FILE *f, const char *s) {
+static void csv_field(FILE *f, const char *s)
+{
   if (!s) return;
   if (!strpbrk(s, ",\"\n\r")) {
     fputs(s, f);
@@ -40,7 +42,8 @@ static void csv_field(FILE *f, const char *s) {
   fputc('"', f);
 }
 
-static void set_names(sch_table *t, int ncol, const char *const *names) {
+static void set_names(sch_table *t, int ncol, const char *const *names)
+{
   if (t->names) return;
   t->ncol = ncol;
   t->names = calloc((size_t)ncol + 1, sizeof *t->names);
@@ -54,30 +57,35 @@ static void set_names(sch_table *t, int ncol, const char *const *names) {
   }
 }
 
-void sch_table_columns(sch_table *t, int ncol, const char *const *names) {
+void sch_table_columns(sch_table *t, int ncol, const char *const *names)
+{
   set_names(t, ncol, names);
 }
 
-cJSON *sch_row_object(int ncol, const char *const *names, const char *const *vals,
-                      const int *types) {
+cJSON *sch_row_object(int ncol, const char *const *names, const char *const *vals, const int *types)
+{
   cJSON *o = cJSON_CreateObject();
   for (int i = 0; i < ncol; i++) {
-    if (types[i] == DB_NULL) cJSON_AddNullToObject(o, names[i]);
+    if (types[i] == DB_NULL)
+      cJSON_AddNullToObject(o, names[i]);
     else if (types[i] == DB_INT || types[i] == DB_REAL)
       cJSON_AddNumberToObject(o, names[i], strtod(vals[i], NULL));
-    else cJSON_AddStringToObject(o, names[i], vals[i]);
+    else
+      cJSON_AddStringToObject(o, names[i], vals[i]);
   }
   return o;
 }
 
 int sch_row_json(void *ud, int ncol, const char *const *names, const char *const *vals,
-                 const int *types) {
+                 const int *types)
+{
   cJSON_AddItemToArray((cJSON *)ud, sch_row_object(ncol, names, vals, types));
   return 0;
 }
 
 int sch_table_row(void *ud, int ncol, const char *const *names, const char *const *vals,
-                  const int *types) {
+                  const int *types)
+{
   sch_table *t = ud;
   char buf[64];
   set_names(t, ncol, names);
@@ -97,16 +105,16 @@ int sch_table_row(void *ud, int ncol, const char *const *names, const char *cons
       if (!t->cells) abort();
     }
     for (int i = 0; i < ncol; i++)
-      t->cells[(t->nrows - 1) * (size_t)ncol + (size_t)i] = strdup(sch_cell(vals[i], types[i], buf, sizeof buf));
+      t->cells[(t->nrows - 1) * (size_t)ncol + (size_t)i] =
+          strdup(sch_cell(vals[i], types[i], buf, sizeof buf));
   }
   return 0;
 }
 
-size_t sch_table_rows(const sch_table *t) {
-  return t->nrows;
-}
+size_t sch_table_rows(const sch_table *t) { return t->nrows; }
 
-void sch_table_end(sch_table *t) {
+void sch_table_end(sch_table *t)
+{
   if (t->fmt == SCH_FMT_JSON) {
     sch_json_print(t->json);
   } else if (t->fmt == SCH_FMT_TABLE && t->names) {
@@ -132,7 +140,8 @@ void sch_table_end(sch_table *t) {
   fflush(t->out);
 }
 
-void sch_table_free(sch_table *t) {
+void sch_table_free(sch_table *t)
+{
   if (!t) return;
   for (size_t r = 0; t->fmt == SCH_FMT_TABLE && r < t->nrows; r++)
     for (int i = 0; i < t->ncol; i++) free(t->cells[r * (size_t)t->ncol + (size_t)i]);
@@ -143,10 +152,15 @@ void sch_table_free(sch_table *t) {
   free(t);
 }
 
-int sch_parse_format(const char *s, sch_fmt *f) {
-  if (!strcmp(s, "table")) *f = SCH_FMT_TABLE;
-  else if (!strcmp(s, "csv")) *f = SCH_FMT_CSV;
-  else if (!strcmp(s, "json")) *f = SCH_FMT_JSON;
-  else return -1;
+int sch_parse_format(const char *s, sch_fmt *f)
+{
+  if (!strcmp(s, "table"))
+    *f = SCH_FMT_TABLE;
+  else if (!strcmp(s, "csv"))
+    *f = SCH_FMT_CSV;
+  else if (!strcmp(s, "json"))
+    *f = SCH_FMT_JSON;
+  else
+    return -1;
   return 0;
 }

@@ -8,7 +8,8 @@
 
 #include "sch.h"
 
-const char *sch_column_name(const char *name) {
+const char *sch_column_name(const char *name)
+{
   const sch_field *f = sch_field_find(name);
   if (f && f->column) return f->column;
   if (!strcmp(name, "N")) return "n_particles";
@@ -16,14 +17,16 @@ const char *sch_column_name(const char *name) {
   return name;
 }
 
-static int is_number(const char *s) {
+static int is_number(const char *s)
+{
   char *end;
   if (!*s) return 0;
   double x = strtod(s, &end);
   return *end == '\0' && isfinite(x);
 }
 
-int sch_where_add(sch_where *w, const char *arg, char *err, size_t errlen) {
+int sch_where_add(sch_where *w, const char *arg, char *err, size_t errlen)
+{
   if (w->n >= 64) {
     snprintf(err, errlen, "--where: at most 64 filters");
     return -1;
@@ -41,7 +44,8 @@ int sch_where_add(sch_where *w, const char *arg, char *err, size_t errlen) {
   f->column = sch_column_name(s);
   f->values = w->vals[w->n];
   if (!*val) {
-    snprintf(err, errlen, "--where %s: empty value (give %s=VALUE, %s=LO:HI or %s=A,B)", arg, s, s, s);
+    snprintf(err, errlen, "--where %s: empty value (give %s=VALUE, %s=LO:HI or %s=A,B)", arg, s, s,
+             s);
     free(s);
     return -1;
   }
@@ -64,7 +68,7 @@ int sch_where_add(sch_where *w, const char *arg, char *err, size_t errlen) {
   }
   f->kind = strchr(val, ',') ? DB_F_IN : DB_F_EQ;
   f->n = 0;
-  for (char *p = val;; ) {
+  for (char *p = val;;) {
     if (f->n >= 64) {
       snprintf(err, errlen, "--where %s: at most 64 values", arg);
       free(s);
@@ -85,7 +89,8 @@ int sch_where_add(sch_where *w, const char *arg, char *err, size_t errlen) {
   return 0;
 }
 
-void sch_where_free(sch_where *w) {
+void sch_where_free(sch_where *w)
+{
   for (size_t i = 0; i < w->n; i++) free(w->store[i]);
   w->n = 0;
 }

@@ -9,7 +9,9 @@
 #include <stdlib.h>
 #include "engine.h"
 
-typedef struct { double ke0; } demo_state;
+typedef struct {
+  double ke0;
+} demo_state;
 
 static int report(const eng_sim *sim, void *user)
 {

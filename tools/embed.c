@@ -5,7 +5,8 @@
  * usage: embed SYMBOL INPUT OUTPUT */
 #include <stdio.h>
 
-int main(int argc, char **argv) {
+int main(int argc, char **argv)
+{
   if (argc != 4) {
     fprintf(stderr, "usage: embed SYMBOL INPUT OUTPUT\n");
     return 2;

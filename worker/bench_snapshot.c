@@ -27,14 +27,18 @@ static int cmp(const void *a, const void *b)
 
 int main(int argc, char **argv)
 {
-  if (argc < 2) { fprintf(stderr, "usage: bench_worker_snapshot DIR [N [REPEATS]]\n"); return 2; }
+  if (argc < 2) {
+    fprintf(stderr, "usage: bench_worker_snapshot DIR [N [REPEATS]]\n");
+    return 2;
+  }
   size_t n = argc > 2 ? (size_t)atol(argv[2]) : 10000;
   int reps = argc > 3 ? atoi(argv[3]) : 15;
   eng_particles p;
   if (eng_particles_alloc(&p, n, NULL, 0) != ENG_OK) return 1;
   srand48(1);
   for (size_t i = 0; i < n; i++) {
-    double *v[9] = {&p.x[i], &p.y[i], &p.z[i], &p.vx[i], &p.vy[i], &p.vz[i], &p.wx[i], &p.wy[i], &p.wz[i]};
+    double *v[9] = {&p.x[i],  &p.y[i],  &p.z[i],  &p.vx[i], &p.vy[i],
+                    &p.vz[i], &p.wx[i], &p.wy[i], &p.wz[i]};
     double scale[9] = {1000, 1000, 1000, 0.5, 0.5, 0.5, 4e-4, 4e-4, 4e-4};
     for (int k = 0; k < 9; k++) *v[k] = scale[k] * (2 * drand48() - 1);
     p.m[i] = 1e9;
@@ -48,7 +52,10 @@ int main(int argc, char **argv)
   double *t = malloc((size_t)reps * sizeof *t), *c = malloc((size_t)reps * sizeof *c);
   for (int r = 0; r < reps; r++) {
     double t0 = clk(CLOCK_MONOTONIC), c0 = clk(CLOCK_PROCESS_CPUTIME_ID);
-    if (wrk_snapshot_write(path, &p, cl, &info, err, sizeof err) != 0) { fprintf(stderr, "%s\n", err); return 1; }
+    if (wrk_snapshot_write(path, &p, cl, &info, err, sizeof err) != 0) {
+      fprintf(stderr, "%s\n", err);
+      return 1;
+    }
     t[r] = clk(CLOCK_MONOTONIC) - t0;
     c[r] = clk(CLOCK_PROCESS_CPUTIME_ID) - c0;
   }
@@ -58,8 +65,9 @@ int main(int argc, char **argv)
   qsort(c, (size_t)reps, sizeof *c, cmp);
   double payload = (double)n * 104.0;
   printf("snapshot N=%zu payload_mb=%.3f file_mb=%.3f median_s=%.5f min_s=%.5f cpu_median_s=%.5f "
-         "mb_per_s_cpu=%.1f mb_per_s=%.1f\n", n, payload / 1e6, (double)st.st_size / 1e6, t[reps / 2],
-         t[0], c[reps / 2], payload / 1e6 / c[reps / 2], payload / 1e6 / t[reps / 2]);
+         "mb_per_s_cpu=%.1f mb_per_s=%.1f\n",
+         n, payload / 1e6, (double)st.st_size / 1e6, t[reps / 2], t[0], c[reps / 2],
+         payload / 1e6 / c[reps / 2], payload / 1e6 / t[reps / 2]);
   free(c);
   remove(path);
   free(t);

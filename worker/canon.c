@@ -23,7 +23,10 @@ static void put(buf *b, const char *t, size_t n)
   if (b->len + n + 1 > b->cap) {
     size_t cap = b->cap * 2 + n + 64;
     char *s = realloc(b->s, cap);
-    if (!s) { b->oom = 1; return; }
+    if (!s) {
+      b->oom = 1;
+      return;
+    }
     b->s = s;
     b->cap = cap;
   }
@@ -101,7 +104,10 @@ static void put_object(buf *b, const cJSON *v)
   size_t n = 0, i = 0;
   for (const cJSON *c = v->child; c; c = c->next) n++;
   const cJSON **kids = malloc((n ? n : 1) * sizeof *kids);
-  if (!kids) { b->oom = 1; return; }
+  if (!kids) {
+    b->oom = 1;
+    return;
+  }
   for (const cJSON *c = v->child; c; c = c->next) kids[i++] = c;
   qsort(kids, n, sizeof *kids, key_cmp);
   put(b, "{", 1);
@@ -119,7 +125,10 @@ char *wrk_canon_print(const cJSON *v)
 {
   buf b = {0};
   put_value(&b, v);
-  if (b.oom) { free(b.s); return NULL; }
+  if (b.oom) {
+    free(b.s);
+    return NULL;
+  }
   return b.s;
 }
 

@@ -13,13 +13,13 @@
 #define CKPT_FORMAT 1
 
 /* The particle arrays in a fixed order (the checksum depends on it). */
-static const char *const dnames[17] = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz",
-                                       "fx", "fy", "fz", "tx", "ty", "tz", "m", "s"};
+static const char *const dnames[17] = {"x",  "y",  "z",  "vx", "vy", "vz", "wx", "wy", "wz",
+                                       "fx", "fy", "fz", "tx", "ty", "tz", "m",  "s"};
 
 static void darrays(const eng_particles *p, double *a[17])
 {
-  double *t[17] = {p->x, p->y, p->z, p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
-                   p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m, p->s};
+  double *t[17] = {p->x,  p->y,  p->z,  p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
+                   p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m,  p->s};
   memcpy(a, t, sizeof t);
 }
 
@@ -39,10 +39,10 @@ static void checksum(const wrk_ckpt *c, char out[33])
     XXH3_128bits_update(st, c->blob[b].data, c->blob[b].size);
   }
   char sc[512];
-  int len = snprintf(sc, sizeof sc, "%ld %a %lld %lld %lld %a %lld %a %zu %zu", c->step,
-                     c->time, (long long)c->next_snap, (long long)c->next_snap_step,
-                     (long long)c->next_series_step, c->max_overlap,
-                     (long long)c->series_rows, c->wall_used, n, c->nblobs);
+  int len = snprintf(sc, sizeof sc, "%ld %a %lld %lld %lld %a %lld %a %zu %zu", c->step, c->time,
+                     (long long)c->next_snap, (long long)c->next_snap_step,
+                     (long long)c->next_series_step, c->max_overlap, (long long)c->series_rows,
+                     c->wall_used, n, c->nblobs);
   XXH3_128bits_update(st, sc, (size_t)len);
   if (c->job) XXH3_128bits_update(st, c->job, strlen(c->job));
   if (c->pile_key) XXH3_128bits_update(st, c->pile_key, strlen(c->pile_key));
@@ -67,7 +67,8 @@ static int write_file(const char *path, const wrk_ckpt *c)
   H5Gclose(g);
   g = H5Gcreate2(f, "Engine", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   for (size_t b = 0; b < c->nblobs && r == 0; b++)
-    r = wrk_h5_write(g, c->blob[b].name, H5T_NATIVE_UINT8, c->blob[b].data, c->blob[b].size, 1, 0, NULL);
+    r = wrk_h5_write(g, c->blob[b].name, H5T_NATIVE_UINT8, c->blob[b].data, c->blob[b].size, 1, 0,
+                     NULL);
   H5Gclose(g);
   r |= wrk_h5_attr_i64(f, "format", CKPT_FORMAT) | wrk_h5_attr_i64(f, "step", c->step) |
        wrk_h5_attr_double(f, "time", c->time) | wrk_h5_attr_i64(f, "n", (int64_t)c->p.n) |
@@ -80,7 +81,8 @@ static int write_file(const char *path, const wrk_ckpt *c)
        wrk_h5_attr_double(f, "wall_used", c->wall_used) |
        wrk_h5_attr_str(f, "job", c->job ? c->job : "") |
        wrk_h5_attr_str(f, "pile_key", c->pile_key ? c->pile_key : "") |
-       wrk_h5_attr_str(f, "version", RUBBLE_VERSION) | wrk_h5_attr_str(f, "build_id", RUBBLE_BUILD_ID) |
+       wrk_h5_attr_str(f, "version", RUBBLE_VERSION) |
+       wrk_h5_attr_str(f, "build_id", RUBBLE_BUILD_ID) |
        wrk_h5_attr_str(f, "physics_version", ENG_PHYSICS_VERSION);
   /* The checksum is the end marker: written last, so a file cut short lacks it. */
   char cs[33];
@@ -97,7 +99,10 @@ int wrk_ckpt_write(const char *path, const wrk_ckpt *c, char *err, size_t errlen
   snprintf(prev, sizeof prev, "%s.prev", path);
   snprintf(dir, sizeof dir, "%s", path);
   char *slash = strrchr(dir, '/');
-  if (slash) *slash = '\0'; else snprintf(dir, sizeof dir, ".");
+  if (slash)
+    *slash = '\0';
+  else
+    snprintf(dir, sizeof dir, ".");
   wrk_h5_quiet();
   if (write_file(tmp, c) != 0 || wrk_fsync_path(tmp) != 0) {
     remove(tmp);
@@ -221,7 +226,9 @@ static int read_file(hid_t f, wrk_ckpt *c, char *err, size_t errlen)
   if (r == 0) {
     g = H5Gopen2(f, "Engine", H5P_DEFAULT);
     r = (g < 0 || H5Literate(g, H5_INDEX_NAME, H5_ITER_INC, NULL, blob_cb, c) < 0 ||
-         (int64_t)c->nblobs != nblobs) ? -1 : 0;
+         (int64_t)c->nblobs != nblobs)
+            ? -1
+            : 0;
     if (g >= 0) H5Gclose(g);
   }
   if (r) {

@@ -13,24 +13,24 @@
 /* Opaque engine state (contact history, RNG states...), stored byte for byte. */
 typedef struct wrk_blob {
   char name[64];
-  void *data;   /* malloc'd */
-  size_t size;  /* bytes */
+  void *data;  /* malloc'd */
+  size_t size; /* bytes */
 } wrk_blob;
 
 typedef struct wrk_ckpt {
-  eng_particles p;        /* full particle state incl. forces and torques */
-  long step;              /* engine step count */
-  double time;            /* simulation time, s */
-  char *job;              /* canonical job JSON (the resume must be the same job) */
-  char *pile_key;         /* pile-cache key of the progenitor */
-  char *build_id;         /* RUBBLE_BUILD_ID of the writer (read back; "" when absent) */
-  char *physics;          /* ENG_PHYSICS_VERSION of the writer (read back; "" when absent) */
-  int64_t next_snap;      /* index of the next snapshot */
+  eng_particles p;          /* full particle state incl. forces and torques */
+  long step;                /* engine step count */
+  double time;              /* simulation time, s */
+  char *job;                /* canonical job JSON (the resume must be the same job) */
+  char *pile_key;           /* pile-cache key of the progenitor */
+  char *build_id;           /* RUBBLE_BUILD_ID of the writer (read back; "" when absent) */
+  char *physics;            /* ENG_PHYSICS_VERSION of the writer (read back; "" when absent) */
+  int64_t next_snap;        /* index of the next snapshot */
   int64_t next_snap_step;   /* step of the next periodic snapshot */
   int64_t next_series_step; /* step of the next series row */
-  double max_overlap;     /* max overlap / smaller radius so far */
-  int64_t series_rows;    /* rows of series.h5 that belong to this state */
-  double wall_used;       /* wall time spent on the job so far, s */
+  double max_overlap;       /* max overlap / smaller radius so far */
+  int64_t series_rows;      /* rows of series.h5 that belong to this state */
+  double wall_used;         /* wall time spent on the job so far, s */
   size_t nblobs;
   wrk_blob blob[WRK_CKPT_MAX_BLOBS];
 } wrk_ckpt;

@@ -101,7 +101,10 @@ char *wrk_h5_attr_read_str(hid_t loc, const char *name)
     /* fixed-length: files written before the strings became variable-length */
     hid_t t = H5Tcopy(H5T_C_S1);
     H5Tset_size(t, n);
-    if (H5Aread(a, t, s) < 0) { free(s); s = NULL; }
+    if (H5Aread(a, t, s) < 0) {
+      free(s);
+      s = NULL;
+    }
     H5Tclose(t);
   }
   H5Tclose(ft);
@@ -109,8 +112,8 @@ char *wrk_h5_attr_read_str(hid_t loc, const char *name)
   return s;
 }
 
-int wrk_h5_write(hid_t loc, const char *name, hid_t memtype, const void *data,
-                 size_t rows, size_t cols, int compress, const char *units)
+int wrk_h5_write(hid_t loc, const char *name, hid_t memtype, const void *data, size_t rows,
+                 size_t cols, int compress, const char *units)
 {
   hsize_t dims[2] = {rows, cols};
   int rank = cols == 1 ? 1 : 2;
@@ -164,8 +167,7 @@ long wrk_h5_rows(hid_t loc, const char *name)
   return rank < 1 ? -1 : (long)dims[0];
 }
 
-int wrk_h5_read(hid_t loc, const char *name, hid_t memtype, void *data, size_t rows,
-                size_t cols)
+int wrk_h5_read(hid_t loc, const char *name, hid_t memtype, void *data, size_t rows, size_t cols)
 {
   if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) return -1;
   hid_t d = H5Dopen2(loc, name, H5P_DEFAULT);
@@ -232,8 +234,11 @@ char *wrk_read_text(const char *path)
     len += r;
     if (cap - len < 2) {
       char *nb = realloc(b, cap *= 2);
-      if (!nb) { free(b); b = NULL; }
-      else b = nb;
+      if (!nb) {
+        free(b);
+        b = NULL;
+      } else
+        b = nb;
     }
   }
   if (b) b[len] = '\0';

@@ -22,14 +22,13 @@ char *wrk_h5_attr_read_str(hid_t loc, const char *name);
 /* A rows x cols dataset (cols = 1: one-dimensional) of memtype; compressed with shuffle +
  * deflate in chunks when compress != 0 and rows > 0. units (may be NULL) becomes the
  * dataset's "Units" attribute. */
-int wrk_h5_write(hid_t loc, const char *name, hid_t memtype, const void *data,
-                 size_t rows, size_t cols, int compress, const char *units);
+int wrk_h5_write(hid_t loc, const char *name, hid_t memtype, const void *data, size_t rows,
+                 size_t cols, int compress, const char *units);
 /* Three arrays interleaved as an N x 3 dataset. */
 int wrk_h5_write_vec3(hid_t loc, const char *name, const double *x, const double *y,
                       const double *z, size_t n, int compress, const char *units);
 /* Reads a dataset whose shape must be rows x cols. */
-int wrk_h5_read(hid_t loc, const char *name, hid_t memtype, void *data, size_t rows,
-                size_t cols);
+int wrk_h5_read(hid_t loc, const char *name, hid_t memtype, void *data, size_t rows, size_t cols);
 int wrk_h5_read_vec3(hid_t loc, const char *name, double *x, double *y, double *z, size_t n);
 /* Rows of a dataset (its first dimension), or -1. */
 long wrk_h5_rows(hid_t loc, const char *name);

@@ -43,8 +43,8 @@ static int id_ok(const char *s)
   if (!s[0] || s[0] == '.') return 0;
   for (; *s; s++) {
     char c = *s;
-    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-          c == '.' || c == '_' || c == '-'))
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+          c == '_' || c == '-'))
       return 0;
   }
   return 1;
@@ -58,8 +58,10 @@ static void parse_planet(const cJSON *j, wrk_job *job, wrk_errlist *e)
   eng_planet preset = {0, 0};
   if (strcmp(name, "custom") != 0) eng_planet_preset(name, &preset, NULL, 0);
   if (strcmp(name, "custom") == 0) {
-    if (!member(pl, "mass")) wrk_errlist_add(e, "planet.mass", "required when planet.name is \"custom\"");
-    if (!member(pl, "radius")) wrk_errlist_add(e, "planet.radius", "required when planet.name is \"custom\"");
+    if (!member(pl, "mass"))
+      wrk_errlist_add(e, "planet.mass", "required when planet.name is \"custom\"");
+    if (!member(pl, "radius"))
+      wrk_errlist_add(e, "planet.radius", "required when planet.name is \"custom\"");
   }
   job->enc.planet.mass = num(pl, "mass", preset.mass);
   job->enc.planet.radius = num(pl, "radius", preset.radius / 1e3) * 1e3;
@@ -84,14 +86,17 @@ static void parse_encounter(const cJSON *j, wrk_job *job, wrk_errlist *e)
   job->enc.start_factor = sf;
   double d0 = member(en, "start_distance") ? num(en, "start_distance", 0) : sf * dl;
   job->enc.start_distance = d0 * rp;
-  const char *which = member(en, "start_distance") ? "encounter.start_distance" : "encounter.start_factor";
+  const char *which =
+      member(en, "start_distance") ? "encounter.start_distance" : "encounter.start_factor";
   if (q > 0 && d0 <= q)
     wrk_errlist_add(e, which, "the start distance %g planet radii must exceed q = %g", d0, q);
   if (job->enc.use_e && job->enc.e < 1 && q > 0) {
     double apo = q * (1 + job->enc.e) / (1 - job->enc.e);
     if (d0 > apo)
-      wrk_errlist_add(e, which, "the start distance %g planet radii lies beyond apoapse %g of the e = %g ellipse",
-                      d0, apo, job->enc.e);
+      wrk_errlist_add(
+          e, which,
+          "the start distance %g planet radii lies beyond apoapse %g of the e = %g ellipse", d0,
+          apo, job->enc.e);
   }
 }
 
@@ -112,10 +117,13 @@ static void parse_body(const cJSON *j, wrk_job *job, wrk_errlist *e)
     body->particle_radius = num(b, "particle_radius", 40);
     double n_est = phi * pow(body->radius / body->particle_radius, 3);
     if (body->particle_radius > 0 && n_est < 2)
-      wrk_errlist_add(e, "body.particle_radius", "must be small enough for >= 2 particles in body.radius = %g m, got %g m (about %.3g particles)",
+      wrk_errlist_add(e, "body.particle_radius",
+                      "must be small enough for >= 2 particles in body.radius = %g m, got %g m "
+                      "(about %.3g particles)",
                       body->radius, body->particle_radius, n_est);
     if (n_est > 1e7)
-      wrk_errlist_add(e, "body.particle_radius", "gives about %.3g particles, more than 1e7 (body.radius = %g m, got %g m)",
+      wrk_errlist_add(e, "body.particle_radius",
+                      "gives about %.3g particles, more than 1e7 (body.radius = %g m, got %g m)",
                       n_est, body->radius, body->particle_radius);
   }
   if (member(b, "bulk_density")) {
@@ -125,7 +133,8 @@ static void parse_body(const cJSON *j, wrk_job *job, wrk_errlist *e)
     body->particle_density = 0;
   } else {
     body->bulk_density = 0;
-    body->particle_density = num(b, "particle_density", body->packing == WRK_PACK_HCP ? 3.34 : 3.85) * 1e3;
+    body->particle_density =
+        num(b, "particle_density", body->packing == WRK_PACK_HCP ? 3.34 : 3.85) * 1e3;
   }
   body->period = num(b, "period", 4.3) * 3600.0;
   if (body->period > 0 && body->period < 0.1 * 3600.0)
@@ -149,7 +158,9 @@ static void parse_body(const cJSON *j, wrk_job *job, wrk_errlist *e)
   body->seed = (uint64_t)num(b, "seed", 1);
   body->perturb_m = num(b, "perturb_m", 0);
   if (body->particle_radius > 0 && fabs(body->perturb_m) > 0.01 * body->particle_radius)
-    wrk_errlist_add(e, "body.perturb_m", "must be at most 1 %% of the particle radius (%g m) in size: it stands for round-off, got %g m",
+    wrk_errlist_add(e, "body.perturb_m",
+                    "must be at most 1 %% of the particle radius (%g m) in size: it stands for "
+                    "round-off, got %g m",
                     body->particle_radius, body->perturb_m);
 }
 
@@ -161,9 +172,16 @@ static void parse_material(const cJSON *j, wrk_job *job)
   const char *preset = str(m, "preset", "");
   snprintf(job->preset, sizeof job->preset, "%s", preset);
   /* (mu_S, beta) per friction angle, docs/design.md section 8 */
-  if (strcmp(preset, "phi27") == 0) { mat->mu_s = 0.6; mat->beta = 0.5; }
-  else if (strcmp(preset, "phi32") == 0) { mat->mu_s = 1.0; mat->beta = 0.8; }
-  else if (strcmp(preset, "phi18") == 0) { mat->mu_s = 0.2; mat->beta = 0.3; }
+  if (strcmp(preset, "phi27") == 0) {
+    mat->mu_s = 0.6;
+    mat->beta = 0.5;
+  } else if (strcmp(preset, "phi32") == 0) {
+    mat->mu_s = 1.0;
+    mat->beta = 0.8;
+  } else if (strcmp(preset, "phi18") == 0) {
+    mat->mu_s = 0.2;
+    mat->beta = 0.3;
+  }
   mat->k_n = num(m, "k_n", 3.9e9);
   mat->k_s = num(m, "k_s", 2.0 / 7.0 * mat->k_n);
   mat->eps_n = num(m, "eps_n", 0.55);
@@ -178,16 +196,25 @@ static void parse_material(const cJSON *j, wrk_job *job)
  * theta = 0.3, no skips); a field given with another value is a contradiction. */
 static void check_reference(const wrk_numerics *nu, wrk_errlist *e)
 {
-  const char *why = "with accuracy \"reference\" (the paper-faithful computation; leave the field out)";
-  if (nu->h > 0) wrk_errlist_add(e, "numerics.h", "must be left out %s: h = t_c/%d", why, WRK_REF_STEPS_PER_CONTACT);
+  const char *why =
+      "with accuracy \"reference\" (the paper-faithful computation; leave the field out)";
+  if (nu->h > 0)
+    wrk_errlist_add(e, "numerics.h", "must be left out %s: h = t_c/%d", why,
+                    WRK_REF_STEPS_PER_CONTACT);
   if (nu->steps_per_contact != WRK_REF_STEPS_PER_CONTACT)
-    wrk_errlist_add(e, "numerics.steps_per_contact", "must be %d %s, got %g", WRK_REF_STEPS_PER_CONTACT, why, nu->steps_per_contact);
-  if (nu->theta != WRK_REF_THETA) wrk_errlist_add(e, "numerics.theta", "must be %g %s, got %g", WRK_REF_THETA, why, nu->theta);
-  if (nu->gravity_every != 1) wrk_errlist_add(e, "numerics.gravity_every", "must be 1 %s, got %d", why, nu->gravity_every);
-  if (nu->approach_f != 0) wrk_errlist_add(e, "numerics.approach_f", "must be 0 %s, got %g", why, nu->approach_f);
+    wrk_errlist_add(e, "numerics.steps_per_contact", "must be %d %s, got %g",
+                    WRK_REF_STEPS_PER_CONTACT, why, nu->steps_per_contact);
+  if (nu->theta != WRK_REF_THETA)
+    wrk_errlist_add(e, "numerics.theta", "must be %g %s, got %g", WRK_REF_THETA, why, nu->theta);
+  if (nu->gravity_every != 1)
+    wrk_errlist_add(e, "numerics.gravity_every", "must be 1 %s, got %d", why, nu->gravity_every);
+  if (nu->approach_f != 0)
+    wrk_errlist_add(e, "numerics.approach_f", "must be 0 %s, got %g", why, nu->approach_f);
   if (nu->approach_dlimit != 0)
-    wrk_errlist_add(e, "numerics.approach_dlimit", "must be 0 %s, got %g", why, nu->approach_dlimit);
-  if (nu->departure_f != 0) wrk_errlist_add(e, "numerics.departure_f", "must be 0 %s, got %g", why, nu->departure_f);
+    wrk_errlist_add(e, "numerics.approach_dlimit", "must be 0 %s, got %g", why,
+                    nu->approach_dlimit);
+  if (nu->departure_f != 0)
+    wrk_errlist_add(e, "numerics.departure_f", "must be 0 %s, got %g", why, nu->departure_f);
 }
 
 static void parse_numerics(const cJSON *j, wrk_job *job, wrk_errlist *e)
@@ -198,9 +225,11 @@ static void parse_numerics(const cJSON *j, wrk_job *job, wrk_errlist *e)
     wrk_errlist_add(e, "numerics.h", "give h or steps_per_contact, not both");
   int ref = nu->reference = strcmp(str(n, "accuracy", "default"), "reference") == 0;
   nu->h = num(n, "h", 0);
-  nu->steps_per_contact = num(n, "steps_per_contact", ref ? WRK_REF_STEPS_PER_CONTACT : WRK_DEF_STEPS_PER_CONTACT);
+  nu->steps_per_contact =
+      num(n, "steps_per_contact", ref ? WRK_REF_STEPS_PER_CONTACT : WRK_DEF_STEPS_PER_CONTACT);
   nu->theta = num(n, "theta", ref ? WRK_REF_THETA : WRK_DEF_THETA);
-  nu->gravity = strcmp(str(n, "gravity", "tree"), "direct") == 0 ? ENG_GRAVITY_DIRECT : ENG_GRAVITY_TREE;
+  nu->gravity =
+      strcmp(str(n, "gravity", "tree"), "direct") == 0 ? ENG_GRAVITY_DIRECT : ENG_GRAVITY_TREE;
   nu->gravity_every = (int)num(n, "gravity_every", ref ? 1 : WRK_DEF_GRAVITY_EVERY);
   nu->skin = num(n, "skin", 0);
   nu->approach_f = num(n, "approach_f", ref ? 0 : WRK_DEF_APPROACH_F);
@@ -217,13 +246,17 @@ static void check_out_dir(const char *d, wrk_errlist *e)
   if (!d) return;
   for (const char *c = d; *c; c++)
     if ((unsigned char)*c < 0x20 || *c == 0x7f) {
-      wrk_errlist_add(e, "output.dir", "must not contain control characters, got one (code %d) at character %zu",
+      wrk_errlist_add(e, "output.dir",
+                      "must not contain control characters, got one (code %d) at character %zu",
                       (unsigned char)*c, (size_t)(c - d));
       return;
     }
   for (const char *c = d; (c = strstr(c, "..")) != NULL; c += 2)
     if ((c == d || c[-1] == '/') && (c[2] == '\0' || c[2] == '/')) {
-      wrk_errlist_add(e, "output.dir", "must not contain a \"..\" component (files stay inside the run directory), got \"%.60s\"", d);
+      wrk_errlist_add(e, "output.dir",
+                      "must not contain a \"..\" component (files stay inside the run directory), "
+                      "got \"%.60s\"",
+                      d);
       return;
     }
 }
@@ -236,7 +269,9 @@ static void check_clearance(const cJSON *j, const wrk_job *job, wrk_errlist *e)
   double rp = job->enc.planet.radius, rb = job->body.radius;
   if (!cJSON_IsNumber(q) || !(rp > 0) || !(job->enc.q > 0)) return;
   if (job->enc.q <= rp + rb)
-    wrk_errlist_add(e, "encounter.q", "must be > %.9g (1 + body.radius / R_p: the body must pass the planet without touching it), got %g",
+    wrk_errlist_add(e, "encounter.q",
+                    "must be > %.9g (1 + body.radius / R_p: the body must pass the planet without "
+                    "touching it), got %g",
                     1.0 + rb / rp, q->valuedouble);
 }
 
@@ -248,14 +283,19 @@ static void parse_run(const cJSON *j, wrk_job *job, wrk_errlist *e)
   job->run.series_every = num(r, "series_every", 600);
   job->run.checkpoint_every = num(r, "checkpoint_every", 60);
   job->run.max_wall = num(r, "max_wall", 0);
-  job->run.settled_end = strcmp(str(r, "end", job->num.reference ? "fixed" : WRK_DEF_END), "settled") == 0;
+  job->run.settled_end =
+      strcmp(str(r, "end", job->num.reference ? "fixed" : WRK_DEF_END), "settled") == 0;
   if (job->num.reference && job->run.settled_end)
-    wrk_errlist_add(e, "run.end", "must be \"fixed\" with accuracy \"reference\" (the paper-faithful computation), got \"settled\"");
+    wrk_errlist_add(e, "run.end",
+                    "must be \"fixed\" with accuracy \"reference\" (the paper-faithful "
+                    "computation), got \"settled\"");
   job->run.settle_tol = num(r, "settle_tol", 0.002);
   job->run.settle_window = num(r, "settle_window", 7200);
   job->run.settle_min = num(r, "settle_min_after_periapse", 4) * 3600.0;
   if (job->run.settled_end && job->run.series_every <= 0 && job->run.snapshot_every <= 0)
-    wrk_errlist_add(e, "run.series_every", "must be > 0 with run.end = \"settled\" (the criterion is checked at each series row)");
+    wrk_errlist_add(
+        e, "run.series_every",
+        "must be > 0 with run.end = \"settled\" (the criterion is checked at each series row)");
   job->out_dir = strdup(str(member(j, "output"), "dir", "runs"));
   check_out_dir(job->out_dir, e);
 }
@@ -295,8 +335,10 @@ static int from_json(const cJSON *j, wrk_job *job, wrk_errlist *errs, int identi
   if (identity) set_identity(j, job);
   const cJSON *id = member(j, "id");
   if (cJSON_IsString(id) && !id_ok(id->valuestring))
-    wrk_errlist_add(errs, "id", "must use letters, digits, '.', '_' and '-' only and not start with '.', got \"%.40s\"",
-                    id->valuestring);
+    wrk_errlist_add(
+        errs, "id",
+        "must use letters, digits, '.', '_' and '-' only and not start with '.', got \"%.40s\"",
+        id->valuestring);
   /* Field values are only read once their types are right (the getters fall back to
    * defaults otherwise), so the combination rules below never see a wrong type. */
   parse_planet(j, job, errs);
@@ -354,8 +396,10 @@ cJSON *wrk_job_resolved_json(const wrk_job *job)
   cJSON_AddNumberToObject(pl, "radius", rp / 1e3);
   cJSON *en = cJSON_AddObjectToObject(r, "encounter");
   cJSON_AddNumberToObject(en, "q", job->enc.q / rp);
-  if (job->enc.use_e) cJSON_AddNumberToObject(en, "e", job->enc.e);
-  else cJSON_AddNumberToObject(en, "v_inf", job->enc.v_inf / 1e3);
+  if (job->enc.use_e)
+    cJSON_AddNumberToObject(en, "e", job->enc.e);
+  else
+    cJSON_AddNumberToObject(en, "v_inf", job->enc.v_inf / 1e3);
   cJSON_AddNumberToObject(en, "d_limit", job->enc.d_limit / rp);
   cJSON_AddNumberToObject(en, "start_factor", job->enc.start_factor);
   cJSON_AddNumberToObject(en, "start_distance", job->enc.start_distance / rp);
@@ -364,12 +408,16 @@ cJSON *wrk_job_resolved_json(const wrk_job *job)
   if (job->body.n) cJSON_AddNumberToObject(b, "N", (double)job->body.n);
   cJSON_AddNumberToObject(b, "particle_radius", job->body.particle_radius);
   cJSON_AddNumberToObject(b, "radius", job->body.radius);
-  if (job->body.bulk_density > 0) cJSON_AddNumberToObject(b, "bulk_density", job->body.bulk_density / 1e3);
-  else cJSON_AddNumberToObject(b, "particle_density", job->body.particle_density / 1e3);
+  if (job->body.bulk_density > 0)
+    cJSON_AddNumberToObject(b, "bulk_density", job->body.bulk_density / 1e3);
+  else
+    cJSON_AddNumberToObject(b, "particle_density", job->body.particle_density / 1e3);
   cJSON_AddNumberToObject(b, "period", job->body.period / 3600.0);
   const cJSON *ax = member(member(job->given, "body"), "spin_axis");
-  if (cJSON_IsArray(ax)) cJSON_AddItemToObject(b, "spin_axis", cJSON_CreateDoubleArray(job->body.spin_axis, 3));
-  else cJSON_AddStringToObject(b, "spin_axis", "prograde");
+  if (cJSON_IsArray(ax))
+    cJSON_AddItemToObject(b, "spin_axis", cJSON_CreateDoubleArray(job->body.spin_axis, 3));
+  else
+    cJSON_AddStringToObject(b, "spin_axis", "prograde");
   cJSON_AddNumberToObject(b, "seed", (double)job->body.seed);
   cJSON_AddNumberToObject(b, "perturb_m", job->body.perturb_m);
   cJSON *m = cJSON_AddObjectToObject(r, "material");
@@ -383,8 +431,10 @@ cJSON *wrk_job_resolved_json(const wrk_job *job)
   cJSON_AddNumberToObject(m, "mu_t", job->mat.mu_t);
   cJSON_AddNumberToObject(m, "beta", job->mat.beta);
   cJSON *n = cJSON_AddObjectToObject(r, "numerics");
-  if (job->num.h > 0) cJSON_AddNumberToObject(n, "h", job->num.h);
-  else cJSON_AddNumberToObject(n, "steps_per_contact", job->num.steps_per_contact);
+  if (job->num.h > 0)
+    cJSON_AddNumberToObject(n, "h", job->num.h);
+  else
+    cJSON_AddNumberToObject(n, "steps_per_contact", job->num.steps_per_contact);
   cJSON_AddNumberToObject(n, "theta", job->num.theta);
   cJSON_AddStringToObject(n, "gravity", job->num.gravity == ENG_GRAVITY_DIRECT ? "direct" : "tree");
   cJSON_AddNumberToObject(n, "gravity_every", job->num.gravity_every);

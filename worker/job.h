@@ -28,25 +28,25 @@ typedef struct wrk_body {
 /* Defaults of the numerics and skips (chosen by the accuracy benchmark,
  * docs/performance.md), and the paper-faithful values that accuracy = "reference" fixes. */
 #define WRK_DEF_STEPS_PER_CONTACT 30
-#define WRK_DEF_THETA 0.7
-#define WRK_DEF_GRAVITY_EVERY 20
-#define WRK_DEF_APPROACH_F 0.01
-#define WRK_DEF_DEPARTURE_F 0.01
-#define WRK_DEF_END "settled"
+#define WRK_DEF_THETA             0.7
+#define WRK_DEF_GRAVITY_EVERY     20
+#define WRK_DEF_APPROACH_F        0.01
+#define WRK_DEF_DEPARTURE_F       0.01
+#define WRK_DEF_END               "settled"
 #define WRK_REF_STEPS_PER_CONTACT 50
-#define WRK_REF_THETA 0.3
+#define WRK_REF_THETA             0.3
 
 typedef struct wrk_numerics {
-  double h;                 /* s; 0 = t_c / steps_per_contact */
+  double h; /* s; 0 = t_c / steps_per_contact */
   double steps_per_contact;
-  double theta;             /* opening angle */
+  double theta; /* opening angle */
   eng_gravity_kind gravity;
-  int gravity_every;        /* K */
-  double skin;              /* m; 0 = integrator's choice */
-  int reference;            /* accuracy = "reference" */
-  double approach_f;        /* rigid approach until chi = f (0 = off) */
-  double approach_dlimit;   /* ... or until approach_dlimit * d_limit (0 = off) */
-  double departure_f;       /* rigid departure once chi < f after periapse (0 = off) */
+  int gravity_every;      /* K */
+  double skin;            /* m; 0 = integrator's choice */
+  int reference;          /* accuracy = "reference" */
+  double approach_f;      /* rigid approach until chi = f (0 = off) */
+  double approach_dlimit; /* ... or until approach_dlimit * d_limit (0 = off) */
+  double departure_f;     /* rigid departure once chi < f after periapse (0 = off) */
 } wrk_numerics;
 
 typedef struct wrk_runctl {
@@ -62,18 +62,18 @@ typedef struct wrk_runctl {
 } wrk_runctl;
 
 typedef struct wrk_job {
-  char id[129];            /* the job's id, or the hash of its canonical JSON */
+  char id[129]; /* the job's id, or the hash of its canonical JSON */
   int id_given;
   char planet_name[16];
-  eng_encounter_spec enc;  /* SI; start_distance resolved (> 0) */
+  eng_encounter_spec enc; /* SI; start_distance resolved (> 0) */
   wrk_body body;
   eng_material mat;
-  char preset[8];          /* "" when none */
+  char preset[8]; /* "" when none */
   wrk_numerics num;
   wrk_runctl run;
-  char *out_dir;           /* output root */
-  cJSON *given;            /* the job as received, "type" removed */
-  char *canonical;         /* canonical JSON of given (without "id") */
+  char *out_dir;   /* output root */
+  cJSON *given;    /* the job as received, "type" removed */
+  char *canonical; /* canonical JSON of given (without "id") */
 } wrk_job;
 
 /* Parses (wrk_json_parse_strict: one value, no duplicate keys, no NUL) and validates one

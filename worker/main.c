@@ -46,8 +46,10 @@ static void usage(FILE *f)
 static void report_bad(const wrk_job *job, const wrk_errlist *errs)
 {
   char *msg = wrk_errlist_message(errs);
-  wrk_proto_error(job->id[0] ? job->id : NULL, WRK_ERR_BAD_INPUT, msg ? msg : "invalid job", errs->items);
-  fprintf(stderr, "rubble-worker: bad job%s%s: %s\n", job->id[0] ? " " : "", job->id, msg ? msg : "");
+  wrk_proto_error(job->id[0] ? job->id : NULL, WRK_ERR_BAD_INPUT, msg ? msg : "invalid job",
+                  errs->items);
+  fprintf(stderr, "rubble-worker: bad job%s%s: %s\n", job->id[0] ? " " : "", job->id,
+          msg ? msg : "");
   free(msg);
 }
 
@@ -141,7 +143,7 @@ static int serve_line(const char *line, size_t len, wrk_ctx *ctx)
     snprintf(msg, sizeof msg, "not a JSON object: %.600s", m && *m ? m : "another JSON value");
     free(m);
     wrk_proto_error(NULL, WRK_ERR_BAD_INPUT, msg, NULL);
-} else if (cJSON_IsString(type) && strcmp(type->valuestring, "shutdown") == 0) {
+  } else if (cJSON_IsString(type) && strcmp(type->valuestring, "shutdown") == 0) {
     rc = WRK_EXIT_OK;
   } else if (cJSON_IsString(type) && strcmp(type->valuestring, "job") == 0) {
     wrk_job job;
@@ -185,11 +187,22 @@ static int serve(wrk_ctx *ctx)
       continue;
     }
     if (r == 0) break;
-    if (r < 0) { fprintf(stderr, "rubble-worker: stdin: %s\n", strerror(errno)); rc = WRK_EXIT_IO; break; }
+    if (r < 0) {
+      fprintf(stderr, "rubble-worker: stdin: %s\n", strerror(errno));
+      rc = WRK_EXIT_IO;
+      break;
+    }
     if (in.line_len == strspn(line, " \t\r")) continue;
     int lr = serve_line(line, in.line_len, ctx);
-    if (lr >= 0) { rc = lr; break; }
-    if (ferror(stdout)) { fprintf(stderr, "rubble-worker: stdout closed\n"); rc = WRK_EXIT_IO; break; }
+    if (lr >= 0) {
+      rc = lr;
+      break;
+    }
+    if (ferror(stdout)) {
+      fprintf(stderr, "rubble-worker: stdout closed\n");
+      rc = WRK_EXIT_IO;
+      break;
+    }
   }
   wrk_input_free(&in);
   return rc;
@@ -197,21 +210,33 @@ static int serve(wrk_ctx *ctx)
 
 int main(int argc, char **argv)
 {
-  wrk_ctx ctx = {.in = NULL, .packings = getenv("RUBBLE_PACKINGS"), .term = &term_flag,
-                 .heartbeat = 1.0};
+  wrk_ctx ctx = {
+      .in = NULL, .packings = getenv("RUBBLE_PACKINGS"), .term = &term_flag, .heartbeat = 1.0};
   if (!ctx.packings || !ctx.packings[0]) ctx.packings = "packings";
   const char *job_file = NULL;
   int run_mode = 0;
   for (int i = 1; i < argc; i++) {
-    if (strcmp(argv[i], "--packings") == 0 && i + 1 < argc) ctx.packings = argv[++i];
-    else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) { usage(stdout); return 0; }
-    else if (strcmp(argv[i], "--version") == 0) {
-      printf("rubble-worker %s (%s, physics %s)\n", RUBBLE_VERSION, RUBBLE_BUILD_ID, ENG_PHYSICS_VERSION);
+    if (strcmp(argv[i], "--packings") == 0 && i + 1 < argc)
+      ctx.packings = argv[++i];
+    else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+      usage(stdout);
       return 0;
-    } else if (strcmp(argv[i], "run") == 0 && !run_mode && i + 1 < argc) { run_mode = 1; job_file = argv[++i]; }
-    else { usage(stderr); return WRK_EXIT_BADINPUT; }
+    } else if (strcmp(argv[i], "--version") == 0) {
+      printf("rubble-worker %s (%s, physics %s)\n", RUBBLE_VERSION, RUBBLE_BUILD_ID,
+             ENG_PHYSICS_VERSION);
+      return 0;
+    } else if (strcmp(argv[i], "run") == 0 && !run_mode && i + 1 < argc) {
+      run_mode = 1;
+      job_file = argv[++i];
+    } else {
+      usage(stderr);
+      return WRK_EXIT_BADINPUT;
+    }
   }
   install_signals();
-  if (!wrk_job_schema()) { fprintf(stderr, "rubble-worker: embedded job schema does not parse\n"); return WRK_EXIT_INTERNAL; }
+  if (!wrk_job_schema()) {
+    fprintf(stderr, "rubble-worker: embedded job schema does not parse\n");
+    return WRK_EXIT_INTERNAL;
+  }
   return run_mode ? run_file(job_file, &ctx) : serve(&ctx);
 }

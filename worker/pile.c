@@ -24,15 +24,18 @@ void wrk_pile_engine_params(const wrk_job *job, eng_pile_params *pp)
 }
 
 int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
-                 wrk_pile_info *info, eng_pile_progress_fn cb, void *user,
-                 wrk_err *kind, char *err, size_t errlen)
+                 wrk_pile_info *info, eng_pile_progress_fn cb, void *user, wrk_err *kind, char *err,
+                 size_t errlen)
 {
   memset(info, 0, sizeof *info);
   info->energy_err = NAN;
   info->angmom_err = NAN;
   info->energy_dissipated_frac = NAN;
   *kind = WRK_ERR_INTERNAL;
-  if (wrk_pile_key(job, info->key) != 0) { snprintf(err, errlen, "pile key: out of memory"); return -1; }
+  if (wrk_pile_key(job, info->key) != 0) {
+    snprintf(err, errlen, "pile key: out of memory");
+    return -1;
+  }
   snprintf(info->builder, sizeof info->builder, "eng_pile_build %s (pile v%s), from the cache",
            job->body.packing == WRK_PACK_HCP ? "hcp" : "rcp", ENG_PILE_VERSION);
   char why[600];
@@ -56,13 +59,16 @@ int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
     snprintf(err, errlen, "%s", m);
   }
   if (st != ENG_OK) {
-    *kind = st == ENG_STOPPED ? WRK_ERR_STOPPED : st == ENG_ERR_NUMERICAL ? WRK_ERR_NUMERICAL :
-            st == ENG_ERR_PHYSICAL ? WRK_ERR_PHYSICAL : st == ENG_ERR_NOMEM ? WRK_ERR_INTERNAL :
-            WRK_ERR_BAD_INPUT;
+    *kind = st == ENG_STOPPED         ? WRK_ERR_STOPPED
+            : st == ENG_ERR_NUMERICAL ? WRK_ERR_NUMERICAL
+            : st == ENG_ERR_PHYSICAL  ? WRK_ERR_PHYSICAL
+            : st == ENG_ERR_NOMEM     ? WRK_ERR_INTERNAL
+                                      : WRK_ERR_BAD_INPUT;
     return -1;
   }
-  snprintf(info->builder, sizeof info->builder, "eng_pile_build %s (pile v%s): N = %zu, settled %.0f s",
-           job->body.packing == WRK_PACK_HCP ? "hcp" : "rcp", ENG_PILE_VERSION, rep.n, rep.settle_time);
+  snprintf(
+      info->builder, sizeof info->builder, "eng_pile_build %s (pile v%s): N = %zu, settled %.0f s",
+      job->body.packing == WRK_PACK_HCP ? "hcp" : "rcp", ENG_PILE_VERSION, rep.n, rep.settle_time);
   cJSON *params = wrk_pile_params(job);
   char *canon = params ? wrk_canon_print(params) : NULL;
   cJSON_Delete(params);
@@ -79,10 +85,10 @@ int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
 /* The health check's running record, fed after every K-block (a synchronised state:
  * velocities fully kicked, the self-gravity potential of the positions just reached). */
 typedef struct health_acc {
-  double e0, emin, rise;   /* J */
-  double e_end;            /* J */
-  long k;                  /* sampled every k steps */
-  wrk_poll_fn poll;        /* polled every step (heartbeats, stop requests); may be NULL */
+  double e0, emin, rise; /* J */
+  double e_end;          /* J */
+  long k;                /* sampled every k steps */
+  wrk_poll_fn poll;      /* polled every step (heartbeats, stop requests); may be NULL */
   void *user;
 } health_acc;
 
@@ -99,8 +105,8 @@ static int health_sample(const eng_sim *sim, void *user)
   return 0;
 }
 
-int wrk_pile_health(const eng_config *cfg, const eng_particles *p, long nsteps,
-                    wrk_pile_info *info, char *err, size_t errlen)
+int wrk_pile_health(const eng_config *cfg, const eng_particles *p, long nsteps, wrk_pile_info *info,
+                    char *err, size_t errlen)
 {
   return wrk_pile_health_poll(cfg, p, nsteps, NULL, NULL, info, err, errlen);
 }
@@ -130,7 +136,8 @@ int wrk_pile_health_poll(const eng_config *cfg, const eng_particles *p, long nst
   eng_sim_free(sim);
   if (st != ENG_OK) return -1;
   double dl[3] = {e1.l_com[0] - e0.l_com[0], e1.l_com[1] - e0.l_com[1], e1.l_com[2] - e0.l_com[2]};
-  double l0 = sqrt(e0.l_com[0] * e0.l_com[0] + e0.l_com[1] * e0.l_com[1] + e0.l_com[2] * e0.l_com[2]);
+  double l0 =
+      sqrt(e0.l_com[0] * e0.l_com[0] + e0.l_com[1] * e0.l_com[1] + e0.l_com[2] * e0.l_com[2]);
   double ae = fabs(a.e0);
   /* a body that does not spin has no angular momentum to compare with: not defined */
   info->angmom_err = l0 > 0 ? sqrt(dl[0] * dl[0] + dl[1] * dl[1] + dl[2] * dl[2]) / l0 : NAN;
@@ -146,7 +153,10 @@ int wrk_pile_health_cached(const eng_config *cfg, const eng_particles *p, long n
 {
   char key[33];
   *hit = 0;
-  if (wrk_health_key(info->key, cfg, nsteps, key) != 0) { snprintf(err, errlen, "health key: out of memory"); return -1; }
+  if (wrk_health_key(info->key, cfg, nsteps, key) != 0) {
+    snprintf(err, errlen, "health key: out of memory");
+    return -1;
+  }
   if (wrk_health_load(packings_dir, info->key, key, info) == 1) {
     *hit = 1;
     return 0;

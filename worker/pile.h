@@ -8,13 +8,13 @@
 #include "protocol.h"
 
 typedef struct wrk_pile_info {
-  char key[33];          /* cache key */
-  int cache_hit;         /* 1: loaded from the cache */
-  char builder[128];     /* what built it, for the result's settings */
-  double energy_err;     /* relative energy error of the settle phase (NAN: not known) */
-  double angmom_err;     /* relative angular-momentum error of the settle phase (NAN) */
+  char key[33];                  /* cache key */
+  int cache_hit;                 /* 1: loaded from the cache */
+  char builder[128];             /* what built it, for the result's settings */
+  double energy_err;             /* relative energy error of the settle phase (NAN: not known) */
+  double angmom_err;             /* relative angular-momentum error of the settle phase (NAN) */
   double energy_dissipated_frac; /* (E_0 - E_end)/|E_0| over the same check (NAN) */
-  long health_steps;     /* steps of that check (0: not run) */
+  long health_steps;             /* steps of that check (0: not run) */
 } wrk_pile_info;
 
 /* Steps of the isolated health check (docs/design.md 3.6 "numerical health"). The energy error of
@@ -33,8 +33,8 @@ void wrk_pile_engine_params(const wrk_job *job, eng_pile_params *pp);
  * Returns 0, or -1 with err and *kind a wrk_err (WRK_ERR_PHYSICAL: the body does not hold
  * P0; WRK_ERR_STOPPED: the callback asked to stop). */
 int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
-                 wrk_pile_info *info, eng_pile_progress_fn cb, void *user,
-                 wrk_err *kind, char *err, size_t errlen);
+                 wrk_pile_info *info, eng_pile_progress_fn cb, void *user, wrk_err *kind, char *err,
+                 size_t errlen);
 
 /* Numerical health of the settled pile p under the job's own numerics cfg (h, material,
  * gravity, theta, K, skin; the tide, uniform field and central pull are switched off and
@@ -44,8 +44,8 @@ int wrk_pile_get(const wrk_job *job, const char *packings_dir, eng_particles *p,
  * its running minimum / |E_0| (0 when monotone: with eps < 1 the energy may only fall),
  * info->energy_dissipated_frac = (E_0 - E_end)/|E_0| and info->health_steps. Deterministic
  * (same bits for the same pile and numerics). Returns 0, or -1 with err (info unchanged). */
-int wrk_pile_health(const eng_config *cfg, const eng_particles *p, long nsteps,
-                    wrk_pile_info *info, char *err, size_t errlen);
+int wrk_pile_health(const eng_config *cfg, const eng_particles *p, long nsteps, wrk_pile_info *info,
+                    char *err, size_t errlen);
 /* Polled every step: heartbeats and stop requests; nonzero stops (-1, "stopped on request"). */
 typedef int (*wrk_poll_fn)(void *user);
 /* The same, polling poll (may be NULL) after every step. */

@@ -69,7 +69,10 @@ int wrk_pile_load(const char *dir, const char *key, eng_particles *p, char *err,
   if (access(path, F_OK) != 0) return 0;
   wrk_h5_quiet();
   hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (f < 0) { snprintf(err, errlen, "%s: unreadable HDF5 file", path); return -1; }
+  if (f < 0) {
+    snprintf(err, errlen, "%s: unreadable HDF5 file", path);
+    return -1;
+  }
   int64_t n = -1;
   char *sum = wrk_h5_attr_read_str(f, "checksum");
   int r = (wrk_h5_attr_read_i64(f, "n", &n) != 0 || n < 1 || !sum) ? -1 : 0;
@@ -103,7 +106,10 @@ int wrk_pile_store(const char *dir, const char *key, const char *params_json,
   snprintf(path, sizeof path, "%s/%s.h5", dir, key);
   /* the pid keeps two workers that build the same pile from sharing a temporary file */
   snprintf(tmp, sizeof tmp, "%s.%ld.tmp", path, (long)getpid());
-  if (wrk_mkdirs(dir) != 0) { snprintf(err, errlen, "%s: cannot create the directory", dir); return -1; }
+  if (wrk_mkdirs(dir) != 0) {
+    snprintf(err, errlen, "%s: cannot create the directory", dir);
+    return -1;
+  }
   wrk_h5_quiet();
   hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   int r = f < 0 ? -1 : 0;
@@ -118,8 +124,8 @@ int wrk_pile_store(const char *dir, const char *key, const char *params_json,
          wrk_h5_write(f, "s", H5T_NATIVE_DOUBLE, p->s, p->n, 1, 0, "m") |
          wrk_h5_write(f, "id", H5T_NATIVE_UINT64, p->id, p->n, 1, 0, NULL) |
          wrk_h5_attr_i64(f, "n", (int64_t)p->n) | wrk_h5_attr_str(f, "key", key) |
-         wrk_h5_attr_str(f, "params", params_json) |
-         wrk_h5_attr_str(f, "version", RUBBLE_VERSION) | wrk_h5_attr_str(f, "checksum", sum);
+         wrk_h5_attr_str(f, "params", params_json) | wrk_h5_attr_str(f, "version", RUBBLE_VERSION) |
+         wrk_h5_attr_str(f, "checksum", sum);
     if (H5Fclose(f) < 0) r = -1;
   }
   if (r == 0 && (wrk_fsync_path(tmp) != 0 || rename(tmp, path) != 0)) r = -1;
@@ -136,17 +142,19 @@ int wrk_health_key(const char *pile_key, const eng_config *cfg, long nsteps, cha
 {
   const eng_material *m = &cfg->mat;
   char text[1024];
-  snprintf(text, sizeof text,
-           "health v1 pile %s pile v%s phys v%s steps %ld h %a G %a theta %a gravity %d K %d "
-           "skin %a sort %d v_max %a k_n %a k_s %a eps_n %a eps_s %a mu_s %a mu_r %a mu_t %a beta %a",
-           pile_key, ENG_PILE_VERSION, ENG_PHYSICS_VERSION, nsteps, cfg->h, cfg->G, cfg->theta,
-           (int)cfg->gravity, cfg->grav_every, cfg->skin, cfg->sort_every, cfg->v_max, m->k_n,
-           m->k_s, m->eps_n, m->eps_s, m->mu_s, m->mu_r, m->mu_t, m->beta);
+  snprintf(
+      text, sizeof text,
+      "health v1 pile %s pile v%s phys v%s steps %ld h %a G %a theta %a gravity %d K %d "
+      "skin %a sort %d v_max %a k_n %a k_s %a eps_n %a eps_s %a mu_s %a mu_r %a mu_t %a beta %a",
+      pile_key, ENG_PILE_VERSION, ENG_PHYSICS_VERSION, nsteps, cfg->h, cfg->G, cfg->theta,
+      (int)cfg->gravity, cfg->grav_every, cfg->skin, cfg->sort_every, cfg->v_max, m->k_n, m->k_s,
+      m->eps_n, m->eps_s, m->mu_s, m->mu_r, m->mu_t, m->beta);
   wrk_hash128_hex(text, strlen(text), key);
   return 0;
 }
 
-static void health_path(char *path, size_t len, const char *dir, const char *pile_key, const char *key)
+static void health_path(char *path, size_t len, const char *dir, const char *pile_key,
+                        const char *key)
 {
   snprintf(path, len, "%s/%s.health-%s.json", dir, pile_key, key);
 }

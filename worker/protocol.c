@@ -53,8 +53,10 @@ int wrk_proto_error(const char *job, wrk_err kind, const char *message, const cJ
 {
   cJSON *o = cJSON_CreateObject();
   cJSON_AddStringToObject(o, "type", "error");
-  if (job) cJSON_AddStringToObject(o, "job", job);
-  else cJSON_AddNullToObject(o, "job");
+  if (job)
+    cJSON_AddStringToObject(o, "job", job);
+  else
+    cJSON_AddNullToObject(o, "job");
   cJSON_AddStringToObject(o, "kind", wrk_err_name(kind));
   cJSON_AddStringToObject(o, "message", message);
   if (errors) cJSON_AddItemToObject(o, "errors", cJSON_Duplicate(errors, 1));
@@ -89,7 +91,11 @@ static void drop_overlong(wrk_input *in)
       start = end + 1;
       continue;
     }
-    if (!nl) { in->len = in->skip_from = start; in->skipping = 1; return; }
+    if (!nl) {
+      in->len = in->skip_from = start;
+      in->skipping = 1;
+      return;
+    }
     memmove(in->buf + start, nl + 1, in->len - end - 1);
     in->len -= end + 1 - start;
     in->skipping = 0;
@@ -111,7 +117,10 @@ static int fill(wrk_input *in)
   if (r < 0) return errno == EINTR ? -2 : -1;
   if (r == 0) {
     in->eof = 1;
-    if (in->skipping) { in->skipping = 0; in->overlong++; }
+    if (in->skipping) {
+      in->skipping = 0;
+      in->overlong++;
+    }
     return 0;
   }
   in->len += (size_t)r;
@@ -127,7 +136,10 @@ int wrk_input_next(wrk_input *in, char **line)
     in->consumed = 0;
   }
   for (;;) {
-    if (in->overlong) { in->overlong--; return -3; }
+    if (in->overlong) {
+      in->overlong--;
+      return -3;
+    }
     size_t held = in->skipping ? in->skip_from : in->len; /* complete bytes */
     char *nl = in->buf ? memchr(in->buf, '\n', held) : NULL;
     if (nl) {
@@ -138,7 +150,7 @@ int wrk_input_next(wrk_input *in, char **line)
       return 1;
     }
     if (in->eof) {
-      if (in->len == 0) return 0;  /* (skipping ends at EOF, in fill) */
+      if (in->len == 0) return 0; /* (skipping ends at EOF, in fill) */
       in->buf[in->len] = '\0';
       in->consumed = in->line_len = in->len;
       *line = in->buf;
@@ -174,7 +186,10 @@ int wrk_input_poll(wrk_input *in)
     struct pollfd pfd = {.fd = in->fd, .events = POLLIN};
     if (poll(&pfd, 1, 0) <= 0 || !(pfd.revents & (POLLIN | POLLHUP | POLLERR))) break;
     int r = fill(in);
-    if (r < 0 && r != -2) { in->eof = 1; break; }
+    if (r < 0 && r != -2) {
+      in->eof = 1;
+      break;
+    }
     if (r == 0) break;
   }
   if (in->eof && shutdown_queued(in)) in->drain = 1;

@@ -49,8 +49,8 @@ typedef struct wrk_input {
   int fd;
   char *buf;
   size_t len, cap;
-  size_t consumed;  /* bytes of the line handed out last */
-  size_t line_len;  /* length of the line handed out last (it may hold NUL bytes) */
+  size_t consumed; /* bytes of the line handed out last */
+  size_t line_len; /* length of the line handed out last (it may hold NUL bytes) */
   int eof;
   int skipping;     /* inside a line longer than the cap: dropped up to its newline */
   size_t skip_from; /* where that line's next bytes land in buf */

@@ -38,7 +38,8 @@ int wrk_replay_result(const wrk_job *job, const char *dir)
            !strcmp(id->valuestring, job->id) && cJSON_IsString(b) &&
            !strcmp(b->valuestring, RUBBLE_BUILD_ID);
   if (ok) {
-    fprintf(stderr, "rubble-worker: job %s: finished before in %s by this build; its result line again\n",
+    fprintf(stderr,
+            "rubble-worker: job %s: finished before in %s by this build; its result line again\n",
             job->id, dir);
     wrk_proto_emit(res);
   }

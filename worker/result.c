@@ -10,8 +10,10 @@
 
 static void add_num(cJSON *o, const char *k, double v)
 {
-  if (isfinite(v)) cJSON_AddNumberToObject(o, k, v);
-  else cJSON_AddNullToObject(o, k);
+  if (isfinite(v))
+    cJSON_AddNumberToObject(o, k, v);
+  else
+    cJSON_AddNullToObject(o, k);
 }
 
 static cJSON *fragment_json(const eng_outcome *o, const eng_fragment *f)
@@ -95,8 +97,8 @@ void wrk_state_hash(const eng_particles *p, char out[33])
     qsort(ord, p->n, sizeof *ord, cmp_id);
     for (size_t i = 0; i < p->n; i++) {
       size_t k = ord[i];
-      double v[9] = {p->x[k], p->y[k], p->z[k], p->vx[k], p->vy[k], p->vz[k],
-                     p->wx[k], p->wy[k], p->wz[k]};
+      double v[9] = {p->x[k],  p->y[k],  p->z[k],  p->vx[k], p->vy[k],
+                     p->vz[k], p->wx[k], p->wy[k], p->wz[k]};
       XXH3_128bits_update(st, &p->id[k], sizeof p->id[k]);
       XXH3_128bits_update(st, v, sizeof v);
     }

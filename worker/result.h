@@ -6,7 +6,7 @@
 #include "engine.h"
 
 typedef struct wrk_run_stats {
-  double t_end;            /* s */
+  double t_end; /* s */
   long steps;
   double wall;             /* s, this job incl. earlier (checkpointed) attempts */
   double energy_err;       /* relative, NAN when not defined */
@@ -14,7 +14,7 @@ typedef struct wrk_run_stats {
   double max_overlap_frac; /* max overlap / smaller radius */
   double m0;               /* kg */
   size_t n0;
-  char state_hash[33];     /* XXH3-128 of the final state in id order */
+  char state_hash[33]; /* XXH3-128 of the final state in id order */
 } wrk_run_stats;
 
 /* {"type":"result","job":..., the flat scalars, "fragments":[...]}; settings is added

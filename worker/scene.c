@@ -31,34 +31,42 @@ typedef struct run {
   eng_sim *sim;
   eng_encounter enc;
   char dir[4096];
-  char *resolved;          /* resolved job JSON text */
+  char *resolved; /* resolved job JSON text */
   wrk_pile_info pile;
-  int health_hit;          /* the health check came from the cache */
+  int health_hit; /* the health check came from the cache */
   long total_steps;
-  double t_end;            /* the run's end, t_peri + end_after_periapse, s */
+  double t_end;                  /* the run's end, t_peri + end_after_periapse, s */
   long snap_every, series_every; /* in steps; 0 = off */
-  int64_t next_snap;       /* index */
+  int64_t next_snap;             /* index */
   int64_t next_snap_step, next_series_step;
   int64_t series_rows;
   double max_overlap;
   double wall0, wall_before; /* this attempt's start; wall spent in earlier attempts */
   double last_beat, last_poll, last_ckpt;
   long step0;
-  double skipped_here;     /* steps jumped by skips in this attempt (not integrated) */
-  double last_frac;        /* the last fraction reported: never decreases */
-  struct { char name[32]; int index; double fraction; } stage; /* pile build, reported */
-  int stop;                /* STOP_* requested by the callback */
-  long resumed_from;       /* step, or -1 */
+  double skipped_here; /* steps jumped by skips in this attempt (not integrated) */
+  double last_frac;    /* the last fraction reported: never decreases */
+  struct {
+    char name[32];
+    int index;
+    double fraction;
+  } stage;           /* pile build, reported */
+  int stop;          /* STOP_* requested by the callback */
+  long resumed_from; /* step, or -1 */
   /* skips (docs/design.md 3.7, eng_skip.h); their state travels in the checkpoint */
-  int approach_pending;    /* rigid approach still to be tried (before the first step) */
-  struct { double skipped, t_switch; } approach; /* steps skipped, switch time (s) */
-  int settle_on;           /* run.end = "settled" */
-  eng_settle settle;       /* the settled-end tracker */
-  int settled;             /* the tracker said SETTLED */
-  int depart_on;           /* numerics.departure_f > 0 (and series rows to test it on) */
-  struct { double pending, done, skipped, t_switch; } depart; /* rigid departure: due at the
+  int approach_pending; /* rigid approach still to be tried (before the first step) */
+  struct {
+    double skipped, t_switch;
+  } approach;        /* steps skipped, switch time (s) */
+  int settle_on;     /* run.end = "settled" */
+  eng_settle settle; /* the settled-end tracker */
+  int settled;       /* the tracker said SETTLED */
+  int depart_on;     /* numerics.departure_f > 0 (and series rows to test it on) */
+  struct {
+    double pending, done, skipped, t_switch;
+  } depart;  /* rigid departure: due at the
                             * next sync point, done; steps skipped, switch time (s) */
-  double m0;               /* initial mass, kg */
+  double m0; /* initial mass, kg */
 } run;
 
 /* What the worker does after an error line of this kind. */
@@ -94,7 +102,9 @@ static void beat(run *r, double now)
   double eta = rate > 0 ? (double)(r->total_steps - step) / rate : 0;
   int may_cut = (r->settle_on || r->depart_on) && !r->depart.done;
   wrk_proto_progress(r->job->id, eng_sim_time(r->sim), step, frac, eta,
-                     !(rate > 0) ? "unknown" : may_cut ? "cap" : "end");
+                     !(rate > 0) ? "unknown"
+                     : may_cut   ? "cap"
+                                 : "end");
   r->last_beat = now;
 }
 
@@ -105,9 +115,12 @@ static void poll_stop(run *r, double now)
   if (now - r->last_poll < 0.05) return;
   r->last_poll = now;
   int want = STOP_NONE;
-  if (*r->ctx->term) want = STOP_TERM;
-  else if (r->ctx->in && wrk_input_poll(r->ctx->in)) want = STOP_EOF;
-  else if (r->job->run.max_wall > 0 && now - r->wall0 >= r->job->run.max_wall) want = STOP_WALL;
+  if (*r->ctx->term)
+    want = STOP_TERM;
+  else if (r->ctx->in && wrk_input_poll(r->ctx->in))
+    want = STOP_EOF;
+  else if (r->job->run.max_wall > 0 && now - r->wall0 >= r->job->run.max_wall)
+    want = STOP_WALL;
   else if (r->job->run.checkpoint_every > 0 && now - r->last_ckpt >= r->job->run.checkpoint_every)
     want = STOP_CHECKPOINT;
   if (want > r->stop) r->stop = want;
@@ -200,8 +213,10 @@ static int write_checkpoint(run *r, char *err, size_t errlen)
            wrk_ckpt_add_blob(&c, "contact_rec_size", &rec_size, sizeof rec_size);
   char path[4200];
   snprintf(path, sizeof path, "%s/checkpoint.h5", r->dir);
-  if (rc == 0) rc = wrk_ckpt_write(path, &c, err, errlen);
-  else snprintf(err, errlen, "checkpoint: out of memory for %zu contacts", nrec);
+  if (rc == 0)
+    rc = wrk_ckpt_write(path, &c, err, errlen);
+  else
+    snprintf(err, errlen, "checkpoint: out of memory for %zu contacts", nrec);
   for (size_t b = 0; b < c.nblobs; b++) free(c.blob[b].data);
   r->last_ckpt = wrk_now();
   if (rc == 0)
@@ -214,8 +229,10 @@ static int write_checkpoint(run *r, char *err, size_t errlen)
  * resume never mixes fresh state into restored state. Sets why otherwise. */
 static void ckpt_layout_check(const run *r, const wrk_ckpt *c, char *why, size_t len)
 {
-  static const char *const names[] = {"approach", "contact_rec_size", "contacts", "departure", "settle"};
-  const size_t sizes[] = {sizeof r->approach, sizeof(uint64_t), 0, sizeof r->depart, sizeof r->settle};
+  static const char *const names[] = {"approach", "contact_rec_size", "contacts", "departure",
+                                      "settle"};
+  const size_t sizes[] = {sizeof r->approach, sizeof(uint64_t), 0, sizeof r->depart,
+                          sizeof r->settle};
   if (c->nblobs != sizeof names / sizeof names[0]) {
     snprintf(why, len, "checkpoint of another layout (%zu engine blocks, this build writes %zu)",
              c->nblobs, sizeof names / sizeof names[0]);
@@ -226,16 +243,21 @@ static void ckpt_layout_check(const run *r, const wrk_ckpt *c, char *why, size_t
     size_t want = sizes[k];
     int ok = b && (want ? b->size == want : b->size % sizeof(eng_contact_rec) == 0);
     if (!ok) {
-      if (!b) snprintf(why, len, "checkpoint of another layout (no block %s)", names[k]);
-      else snprintf(why, len, "checkpoint of another layout (block %s is %zu bytes, this build's %s %zu)",
-                    names[k], b->size, want ? "is" : "is a multiple of", want ? want : sizeof(eng_contact_rec));
+      if (!b)
+        snprintf(why, len, "checkpoint of another layout (no block %s)", names[k]);
+      else
+        snprintf(why, len,
+                 "checkpoint of another layout (block %s is %zu bytes, this build's %s %zu)",
+                 names[k], b->size, want ? "is" : "is a multiple of",
+                 want ? want : sizeof(eng_contact_rec));
       return;
     }
   }
   uint64_t rec;
   memcpy(&rec, wrk_ckpt_blob(c, "contact_rec_size")->data, sizeof rec);
   if (rec != sizeof(eng_contact_rec))
-    snprintf(why, len, "checkpoint of another layout (contact records of %llu bytes, this build's are %zu)",
+    snprintf(why, len,
+             "checkpoint of another layout (contact records of %llu bytes, this build's are %zu)",
              (unsigned long long)rec, sizeof(eng_contact_rec));
 }
 
@@ -263,7 +285,8 @@ static void try_resume(run *r)
   wrk_ckpt c;
   int which = wrk_ckpt_load(path, &c, note, sizeof note);
   if (which < 0) {
-    if (strstr(note, "no checkpoint") == NULL) fprintf(stderr, "rubble-worker: job %s: %s\n", r->job->id, note);
+    if (strstr(note, "no checkpoint") == NULL)
+      fprintf(stderr, "rubble-worker: job %s: %s\n", r->job->id, note);
     start_over(r);
     return;
   }
@@ -271,8 +294,8 @@ static void try_resume(run *r)
   if (strcmp(c.job, r->job->canonical) != 0 || strcmp(c.pile_key, r->pile.key) != 0)
     snprintf(why, sizeof why, "the checkpoint in %.300s belongs to another job", r->dir);
   else if (strcmp(c.build_id, RUBBLE_BUILD_ID) != 0)
-    snprintf(why, sizeof why, "checkpoint of build %.100s, this is build %s", c.build_id[0] ? c.build_id : "(unknown)",
-             RUBBLE_BUILD_ID);
+    snprintf(why, sizeof why, "checkpoint of build %.100s, this is build %s",
+             c.build_id[0] ? c.build_id : "(unknown)", RUBBLE_BUILD_ID);
   else if (strcmp(c.physics, ENG_PHYSICS_VERSION) != 0)
     snprintf(why, sizeof why, "checkpoint of physics version %.40s, this is physics version %s",
              c.physics[0] ? c.physics : "(unknown)", ENG_PHYSICS_VERSION);
@@ -280,9 +303,11 @@ static void try_resume(run *r)
     ckpt_layout_check(r, &c, why, sizeof why);
   const wrk_blob *b = wrk_ckpt_blob(&c, "contacts");
   char err[512];
-  eng_status st = why[0] ? ENG_ERR_STATE : eng_sim_restore(r->sim, &c.p, c.time, c.step, b->data,
-                                                           b->size / sizeof(eng_contact_rec), err, sizeof err);
-  if (!why[0] && st != ENG_OK) snprintf(why, sizeof why, "cannot restore the checkpoint (%.500s)", err);
+  eng_status st = why[0] ? ENG_ERR_STATE
+                         : eng_sim_restore(r->sim, &c.p, c.time, c.step, b->data,
+                                           b->size / sizeof(eng_contact_rec), err, sizeof err);
+  if (!why[0] && st != ENG_OK)
+    snprintf(why, sizeof why, "cannot restore the checkpoint (%.500s)", err);
   if (why[0]) {
     fprintf(stderr, "rubble-worker: job %s: %s: starting the job over\n", r->job->id, why);
     wrk_ckpt_free(&c);
@@ -322,8 +347,10 @@ static int snapshot(run *r, const int64_t *labels, char *err, size_t errlen)
   double R[3];
   double t = eng_sim_time(r->sim);
   eng_orbit_state(&r->enc.orbit, t, R, NULL);
-  wrk_snapinfo info = {.time = t, .step = eng_sim_step_count(r->sim),
-                       .planet_pos = {-R[0], -R[1], -R[2]}, .job_json = r->job->canonical,
+  wrk_snapinfo info = {.time = t,
+                       .step = eng_sim_step_count(r->sim),
+                       .planet_pos = {-R[0], -R[1], -R[2]},
+                       .job_json = r->job->canonical,
                        .resolved_json = r->resolved};
   int64_t *own = NULL;
   eng_clumps cl;
@@ -381,8 +408,12 @@ static int series_row(run *r, char *err, size_t errlen)
   double R[3], t = eng_sim_time(r->sim);
   eng_orbit_state(&r->enc.orbit, t, R, NULL);
   double d = sqrt(pow(R[0] + sh.com[0], 2) + pow(R[1] + sh.com[1], 2) + pow(R[2] + sh.com[2], 2));
-  wrk_series_row row = {t, eng_sim_step_count(r->sim), d, sh.eps, sh.alpha1, sh.alpha2,
-                        sh.period, sh.omega_hat, sh.mass, (int64_t)sh.n, kin};
+  wrk_series_row row = {t,         eng_sim_step_count(r->sim),
+                        d,         sh.eps,
+                        sh.alpha1, sh.alpha2,
+                        sh.period, sh.omega_hat,
+                        sh.mass,   (int64_t)sh.n,
+                        kin};
   char path[4200];
   snprintf(path, sizeof path, "%s/series.h5", r->dir);
   int rc = wrk_series_append(path, &row, err, errlen);
@@ -390,7 +421,8 @@ static int series_row(run *r, char *err, size_t errlen)
   if (rc == 0 && (r->settle_on || r->depart_on) && !r->settled && !r->depart.done) {
     /* P_lr/P0, or P_lr in hours for a progenitor that did not spin; 0 when not spinning */
     double p0 = r->job->body.period > 0 ? r->job->body.period : 3600.0;
-    eng_settle_sample x = {t, sh.mass / r->m0, sh.eps, isfinite(sh.period) ? sh.period / p0 : 0, ke_int};
+    eng_settle_sample x = {t, sh.mass / r->m0, sh.eps, isfinite(sh.period) ? sh.period / p0 : 0,
+                           ke_int};
     eng_settle_verdict v;
     rc = eng_settle_feed(&r->settle, &x, &v, err, errlen) != ENG_OK ? -1 : 0;
     r->settled = r->settle_on && v == ENG_SETTLE_SETTLED;
@@ -408,8 +440,10 @@ static cJSON *settings_json(const run *r)
   cJSON_AddNumberToObject(s, "h_s", cfg->h);
   cJSON_AddNumberToObject(s, "t_contact_s", eng_contact_time(&cfg->mat, eng_sim_particles(r->sim)));
   cJSON_AddNumberToObject(s, "theta", cfg->theta);
-  cJSON_AddStringToObject(s, "gravity", cfg->gravity == ENG_GRAVITY_DIRECT ? "direct" :
-                                        cfg->gravity == ENG_GRAVITY_TREE ? "tree" : "off");
+  cJSON_AddStringToObject(s, "gravity",
+                          cfg->gravity == ENG_GRAVITY_DIRECT ? "direct"
+                          : cfg->gravity == ENG_GRAVITY_TREE ? "tree"
+                                                             : "off");
   cJSON_AddNumberToObject(s, "gravity_every", cfg->grav_every);
   cJSON_AddNumberToObject(s, "skin_m", cfg->skin);
   cJSON_AddNumberToObject(s, "sync_interval", (double)eng_sim_sync_interval(r->sim));
@@ -421,12 +455,14 @@ static cJSON *settings_json(const run *r)
   if (r->job->mat.mu_r == 0 && r->job->mat.mu_t == 0)
     cJSON_AddItemToArray(skips, cJSON_CreateString("rolling_twisting_off"));
   if (cfg->grav_every > 1) cJSON_AddItemToArray(skips, cJSON_CreateString("gravity_every_k"));
-  cJSON_AddStringToObject(s, "end_criterion", r->settled ? "settled" :
-                                              r->depart.skipped > 0 ? "departure_rigid_to_cap" :
-                                              !r->settle_on ? "fixed_time_after_periapse" :
-                                              "settled_not_reached_cap");
+  cJSON_AddStringToObject(s, "end_criterion",
+                          r->settled              ? "settled"
+                          : r->depart.skipped > 0 ? "departure_rigid_to_cap"
+                          : !r->settle_on         ? "fixed_time_after_periapse"
+                                                  : "settled_not_reached_cap");
   cJSON_AddNumberToObject(s, "approach_skipped_steps", r->approach.skipped);
-  if (r->approach.skipped > 0) cJSON_AddNumberToObject(s, "approach_t_switch_s", r->approach.t_switch);
+  if (r->approach.skipped > 0)
+    cJSON_AddNumberToObject(s, "approach_t_switch_s", r->approach.t_switch);
   cJSON_AddNumberToObject(s, "departure_skipped_steps", r->depart.skipped);
   if (r->depart.skipped > 0) cJSON_AddNumberToObject(s, "departure_t_switch_s", r->depart.t_switch);
   cJSON_AddNumberToObject(s, "t_peri_s", r->enc.t_to_peri);
@@ -457,7 +493,10 @@ static int write_text(const char *path, const char *text)
   FILE *f = fopen(tmp, "w");
   if (!f) return -1;
   int bad = fputs(text, f) < 0 || fputc('\n', f) < 0;
-  if (fclose(f) != 0 || bad || rename(tmp, path) != 0) { remove(tmp); return -1; }
+  if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
+    remove(tmp);
+    return -1;
+  }
   return 0;
 }
 
@@ -466,7 +505,9 @@ static wrk_job_rc finish(run *r)
 {
   char err[1024];
   if (eng_sim_step_count(r->sim) <= 0 && r->total_steps > 0) {
-    snprintf(err, sizeof err, "the run ended after 0 of %ld steps: no result (a run is never empty)", r->total_steps);
+    snprintf(err, sizeof err,
+             "the run ended after 0 of %ld steps: no result (a run is never empty)",
+             r->total_steps);
     wrk_proto_error(r->job->id, WRK_ERR_INTERNAL, err, NULL);
     return WRK_JOB_INTERNAL;
   }
@@ -488,18 +529,22 @@ static wrk_job_rc finish(run *r)
     wrk_proto_error(r->job->id, WRK_ERR_IO, err, NULL);
     return WRK_JOB_IO;
   }
-  wrk_run_stats st = {.t_end = eng_sim_time(r->sim), .steps = eng_sim_step_count(r->sim),
-                      .wall = wall_used(r), .energy_err = r->pile.energy_err,
+  wrk_run_stats st = {.t_end = eng_sim_time(r->sim),
+                      .steps = eng_sim_step_count(r->sim),
+                      .wall = wall_used(r),
+                      .energy_err = r->pile.energy_err,
                       .angmom_err = r->pile.angmom_err,
                       .max_overlap_frac = fmax(r->max_overlap, eng_sim_max_overlap(r->sim)),
-                      .m0 = o.m0, .n0 = p->n};
+                      .m0 = o.m0,
+                      .n0 = p->n};
   wrk_state_hash(p, st.state_hash);
   cJSON *res = wrk_result_build(r->job->id, &o, &st, settings_json(r));
   eng_outcome_free(&o);
   char path[4200];
   snprintf(path, sizeof path, "%s/result.json", r->dir);
   char *text = cJSON_PrintUnformatted(res);
-  if (!text || write_text(path, text) != 0) fprintf(stderr, "rubble-worker: %s: cannot write\n", path);
+  if (!text || write_text(path, text) != 0)
+    fprintf(stderr, "rubble-worker: %s: cannot write\n", path);
   free(text);
   wrk_proto_emit(res);
   cJSON_Delete(res);
@@ -520,7 +565,9 @@ static wrk_job_rc stopped(run *r)
   }
   if (r->stop == STOP_WALL) {
     char msg[512];
-    snprintf(msg, sizeof msg, "run.max_wall = %g s spent in this attempt at step %ld (t = %.6g s); checkpointed, sending the job again resumes",
+    snprintf(msg, sizeof msg,
+             "run.max_wall = %g s spent in this attempt at step %ld (t = %.6g s); checkpointed, "
+             "sending the job again resumes",
              r->job->run.max_wall, eng_sim_step_count(r->sim), eng_sim_time(r->sim));
     wrk_proto_error(r->job->id, WRK_ERR_TIMEOUT, msg, NULL);
     return WRK_JOB_TIMEOUT;
@@ -538,13 +585,15 @@ static wrk_job_rc stopped_early(run *r, const char *during)
 {
   if (r->stop == STOP_WALL) {
     char msg[512];
-    snprintf(msg, sizeof msg, "run.max_wall = %g s spent during %s, before the first step: nothing to checkpoint, sending the job again starts it over",
+    snprintf(msg, sizeof msg,
+             "run.max_wall = %g s spent during %s, before the first step: nothing to checkpoint, "
+             "sending the job again starts it over",
              r->job->run.max_wall, during);
     wrk_proto_error(r->job->id, WRK_ERR_TIMEOUT, msg, NULL);
     return WRK_JOB_TIMEOUT;
   }
-  fprintf(stderr, "rubble-worker: job %s: stopped by %s during %s (nothing to checkpoint)\n", r->job->id,
-          r->stop == STOP_TERM ? "a signal" : "EOF on stdin", during);
+  fprintf(stderr, "rubble-worker: job %s: stopped by %s during %s (nothing to checkpoint)\n",
+          r->job->id, r->stop == STOP_TERM ? "a signal" : "EOF on stdin", during);
   return WRK_JOB_STOPPED;
 }
 
@@ -553,9 +602,10 @@ static wrk_job_rc engine_error(run *r, eng_status st, const char *err)
   char msg[1400];
   snprintf(msg, sizeof msg, "step %ld, t = %.9g s: %s: %s", eng_sim_step_count(r->sim),
            eng_sim_time(r->sim), eng_status_name(st), err);
-  wrk_err kind = st == ENG_ERR_NUMERICAL ? WRK_ERR_NUMERICAL :
-                 st == ENG_ERR_PHYSICAL ? WRK_ERR_PHYSICAL :
-                 (st == ENG_ERR_CONFIG || st == ENG_ERR_TIMESTEP) ? WRK_ERR_BAD_INPUT : WRK_ERR_INTERNAL;
+  wrk_err kind = st == ENG_ERR_NUMERICAL                            ? WRK_ERR_NUMERICAL
+                 : st == ENG_ERR_PHYSICAL                           ? WRK_ERR_PHYSICAL
+                 : (st == ENG_ERR_CONFIG || st == ENG_ERR_TIMESTEP) ? WRK_ERR_BAD_INPUT
+                                                                    : WRK_ERR_INTERNAL;
   /* the error line, plus where it happened as numbers (added fields "step", "t") */
   cJSON *o = cJSON_CreateObject();
   cJSON_AddStringToObject(o, "type", "error");
@@ -596,7 +646,9 @@ static eng_status approach(run *r, char *err, size_t errlen)
   r->skipped_here += (double)k;
   r->approach.t_switch = t_sw;
   skip_events(r);
-  fprintf(stderr, "rubble-worker: job %s: approach as a rigid rotator to d = %.4g m (t = %.6g s): %ld steps skipped\n",
+  fprintf(stderr,
+          "rubble-worker: job %s: approach as a rigid rotator to d = %.4g m (t = %.6g s): %ld "
+          "steps skipped\n",
           job->id, d_sw, t_sw, k);
   return ENG_OK;
 }
@@ -615,7 +667,8 @@ static eng_status departure(run *r, char *err, size_t errlen)
   r->depart.skipped = (double)k;
   r->depart.t_switch = t_sw;
   skip_events(r);
-  fprintf(stderr, "rubble-worker: job %s: departure as rigid bodies from t = %.6g s: %ld steps skipped\n",
+  fprintf(stderr,
+          "rubble-worker: job %s: departure as rigid bodies from t = %.6g s: %ld steps skipped\n",
           r->job->id, t_sw, k);
   return ENG_OK;
 }
@@ -627,8 +680,10 @@ static long next_event(const run *r, long step)
     long sync = eng_sim_sync_interval(r->sim), ns = (step / sync + 1) * sync;
     if (ns < e) e = ns;
   }
-  if (r->snap_every > 0 && r->next_snap_step > step && r->next_snap_step < e) e = (long)r->next_snap_step;
-  if (r->series_every > 0 && r->next_series_step > step && r->next_series_step < e) e = (long)r->next_series_step;
+  if (r->snap_every > 0 && r->next_snap_step > step && r->next_snap_step < e)
+    e = (long)r->next_snap_step;
+  if (r->series_every > 0 && r->next_series_step > step && r->next_series_step < e)
+    e = (long)r->next_series_step;
   return e;
 }
 
@@ -641,11 +696,17 @@ static wrk_job_rc advance(run *r)
     long step = eng_sim_step_count(r->sim);
     /* events due at the last step are left to finish(), which writes the final ones */
     if (r->snap_every > 0 && step == r->next_snap_step && step < r->total_steps) {
-      if (snapshot(r, NULL, err, sizeof err) != 0) { wrk_proto_error(r->job->id, WRK_ERR_IO, err, NULL); return WRK_JOB_IO; }
+      if (snapshot(r, NULL, err, sizeof err) != 0) {
+        wrk_proto_error(r->job->id, WRK_ERR_IO, err, NULL);
+        return WRK_JOB_IO;
+      }
       r->next_snap_step += r->snap_every;
     }
     if (r->series_every > 0 && step == r->next_series_step && step < r->total_steps) {
-      if (series_row(r, err, sizeof err) != 0) { wrk_proto_error(r->job->id, WRK_ERR_IO, err, NULL); return WRK_JOB_IO; }
+      if (series_row(r, err, sizeof err) != 0) {
+        wrk_proto_error(r->job->id, WRK_ERR_IO, err, NULL);
+        return WRK_JOB_IO;
+      }
       r->next_series_step += r->series_every;
     }
     if (step >= r->total_steps || r->settled) return finish(r);
@@ -678,7 +739,8 @@ static wrk_job_rc advance(run *r)
 
 /* The simulation of the pile, with body.perturb_m added to particle id 0's x only in the
  * simulation's copy: the pile (its cache and health check) stays the unperturbed one. */
-static eng_status new_sim(run *r, const eng_config *cfg, eng_particles *pile, char *err, size_t errlen)
+static eng_status new_sim(run *r, const eng_config *cfg, eng_particles *pile, char *err,
+                          size_t errlen)
 {
   size_t k = 0;
   while (k < pile->n && pile->id[k] != 0) k++;
@@ -700,27 +762,41 @@ static int check_bounds(const run *r, double t0, double h, char *err, size_t err
   const eng_orbit *o = &r->enc.orbit;
   double steps = ceil((r->t_end - t0) / h);
   if (!(steps <= WRK_MAX_STEPS)) {
-    snprintf(err, errlen, "the run would take %.3g steps (%.4g s from the start at %.4g R_p to %g h after periapse, at h = %.3g s), more than the bound %.0e: check numerics.h, numerics.steps_per_contact, run.end_after_periapse and encounter.start_distance",
-             steps, r->t_end - t0, r->enc.d0 / job->enc.planet.radius, job->run.end_after_periapse / 3600.0, h, WRK_MAX_STEPS);
+    snprintf(err, errlen,
+             "the run would take %.3g steps (%.4g s from the start at %.4g R_p to %g h after "
+             "periapse, at h = %.3g s), more than the bound %.0e: check numerics.h, "
+             "numerics.steps_per_contact, run.end_after_periapse and encounter.start_distance",
+             steps, r->t_end - t0, r->enc.d0 / job->enc.planet.radius,
+             job->run.end_after_periapse / 3600.0, h, WRK_MAX_STEPS);
     return -1;
   }
   double vq = sqrt(o->gm * (1.0 + o->e) / o->q), pass = o->q / vq / h;
   if (!(pass >= WRK_MIN_PASSAGE_STEPS)) {
-    snprintf(err, errlen, "%s: the periapse passage q / v_q = %.3g s (v_q = %.4g km/s) would last %.3g steps of h = %.3g s, fewer than %d: the encounter would be over within a few steps",
-             job->enc.use_e ? "encounter.e" : "encounter.v_inf", o->q / vq, vq / 1e3, pass, h, WRK_MIN_PASSAGE_STEPS);
+    snprintf(err, errlen,
+             "%s: the periapse passage q / v_q = %.3g s (v_q = %.4g km/s) would last %.3g steps of "
+             "h = %.3g s, fewer than %d: the encounter would be over within a few steps",
+             job->enc.use_e ? "encounter.e" : "encounter.v_inf", o->q / vq, vq / 1e3, pass, h,
+             WRK_MIN_PASSAGE_STEPS);
     return -1;
   }
   double se = job->run.series_every > 0 ? job->run.series_every : job->run.snapshot_every;
-  double snaps = job->run.snapshot_every > 0 ? floor(steps / fmax(1, round(job->run.snapshot_every / h))) + 2 : 2;
+  double snaps = job->run.snapshot_every > 0
+                     ? floor(steps / fmax(1, round(job->run.snapshot_every / h))) + 2
+                     : 2;
   double rows = se > 0 ? floor(steps / fmax(1, round(se / h))) + 1 : 0;
   if (snaps > WRK_MAX_SNAPSHOTS) {
-    snprintf(err, errlen, "run.snapshot_every: %g s would write about %.3g snapshots over %.3g steps, more than the bound %.0e",
+    snprintf(err, errlen,
+             "run.snapshot_every: %g s would write about %.3g snapshots over %.3g steps, more than "
+             "the bound %.0e",
              job->run.snapshot_every, snaps, steps, WRK_MAX_SNAPSHOTS);
     return -1;
   }
   if (rows > WRK_MAX_SERIES_ROWS) {
-    snprintf(err, errlen, "%s: %g s would write about %.3g series rows over %.3g steps, more than the bound %.0e",
-             job->run.series_every > 0 ? "run.series_every" : "run.snapshot_every", se, rows, steps, WRK_MAX_SERIES_ROWS);
+    snprintf(
+        err, errlen,
+        "%s: %g s would write about %.3g series rows over %.3g steps, more than the bound %.0e",
+        job->run.series_every > 0 ? "run.series_every" : "run.snapshot_every", se, rows, steps,
+        WRK_MAX_SERIES_ROWS);
     return -1;
   }
   return 0;
@@ -752,16 +828,24 @@ static int setup_sim(run *r, eng_particles *pile, char *err, size_t errlen, wrk_
   if (st != ENG_OK) {
     /* name the job field behind the engine's message */
     char m[1024];
-    snprintf(m, sizeof m, "%s%.980s", st == ENG_ERR_TIMESTEP ? (job->num.h > 0 ? "numerics.h: " : "numerics.steps_per_contact: ") : "", err);
+    snprintf(m, sizeof m, "%s%.980s",
+             st == ENG_ERR_TIMESTEP
+                 ? (job->num.h > 0 ? "numerics.h: " : "numerics.steps_per_contact: ")
+                 : "",
+             err);
     snprintf(err, errlen, "%s", m);
     return -1;
   }
   st = new_sim(r, &cfg, pile, err, errlen);
-  if (st != ENG_OK) { *kind = st == ENG_ERR_NOMEM ? WRK_ERR_INTERNAL : WRK_ERR_BAD_INPUT; return -1; }
+  if (st != ENG_OK) {
+    *kind = st == ENG_ERR_NOMEM ? WRK_ERR_INTERNAL : WRK_ERR_BAD_INPUT;
+    return -1;
+  }
   double t_end = r->t_end = r->enc.t_to_peri + job->run.end_after_periapse;
   if (check_bounds(r, cfg.t0, cfg.h, err, errlen) != 0) return -1;
   r->total_steps = (long)ceil((t_end - cfg.t0) / cfg.h);
-  r->snap_every = job->run.snapshot_every > 0 ? (long)fmax(1, round(job->run.snapshot_every / cfg.h)) : 0;
+  r->snap_every =
+      job->run.snapshot_every > 0 ? (long)fmax(1, round(job->run.snapshot_every / cfg.h)) : 0;
   double se = job->run.series_every > 0 ? job->run.series_every : job->run.snapshot_every;
   r->series_every = se > 0 ? (long)fmax(1, round(se / cfg.h)) : 0;
   if (r->snap_every == 0) r->snap_every = r->total_steps + 1; /* initial (step 0) only */
@@ -810,14 +894,18 @@ wrk_job_rc wrk_scene_run(const wrk_job *job, wrk_ctx *ctx)
   cJSON_Delete(res);
   char path[4200];
   snprintf(path, sizeof path, "%s/job.json", r.dir);
-  if (write_text(path, job->canonical) != 0) fprintf(stderr, "rubble-worker: %s: cannot write\n", path);
-  wrk_proto_progress(job->id, 0, 0, 0, 0, "unknown"); /* heartbeat before the pile, which may take a while */
+  if (write_text(path, job->canonical) != 0)
+    fprintf(stderr, "rubble-worker: %s: cannot write\n", path);
+  wrk_proto_progress(job->id, 0, 0, 0, 0,
+                     "unknown"); /* heartbeat before the pile, which may take a while */
   eng_particles pile;
   wrk_job_rc rc = WRK_JOB_OK;
   if (wrk_pile_get(job, ctx->packings, &pile, &r.pile, on_pile, &r, &kind, err, sizeof err) != 0) {
     free(r.resolved);
     if (kind == WRK_ERR_STOPPED) {
-      fprintf(stderr, "rubble-worker: job %s: stopped while building the pile (nothing to checkpoint)\n", job->id);
+      fprintf(stderr,
+              "rubble-worker: job %s: stopped while building the pile (nothing to checkpoint)\n",
+              job->id);
       return WRK_JOB_STOPPED;
     }
     wrk_proto_error(job->id, kind, err, NULL);
@@ -832,7 +920,9 @@ wrk_job_rc wrk_scene_run(const wrk_job *job, wrk_ctx *ctx)
     if (wrk_pile_health_cached(eng_sim_config(r.sim), &pile, WRK_HEALTH_STEPS, ctx->packings,
                                &r.pile, &r.health_hit, on_health, &r, err, sizeof err) != 0 &&
         r.stop <= STOP_CHECKPOINT)
-      fprintf(stderr, "rubble-worker: job %s: health check of the pile failed (%s); energy_err and angmom_err are null\n",
+      fprintf(stderr,
+              "rubble-worker: job %s: health check of the pile failed (%s); energy_err and "
+              "angmom_err are null\n",
               job->id, err);
     if (r.stop > STOP_CHECKPOINT) {
       rc = stopped_early(&r, "the health check");

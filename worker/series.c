@@ -15,18 +15,22 @@
 #include "series.h"
 
 /* integer: a count, stored as int64; else a double */
-static const struct { const char *name, *units; size_t off; int integer; } cols[WRK_SERIES_COLUMNS] = {
-  {"Time", "s", offsetof(wrk_series_row, time), 0},
-  {"Step", "1", offsetof(wrk_series_row, step), 1},
-  {"Distance", "m", offsetof(wrk_series_row, distance), 0},
-  {"Eps", "1", offsetof(wrk_series_row, eps), 0},
-  {"Alpha1", "1", offsetof(wrk_series_row, alpha1), 0},
-  {"Alpha2", "1", offsetof(wrk_series_row, alpha2), 0},
-  {"Period", "s", offsetof(wrk_series_row, period), 0},
-  {"OmegaHat", "1", offsetof(wrk_series_row, omega_hat), 0},
-  {"MassLR", "kg", offsetof(wrk_series_row, m_lr), 0},
-  {"NumberLR", "1", offsetof(wrk_series_row, n_lr), 1},
-  {"KineticEnergy", "J", offsetof(wrk_series_row, kinetic), 0},
+static const struct {
+  const char *name, *units;
+  size_t off;
+  int integer;
+} cols[WRK_SERIES_COLUMNS] = {
+    {"Time", "s", offsetof(wrk_series_row, time), 0},
+    {"Step", "1", offsetof(wrk_series_row, step), 1},
+    {"Distance", "m", offsetof(wrk_series_row, distance), 0},
+    {"Eps", "1", offsetof(wrk_series_row, eps), 0},
+    {"Alpha1", "1", offsetof(wrk_series_row, alpha1), 0},
+    {"Alpha2", "1", offsetof(wrk_series_row, alpha2), 0},
+    {"Period", "s", offsetof(wrk_series_row, period), 0},
+    {"OmegaHat", "1", offsetof(wrk_series_row, omega_hat), 0},
+    {"MassLR", "kg", offsetof(wrk_series_row, m_lr), 0},
+    {"NumberLR", "1", offsetof(wrk_series_row, n_lr), 1},
+    {"KineticEnergy", "J", offsetof(wrk_series_row, kinetic), 0},
 };
 
 /* No file locking: a reader that keeps series.h5 open (ParaView, h5py) must not make the
@@ -57,9 +61,13 @@ static hid_t create(const char *path)
     }
     H5Pclose(p);
     H5Sclose(s);
-    if (d < 0) { H5Fclose(f); return -1; }
+    if (d < 0) {
+      H5Fclose(f);
+      return -1;
+    }
   }
-  wrk_h5_attr_str(f, "Description", "time series of the bound particles (the largest remnant at each output)");
+  wrk_h5_attr_str(f, "Description",
+                  "time series of the bound particles (the largest remnant at each output)");
   return f;
 }
 
@@ -94,11 +102,17 @@ static int append_h5(const char *path, const wrk_series_row *row, char *err, siz
   hid_t fa = fapl_nolock();
   hid_t f = access(path, F_OK) == 0 ? H5Fopen(path, H5F_ACC_RDWR, fa) : create(path);
   H5Pclose(fa);
-  if (f < 0) { snprintf(err, errlen, "%s: cannot open the series file", path); return -1; }
+  if (f < 0) {
+    snprintf(err, errlen, "%s: cannot open the series file", path);
+    return -1;
+  }
   int r = 0;
   for (int c = 0; c < WRK_SERIES_COLUMNS && r == 0; c++) {
     hid_t d = H5Dopen2(f, cols[c].name, H5P_DEFAULT);
-    if (d < 0) { r = -1; break; }
+    if (d < 0) {
+      r = -1;
+      break;
+    }
     hid_t s = H5Dget_space(d);
     hsize_t n = 0, one = 1;
     H5Sget_simple_extent_dims(s, &n, NULL);
@@ -162,8 +176,10 @@ static int rebuild_h5(const char *path, FILE *jf, long rows, char *err, size_t e
   double *colv = malloc(((size_t)rows * sizeof(double)) + 1);
   char tmp[4200];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  int r = v && colv && fseek(jf, 0, SEEK_SET) == 0 &&
-          fread(v, REC, (size_t)rows, jf) == (size_t)rows ? 0 : -1;
+  int r =
+      v && colv && fseek(jf, 0, SEEK_SET) == 0 && fread(v, REC, (size_t)rows, jf) == (size_t)rows
+          ? 0
+          : -1;
   hid_t f = r == 0 ? create(tmp) : -1;
   if (f < 0) r = -1;
   for (int c = 0; c < WRK_SERIES_COLUMNS && r == 0 && rows > 0; c++) {

@@ -41,8 +41,8 @@ static int write_vec3_perm(hid_t f, const char *name, const double *x, const dou
   return r;
 }
 
-static int write_scalar_perm(hid_t f, const char *name, hid_t type, const void *src,
-                             size_t size, const size_t *ord, size_t n, const char *units)
+static int write_scalar_perm(hid_t f, const char *name, hid_t type, const void *src, size_t size,
+                             const size_t *ord, size_t n, const char *units)
 {
   char *b = malloc((n ? n : 1) * size);
   if (!b) return -1;
@@ -68,7 +68,8 @@ static int write_header(hid_t f, const eng_particles *p, const wrk_snapinfo *inf
           wrk_h5_attr_double(g, "Unit_length_in_SI", 1.0) |
           wrk_h5_attr_double(g, "Unit_mass_in_SI", 1.0) |
           wrk_h5_attr_double(g, "Unit_time_in_SI", 1.0) |
-          wrk_h5_attr_str(g, "Frame", "local frame riding the Kepler orbit; orbit in x-y, periapse on +x");
+          wrk_h5_attr_str(g, "Frame",
+                          "local frame riding the Kepler orbit; orbit in x-y, periapse on +x");
   H5Gclose(g);
   return r ? -1 : 0;
 }
@@ -119,7 +120,8 @@ int wrk_snapshot_write(const char *path, const eng_particles *p, const int64_t *
         write_vec3_perm(f, "Spins", p->wx, p->wy, p->wz, ord, n, "rad/s") |
         write_scalar_perm(f, "Masses", H5T_NATIVE_DOUBLE, p->m, sizeof(double), ord, n, "kg") |
         write_scalar_perm(f, "Radii", H5T_NATIVE_DOUBLE, p->s, sizeof(double), ord, n, "m") |
-        write_scalar_perm(f, "ParticleIDs", H5T_NATIVE_UINT64, p->id, sizeof(uint64_t), ord, n, "1") |
+        write_scalar_perm(f, "ParticleIDs", H5T_NATIVE_UINT64, p->id, sizeof(uint64_t), ord, n,
+                          "1") |
         write_scalar_perm(f, "ClumpIDs", H5T_NATIVE_INT64, cl, sizeof(int64_t), ord, n,
                           "1 (0 = largest remnant, -1 = not analysed)");
     if (H5Fclose(f) < 0) r = -1;

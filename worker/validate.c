@@ -39,18 +39,20 @@ char *wrk_errlist_message(const wrk_errlist *e)
 {
   size_t cap = 1, len = 0;
   const cJSON *it;
-  cJSON_ArrayForEach(it, e->items) {
+  cJSON_ArrayForEach(it, e->items)
+  {
     cap += strlen(cJSON_GetObjectItem(it, "path")->valuestring) +
            strlen(cJSON_GetObjectItem(it, "reason")->valuestring) + 4;
   }
   char *s = malloc(cap);
   if (!s) return NULL;
   s[0] = '\0';
-  cJSON_ArrayForEach(it, e->items) {
+  cJSON_ArrayForEach(it, e->items)
+  {
     const char *p = cJSON_GetObjectItem(it, "path")->valuestring;
     const char *r = cJSON_GetObjectItem(it, "reason")->valuestring;
-    len += (size_t)snprintf(s + len, cap - len, "%s%s%s%s", len ? "; " : "", p,
-                            p[0] ? ": " : "", r);
+    len +=
+        (size_t)snprintf(s + len, cap - len, "%s%s%s%s", len ? "; " : "", p, p[0] ? ": " : "", r);
   }
   return s;
 }
@@ -58,7 +60,8 @@ char *wrk_errlist_message(const wrk_errlist *e)
 int wrk_errlist_has(const wrk_errlist *e, const char *path)
 {
   const cJSON *it;
-  cJSON_ArrayForEach(it, e->items) {
+  cJSON_ArrayForEach(it, e->items)
+  {
     if (strcmp(cJSON_GetObjectItem(it, "path")->valuestring, path) == 0) return 1;
   }
   return 0;
@@ -77,8 +80,10 @@ void wrk_json_describe(const cJSON *v, char *buf, size_t len)
     fmt_num(v->valuedouble, buf, len);
   } else if (cJSON_IsString(v)) {
     size_t n = strlen(v->valuestring);
-    if (n > 40) snprintf(buf, len, "string \"%.40s...\"", v->valuestring);
-    else snprintf(buf, len, "string \"%s\"", v->valuestring);
+    if (n > 40)
+      snprintf(buf, len, "string \"%.40s...\"", v->valuestring);
+    else
+      snprintf(buf, len, "string \"%s\"", v->valuestring);
   } else if (cJSON_IsBool(v)) {
     snprintf(buf, len, "%s", cJSON_IsTrue(v) ? "true" : "false");
   } else if (cJSON_IsNull(v)) {
@@ -92,7 +97,10 @@ void wrk_json_describe(const cJSON *v, char *buf, size_t len)
   }
 }
 
-static int is_integral(double x) { return isfinite(x) && floor(x) == x && fabs(x) < 9.007199254740992e15; }
+static int is_integral(double x)
+{
+  return isfinite(x) && floor(x) == x && fabs(x) < 9.007199254740992e15;
+}
 
 static int type_matches(const char *t, const cJSON *v)
 {
@@ -121,7 +129,8 @@ static int check_type(const cJSON *type, const cJSON *v, const char *path, wrk_e
   } else if (cJSON_IsArray(type)) {
     const cJSON *t;
     size_t len = 0;
-    cJSON_ArrayForEach(t, type) {
+    cJSON_ArrayForEach(t, type)
+    {
       if (cJSON_IsString(t) && type_matches(t->valuestring, v)) return 1;
       if (cJSON_IsString(t))
         len += (size_t)snprintf(want + len, sizeof want - len, "%s%s", len ? " or " : "",
@@ -141,12 +150,16 @@ static void check_number(const cJSON *s, const cJSON *v, const char *path, wrk_e
   const cJSON *k;
   double x = v->valuedouble;
   fmt_num(x, got, sizeof got);
-  if (!isfinite(x)) { wrk_errlist_add(e, path, "must be finite, got %s", got); return; }
+  if (!isfinite(x)) {
+    wrk_errlist_add(e, path, "must be finite, got %s", got);
+    return;
+  }
   if ((k = cJSON_GetObjectItem(s, "minimum")) && x < k->valuedouble) {
     fmt_num(k->valuedouble, lim, sizeof lim);
     wrk_errlist_add(e, path, "must be >= %s, got %s", lim, got);
   }
-  if ((k = cJSON_GetObjectItem(s, "exclusiveMinimum")) && cJSON_IsNumber(k) && x <= k->valuedouble) {
+  if ((k = cJSON_GetObjectItem(s, "exclusiveMinimum")) && cJSON_IsNumber(k) &&
+      x <= k->valuedouble) {
     fmt_num(k->valuedouble, lim, sizeof lim);
     wrk_errlist_add(e, path, "must be > %s, got %s", lim, got);
   }
@@ -154,7 +167,8 @@ static void check_number(const cJSON *s, const cJSON *v, const char *path, wrk_e
     fmt_num(k->valuedouble, lim, sizeof lim);
     wrk_errlist_add(e, path, "must be <= %s, got %s", lim, got);
   }
-  if ((k = cJSON_GetObjectItem(s, "exclusiveMaximum")) && cJSON_IsNumber(k) && x >= k->valuedouble) {
+  if ((k = cJSON_GetObjectItem(s, "exclusiveMaximum")) && cJSON_IsNumber(k) &&
+      x >= k->valuedouble) {
     fmt_num(k->valuedouble, lim, sizeof lim);
     wrk_errlist_add(e, path, "must be < %s, got %s", lim, got);
   }
@@ -184,18 +198,23 @@ static void check_object(const cJSON *s, const cJSON *v, const char *path, wrk_e
   const cJSON *req = cJSON_GetObjectItem(s, "required");
   const cJSON *addl = cJSON_GetObjectItem(s, "additionalProperties");
   const cJSON *r, *m;
-  cJSON_ArrayForEach(r, req) {
+  cJSON_ArrayForEach(r, req)
+  {
     if (cJSON_IsString(r) && !cJSON_GetObjectItemCaseSensitive(v, r->valuestring)) {
       child_path(cp, sizeof cp, path, r->valuestring);
       wrk_errlist_add(e, cp, "required field missing");
     }
   }
-  cJSON_ArrayForEach(m, v) {
+  cJSON_ArrayForEach(m, v)
+  {
     const cJSON *ps = props ? cJSON_GetObjectItemCaseSensitive(props, m->string) : NULL;
     child_path(cp, sizeof cp, path, m->string);
-    if (ps) validate_at(ps, m, cp, e);
-    else if (cJSON_IsFalse(addl)) wrk_errlist_add(e, cp, "unknown field");
-    else if (cJSON_IsObject(addl)) validate_at(addl, m, cp, e);
+    if (ps)
+      validate_at(ps, m, cp, e);
+    else if (cJSON_IsFalse(addl))
+      wrk_errlist_add(e, cp, "unknown field");
+    else if (cJSON_IsObject(addl))
+      validate_at(addl, m, cp, e);
   }
 }
 
@@ -213,7 +232,8 @@ static void check_array(const cJSON *s, const cJSON *v, const char *path, wrk_er
     wrk_errlist_add(e, path, "must have at most %g items, got %g", mx->valuedouble, n);
   if ((k = cJSON_GetObjectItem(s, "items")) && cJSON_IsObject(k)) {
     int i = 0;
-    cJSON_ArrayForEach(it, v) {
+    cJSON_ArrayForEach(it, v)
+    {
       snprintf(cp, sizeof cp, "%s[%d]", path, i++);
       validate_at(k, it, cp, e);
     }
@@ -225,13 +245,16 @@ static void check_enum(const cJSON *en, const cJSON *v, const char *path, wrk_er
   char want[256], got[96];
   size_t len = 0;
   const cJSON *c;
-  cJSON_ArrayForEach(c, en) {
+  cJSON_ArrayForEach(c, en)
+  {
     if (cJSON_Compare(c, v, 1)) return;
   }
-  cJSON_ArrayForEach(c, en) {
+  cJSON_ArrayForEach(c, en)
+  {
     char *t = cJSON_PrintUnformatted(c);
-    if (t) len += (size_t)snprintf(want + len, len < sizeof want ? sizeof want - len : 0,
-                                   "%s%s", len ? ", " : "", t);
+    if (t)
+      len += (size_t)snprintf(want + len, len < sizeof want ? sizeof want - len : 0, "%s%s",
+                              len ? ", " : "", t);
     free(t);
     if (len >= sizeof want) break;
   }
@@ -245,20 +268,31 @@ static void check_oneof(const cJSON *one, const cJSON *v, const char *path, wrk_
 {
   const cJSON *b, *typed = NULL;
   int pass = 0, ntyped = 0;
-  cJSON_ArrayForEach(b, one) {
+  cJSON_ArrayForEach(b, one)
+  {
     wrk_errlist tmp;
     wrk_errlist_init(&tmp);
     if (validate_at(b, v, path, &tmp) == 0) pass++;
     wrk_errlist_free(&tmp);
     const cJSON *t = cJSON_GetObjectItem(b, "type");
-    if (t && cJSON_IsString(t) && type_matches(t->valuestring, v)) { typed = b; ntyped++; }
+    if (t && cJSON_IsString(t) && type_matches(t->valuestring, v)) {
+      typed = b;
+      ntyped++;
+    }
   }
   if (pass == 1) return;
-  if (pass > 1) { wrk_errlist_add(e, path, "matches more than one allowed form"); return; }
-  if (ntyped == 1) { validate_at(typed, v, path, e); return; }
+  if (pass > 1) {
+    wrk_errlist_add(e, path, "matches more than one allowed form");
+    return;
+  }
+  if (ntyped == 1) {
+    validate_at(typed, v, path, e);
+    return;
+  }
   char want[256], got[96];
   size_t len = 0;
-  cJSON_ArrayForEach(b, one) {
+  cJSON_ArrayForEach(b, one)
+  {
     const cJSON *t = cJSON_GetObjectItem(b, "title");
     len += (size_t)snprintf(want + len, len < sizeof want ? sizeof want - len : 0, "%s%s",
                             len ? " or " : "", cJSON_IsString(t) ? t->valuestring : "?");
@@ -281,10 +315,14 @@ static int validate_at(const cJSON *s, const cJSON *v, const char *path, wrk_err
   }
   if ((k = cJSON_GetObjectItem(s, "enum"))) check_enum(k, v, path, e);
   if ((k = cJSON_GetObjectItem(s, "oneOf"))) check_oneof(k, v, path, e);
-  if (cJSON_IsNumber(v)) check_number(s, v, path, e);
-  else if (cJSON_IsString(v)) check_string(s, v, path, e);
-  else if (cJSON_IsObject(v)) check_object(s, v, path, e);
-  else if (cJSON_IsArray(v)) check_array(s, v, path, e);
+  if (cJSON_IsNumber(v))
+    check_number(s, v, path, e);
+  else if (cJSON_IsString(v))
+    check_string(s, v, path, e);
+  else if (cJSON_IsObject(v))
+    check_object(s, v, path, e);
+  else if (cJSON_IsArray(v))
+    check_array(s, v, path, e);
   return e->count - before;
 }
 
@@ -298,8 +336,14 @@ static long nul_escape(const char *t, size_t len)
 {
   int in_str = 0;
   for (size_t i = 0; i < len; i++) {
-    if (!in_str) { in_str = t[i] == '"'; continue; }
-    if (t[i] == '"') { in_str = 0; continue; }
+    if (!in_str) {
+      in_str = t[i] == '"';
+      continue;
+    }
+    if (t[i] == '"') {
+      in_str = 0;
+      continue;
+    }
     if (t[i] != '\\' || i + 1 >= len) continue;
     if (t[i + 1] == 'u' && i + 5 < len && strncmp(t + i + 2, "0000", 4) == 0) return (long)i;
     i++; /* the escaped character */
@@ -323,7 +367,10 @@ static void check_duplicates(const cJSON *v, const char *path, wrk_errlist *e)
   cJSON_ArrayForEach(c, v) n++;
   if (cJSON_IsObject(v) && n > 1) {
     const char **names = malloc(n * sizeof *names);
-    if (!names) { wrk_errlist_add(e, path, "out of memory checking for duplicate keys"); return; }
+    if (!names) {
+      wrk_errlist_add(e, path, "out of memory checking for duplicate keys");
+      return;
+    }
     cJSON_ArrayForEach(c, v) names[k++] = c->string;
     qsort(names, n, sizeof *names, name_cmp);
     for (size_t i = 1; i < n; i++)
@@ -334,9 +381,12 @@ static void check_duplicates(const cJSON *v, const char *path, wrk_errlist *e)
     free(names);
   }
   int i = 0;
-  cJSON_ArrayForEach(c, v) {
-    if (cJSON_IsObject(v)) child_path(cp, sizeof cp, path, c->string);
-    else snprintf(cp, sizeof cp, "%s[%d]", path, i++);
+  cJSON_ArrayForEach(c, v)
+  {
+    if (cJSON_IsObject(v))
+      child_path(cp, sizeof cp, path, c->string);
+    else
+      snprintf(cp, sizeof cp, "%s[%d]", path, i++);
     check_duplicates(c, cp, e);
   }
 }
@@ -350,7 +400,10 @@ cJSON *wrk_json_parse_strict(const char *text, size_t len, wrk_errlist *errs)
   }
   long esc = nul_escape(text, len);
   if (esc >= 0) {
-    wrk_errlist_add(errs, "", "a string holds a NUL character (\\u0000) at byte %ld: refused, it would cut the string short", esc);
+    wrk_errlist_add(errs, "",
+                    "a string holds a NUL character (\\u0000) at byte %ld: refused, it would cut "
+                    "the string short",
+                    esc);
     return NULL;
   }
   const char *end = NULL;
@@ -363,12 +416,17 @@ cJSON *wrk_json_parse_strict(const char *text, size_t len, wrk_errlist *errs)
   size_t off = (size_t)(end - text);
   while (off < len && strchr(" \t\r\n", text[off])) off++;
   if (off < len) {
-    wrk_errlist_add(errs, "", "not valid JSON: more after the value at byte %zu (one JSON object per job)", off);
+    wrk_errlist_add(errs, "",
+                    "not valid JSON: more after the value at byte %zu (one JSON object per job)",
+                    off);
     cJSON_Delete(j);
     return NULL;
   }
   int before = errs->count;
   check_duplicates(j, "", errs);
-  if (errs->count > before) { cJSON_Delete(j); return NULL; }
+  if (errs->count > before) {
+    cJSON_Delete(j);
+    return NULL;
+  }
   return j;
 }

@@ -13,7 +13,7 @@
 
 /* A list of (path, reason) pairs. */
 typedef struct wrk_errlist {
-  cJSON *items;  /* array of {"path": ..., "reason": ...} */
+  cJSON *items; /* array of {"path": ..., "reason": ...} */
   int count;
 } wrk_errlist;
 
@@ -21,7 +21,7 @@ void wrk_errlist_init(wrk_errlist *e);
 void wrk_errlist_free(wrk_errlist *e);
 /* Adds one error; path "" means the document itself. */
 void wrk_errlist_add(wrk_errlist *e, const char *path, const char *fmt, ...)
-  __attribute__((format(printf, 3, 4)));
+    __attribute__((format(printf, 3, 4)));
 /* "path: reason; path: reason" (malloc'd; "" when empty). */
 char *wrk_errlist_message(const wrk_errlist *e);
 /* True when some error's path equals `path`. */

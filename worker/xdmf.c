@@ -7,12 +7,14 @@
 #include "h5util.h"
 #include "snapshot.h"
 
-static void item(FILE *f, const char *h5, const char *ds, size_t n, int cols,
-                 const char *ntype)
+static void item(FILE *f, const char *h5, const char *ds, size_t n, int cols, const char *ntype)
 {
-  if (cols > 1) fprintf(f, "        <DataItem Dimensions=\"%zu %d\"", n, cols);
-  else fprintf(f, "        <DataItem Dimensions=\"%zu\"", n);
-  fprintf(f, " NumberType=\"%s\" Precision=\"8\" Format=\"HDF\">%s:/%s</DataItem>\n", ntype, h5, ds);
+  if (cols > 1)
+    fprintf(f, "        <DataItem Dimensions=\"%zu %d\"", n, cols);
+  else
+    fprintf(f, "        <DataItem Dimensions=\"%zu\"", n);
+  fprintf(f, " NumberType=\"%s\" Precision=\"8\" Format=\"HDF\">%s:/%s</DataItem>\n", ntype, h5,
+          ds);
 }
 
 static void attribute(FILE *f, const char *h5, const char *ds, size_t n, int cols,
@@ -29,7 +31,10 @@ static void grid(FILE *f, const char *name, const char *h5, size_t n, double t)
 {
   fprintf(f, "    <Grid Name=\"%s\" GridType=\"Uniform\">\n", name);
   fprintf(f, "      <Time Value=\"%.17g\"/>\n", t);
-  fprintf(f, "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" NodesPerElement=\"1\"/>\n", n);
+  fprintf(f,
+          "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
+          "NodesPerElement=\"1\"/>\n",
+          n);
   fprintf(f, "      <Geometry GeometryType=\"XYZ\">\n");
   item(f, h5, "Coordinates", n, 3, "Float");
   fprintf(f, "      </Geometry>\n");
@@ -60,8 +65,8 @@ static int finish(FILE *f, const char *tmp, const char *path, char *err, size_t 
 }
 
 static const char *head =
-  "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-  "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n  <Domain>\n";
+    "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+    "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n  <Domain>\n";
 
 int wrk_xdmf_snapshot(const char *dir, int index, size_t n, double t, char *err, size_t errlen)
 {
@@ -70,7 +75,10 @@ int wrk_xdmf_snapshot(const char *dir, int index, size_t n, double t, char *err,
   snprintf(h5, sizeof h5, "snap_%04d.h5", index);
   snprintf(name, sizeof name, "snap_%04d", index);
   FILE *f = open_tmp(path, tmp, sizeof tmp);
-  if (!f) { snprintf(err, errlen, "%s: cannot create", path); return -1; }
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot create", path);
+    return -1;
+  }
   fputs(head, f);
   grid(f, name, h5, n, t);
   fputs("  </Domain>\n</Xdmf>\n", f);
@@ -82,7 +90,10 @@ int wrk_xdmf_series(const char *dir, int count, char *err, size_t errlen)
   char path[4200], tmp[4300];
   snprintf(path, sizeof path, "%s/series.xmf", dir);
   FILE *f = open_tmp(path, tmp, sizeof tmp);
-  if (!f) { snprintf(err, errlen, "%s: cannot create", path); return -1; }
+  if (!f) {
+    snprintf(err, errlen, "%s: cannot create", path);
+    return -1;
+  }
   fputs(head, f);
   fputs("    <Grid Name=\"run\" GridType=\"Collection\" CollectionType=\"Temporal\">\n", f);
   wrk_h5_quiet();

@@ -86,9 +86,10 @@ static void random_set(size_t n, double box, double spread, uint64_t seed, const
   CHECK(s1 == ENG_OK && s2 == ENG_OK, "%s: both ran", name);
   size_t multi = 0;
   for (size_t k = 0; k < ref.nclumps; k++) multi += ref.start[k + 1] - ref.start[k] > 1;
-  CHECK(same(&fast, &ref), "%s: grid FoF equals the O(N^2) reference (%zu clumps, %zu of "
-        "them with more than one particle, largest %zu)", name, ref.nclumps, multi,
-        ref.start[1]);
+  CHECK(same(&fast, &ref),
+        "%s: grid FoF equals the O(N^2) reference (%zu clumps, %zu of "
+        "them with more than one particle, largest %zu)",
+        name, ref.nclumps, multi, ref.start[1]);
   /* a test set without structure could not tell a wrong linker from a right one */
   CHECK(multi >= 20 && ref.nclumps >= 20, "%s: the set has structure", name);
   int sorted = 1;
@@ -124,7 +125,8 @@ int main(void)
   random_set(2000, 100, 900, 3, "overlapping clusters");
 
   eng_particles one = check_particles(1);
-  one.s[0] = 40; one.m[0] = 1;
+  one.s[0] = 40;
+  one.m[0] = 1;
   eng_clumps c;
   char err[256];
   CHECK(eng_clumps_find(&one, ENG_FOF_LINK, &c, err, sizeof err) == ENG_OK && c.nclumps == 1,

@@ -46,11 +46,17 @@ int main(void)
   size_t n = cube(&p, 0, 6, 0.0, 0.0);
   double W = 2 * M_PI / P;
   for (size_t i = 0; i < n; i++) {
-    p.vx[i] = -W * p.y[i]; p.vy[i] = W * p.x[i]; p.wz[i] = W;
+    p.vx[i] = -W * p.y[i];
+    p.vy[i] = W * p.x[i];
+    p.wz[i] = W;
   }
   n = cube(&p, n, 2, 2000.0, vB);
   n = cube(&p, n, 2, -3000.0, -vC);
-  p.x[n] = 1e5; p.vy[n] = 10; p.s[n] = R; p.m[n] = m; n++;
+  p.x[n] = 1e5;
+  p.vy[n] = 10;
+  p.s[n] = R;
+  p.m[n] = m;
+  n++;
   check_particles_shuffle(&p, 9);
 
   eng_analysis_params ap;
@@ -67,11 +73,11 @@ int main(void)
   CHECK(fabs(o.m_bound_over_m0 - 224.0 / 233) < 1e-14, "M_bound/M0 = 224/233 (%.15f)",
         o.m_bound_over_m0);
   /* B and C have equal mass: the tie goes to the smaller id; B's ids are 216..223 */
-  int b = p.id[o.clumps.member[o.clumps.start[1]]] < p.id[o.clumps.member[o.clumps.start[2]]]
-          ? 1 : 2;
+  int b =
+      p.id[o.clumps.member[o.clumps.start[1]]] < p.id[o.clumps.member[o.clumps.start[2]]] ? 1 : 2;
   CHECK(b == 1, "equal-mass tie broken by the smallest id");
   CHECK(o.bound[1] == 1 && o.bound[2] == 0 && o.bound[3] == 0, "B bound, C and the lone "
-        "sphere not");
+                                                               "sphere not");
   CHECK(o.cls == ENG_OUTCOME_SHEDDING && o.n_lost == 17, "class shedding, 17 lost (%s, %ld)",
         eng_outcome_class_name(o.cls), o.n_lost);
   CHECK(fabs(o.p_lr / P - 1) < 1e-12 && fabs(o.p_lr_over_p0 - 2) < 1e-12, "P_lr = P, P_lr/P0 = 2");
@@ -79,10 +85,12 @@ int main(void)
   if (o.n_fragments == 3) {
     eng_fragment *f = o.fragment;
     CHECK(f[0].v_rel_lr == 0 && fabs(f[1].v_rel_lr - vB) < 1e-12 * vB &&
-          fabs(f[2].v_rel_lr - vC) < 1e-12 * vC, "speeds relative to the LR");
+              fabs(f[2].v_rel_lr - vC) < 1e-12 * vC,
+          "speeds relative to the LR");
     CHECK(fabs(f[0].v_rel_nearest - vB) < 1e-12 * vB &&
-          fabs(f[1].v_rel_nearest - vB) < 1e-12 * vB &&
-          fabs(f[2].v_rel_nearest - vC) < 1e-12 * vC, "speeds relative to the nearest fragment");
+              fabs(f[1].v_rel_nearest - vB) < 1e-12 * vB &&
+              fabs(f[2].v_rel_nearest - vC) < 1e-12 * vC,
+          "speeds relative to the nearest fragment");
     CHECK(f[2].cum_number == 3 && fabs(f[1].cum_mass_frac - 224.0 / 233) < 1e-14,
           "cumulative distribution");
   }

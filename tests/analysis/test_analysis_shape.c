@@ -37,9 +37,12 @@ static void rotation(double R[3][3])
   for (int i = 0; i < 3; i++) {
     for (int j = 0; j < 3; j++) R[i][j] = (1 - c) * u[i] * u[j] + (i == j ? c : 0.0);
   }
-  R[0][1] -= s * u[2]; R[1][0] += s * u[2];
-  R[0][2] += s * u[1]; R[2][0] -= s * u[1];
-  R[1][2] -= s * u[0]; R[2][1] += s * u[0];
+  R[0][1] -= s * u[2];
+  R[1][0] += s * u[2];
+  R[0][2] += s * u[1];
+  R[2][0] -= s * u[1];
+  R[1][2] -= s * u[0];
+  R[2][1] += s * u[0];
 }
 
 static eng_particles carve(double A, double B, double C, double r)
@@ -82,8 +85,8 @@ static void one(double A, double B, double C, double r, const char *name)
   char err[256];
   eng_status st = eng_shape_compute(&p, idx, p.n, &ap, &s, err, sizeof err);
   CHECK(st == ENG_OK, "%s: shape computed (%s)", name, st == ENG_OK ? "" : err);
-  printf("# %s: N = %zu, extent (%.2f, %.2f, %.2f) m, equivalent (%.2f, %.2f, %.2f) m\n",
-         name, p.n, s.a, s.b, s.c, s.a_eq, s.b_eq, s.c_eq);
+  printf("# %s: N = %zu, extent (%.2f, %.2f, %.2f) m, equivalent (%.2f, %.2f, %.2f) m\n", name, p.n,
+         s.a, s.b, s.c, s.a_eq, s.b_eq, s.c_eq);
   CHECK(fabs(s.a - A) <= r, "%s: a = %.3f within r of %g", name, s.a, A);
   CHECK(fabs(s.b - B) <= r, "%s: b = %.3f within r of %g", name, s.b, B);
   CHECK(fabs(s.c - C) <= r, "%s: c = %.3f within r of %g", name, s.c, C);
@@ -143,11 +146,12 @@ static void degenerate_invariance(void)
     worst_b = fmax(worst_b, fabs(s.b - s0.b));
     worst_c = fmax(worst_c, fabs(s.c - s0.c));
   }
-  printf("# degenerate ball: a b c = %.3f %.3f %.3f, moments %.9e %.9e %.9e\n", s0.a, s0.b,
-         s0.c, s0.moments[0], s0.moments[1], s0.moments[2]);
+  printf("# degenerate ball: a b c = %.3f %.3f %.3f, moments %.9e %.9e %.9e\n", s0.a, s0.b, s0.c,
+         s0.moments[0], s0.moments[1], s0.moments[2]);
   CHECK(worst_a <= 4e-5 * s0.a + 1e-9 && worst_b <= 0.0022 * s0.a && worst_c <= 1e-9 * s0.a,
         "degenerate moments: extents invariant under rotation about the symmetry axis "
-        "(max changes %.2e, %.2e, %.2e m)", worst_a, worst_b, worst_c);
+        "(max changes %.2e, %.2e, %.2e m)",
+        worst_a, worst_b, worst_c);
   free(idx);
   check_particles_free(&p);
   check_particles_free(&q);

@@ -25,11 +25,15 @@ static eng_particles body(void)
     double x = 2 * check_uniform(&seed) - 1, y = 2 * check_uniform(&seed) - 1,
            z = 2 * check_uniform(&seed) - 1;
     if (x * x + y * y + z * z > 1) continue;
-    x *= 1000; y *= 600; z *= 400;
+    x *= 1000;
+    y *= 600;
+    z *= 400;
     /* tilt: about z by 0.4 rad, then about x by 0.9 rad */
     double x1 = c * x - s * y, y1 = s * x + c * y;
     double y2 = c2 * y1 - s2 * z, z2 = s2 * y1 + c2 * z;
-    p.x[i] = x1 + 5.0e6; p.y[i] = y2 - 3.0e5; p.z[i] = z2 + 1.0e4; /* far from the origin */
+    p.x[i] = x1 + 5.0e6;
+    p.y[i] = y2 - 3.0e5;
+    p.z[i] = z2 + 1.0e4; /* far from the origin */
     p.s[i] = 20 + 20 * check_uniform(&seed);
     p.m[i] = 3000.0 * 4.0 / 3.0 * M_PI * p.s[i] * p.s[i] * p.s[i];
     i++;
@@ -44,14 +48,19 @@ static void spin(eng_particles *p, const double w[3], const double V[3])
     p->vx[i] = V[0] + w[1] * r[2] - w[2] * r[1];
     p->vy[i] = V[1] + w[2] * r[0] - w[0] * r[2];
     p->vz[i] = V[2] + w[0] * r[1] - w[1] * r[0];
-    p->wx[i] = w[0]; p->wy[i] = w[1]; p->wz[i] = w[2];
+    p->wx[i] = w[0];
+    p->wy[i] = w[1];
+    p->wz[i] = w[2];
   }
 }
 
 static double rel_err(const double a[3], const double b[3])
 {
   double d = 0, n = 0;
-  for (int k = 0; k < 3; k++) { d += (a[k] - b[k]) * (a[k] - b[k]); n += b[k] * b[k]; }
+  for (int k = 0; k < 3; k++) {
+    d += (a[k] - b[k]) * (a[k] - b[k]);
+    n += b[k] * b[k];
+  }
   return sqrt(d / n);
 }
 
@@ -82,7 +91,8 @@ int main(void)
   double wn = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
   CHECK(fabs(s.period * wn / (2 * M_PI) - 1) < 1e-12, "period = 2 pi/|w|");
   /* spin() rotates about the origin, so the centre of mass moves at V + w x com */
-  double vc[3] = {V[0] + w[1] * s.com[2] - w[2] * s.com[1], V[1] + w[2] * s.com[0] - w[0] * s.com[2],
+  double vc[3] = {V[0] + w[1] * s.com[2] - w[2] * s.com[1],
+                  V[1] + w[2] * s.com[0] - w[0] * s.com[2],
                   V[2] + w[0] * s.com[1] - w[1] * s.com[0]};
   CHECK(rel_err(s.vel, vc) < 1e-12, "centre-of-mass velocity recovered (%.3g)", rel_err(s.vel, vc));
 
@@ -104,8 +114,8 @@ int main(void)
   spin(&p, wo, V);
   eng_shape_compute(&p, idx, p.n, &ap, &s, err, sizeof err);
   double want = s0.moments[2] / (s0.moments[1] + s0.moments[2]);
-  CHECK(fabs(s.rot_index - want) < 1e-9, "off-axis index %.12f = I3/(I2+I3) = %.12f",
-        s.rot_index, want);
+  CHECK(fabs(s.rot_index - want) < 1e-9, "off-axis index %.12f = I3/(I2+I3) = %.12f", s.rot_index,
+        want);
   CHECK(s.tumbling, "off-axis rotation flagged as tumbling");
 
   /* the Jacobi solver on a matrix with a repeated eigenvalue (prolate inertia) */
@@ -114,9 +124,12 @@ int main(void)
   for (int i = 0; i < 3; i++) { /* Rodrigues rotation Q, A = Q M Q^T */
     for (int j = 0; j < 3; j++) Q[i][j] = (1 - cos(t)) * u[i] * u[j] + (i == j ? cos(t) : 0);
   }
-  Q[0][1] -= sin(t) * u[2]; Q[1][0] += sin(t) * u[2];
-  Q[0][2] += sin(t) * u[1]; Q[2][0] -= sin(t) * u[1];
-  Q[1][2] -= sin(t) * u[0]; Q[2][1] += sin(t) * u[0];
+  Q[0][1] -= sin(t) * u[2];
+  Q[1][0] += sin(t) * u[2];
+  Q[0][2] += sin(t) * u[1];
+  Q[2][0] -= sin(t) * u[1];
+  Q[1][2] -= sin(t) * u[0];
+  Q[2][1] += sin(t) * u[0];
   for (int i = 0; i < 3; i++) {
     for (int j = 0; j < 3; j++) {
       A[i][j] = 0;
@@ -142,7 +155,7 @@ int main(void)
   double D[3][3] = {{1, 1e-300, 0}, {1e-300, 2, 1e-200}, {0, 1e-200, 2 + 1e-15}};
   eng_sym3_eigen(D, val, vec);
   CHECK(val[0] == 1 && val[1] == 2 && val[2] == 2 + 1e-15, "tiny off-diagonals: eigenvalues "
-        "exact, no floating-point trap");
+                                                           "exact, no floating-point trap");
 
   free(idx);
   check_particles_free(&p);

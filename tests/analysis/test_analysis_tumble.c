@@ -20,9 +20,12 @@ static void make_q(void)
   double u[3] = {1 / sqrt(14.0), 2 / sqrt(14.0), 3 / sqrt(14.0)}, t = 0.7, c = cos(t), s = sin(t);
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 3; j++) Q[i][j] = (1 - c) * u[i] * u[j] + (i == j ? c : 0);
-  Q[0][1] -= s * u[2]; Q[1][0] += s * u[2];
-  Q[0][2] += s * u[1]; Q[2][0] -= s * u[1];
-  Q[1][2] -= s * u[0]; Q[2][1] += s * u[0];
+  Q[0][1] -= s * u[2];
+  Q[1][0] += s * u[2];
+  Q[0][2] += s * u[1];
+  Q[2][0] -= s * u[1];
+  Q[1][2] -= s * u[0];
+  Q[2][1] += s * u[0];
 }
 
 /* body-frame vector b to the world */
@@ -39,7 +42,9 @@ static eng_particles six(double A, double B, double C)
     double b[3] = {0, 0, 0}, w[3];
     b[k / 2] = (k % 2 ? -1 : 1) * d[k / 2];
     world(b, w);
-    p.x[k] = w[0] + 2.0e5; p.y[k] = w[1] - 1.0e5; p.z[k] = w[2] + 3.0e4;
+    p.x[k] = w[0] + 2.0e5;
+    p.y[k] = w[1] - 1.0e5;
+    p.z[k] = w[2] + 3.0e4;
     p.s[k] = 1.0;
     p.m[k] = 1e9;
   }
@@ -53,7 +58,9 @@ static void spin(eng_particles *p, const double w[3])
     p->vx[i] = w[1] * r[2] - w[2] * r[1];
     p->vy[i] = w[2] * r[0] - w[0] * r[2];
     p->vz[i] = w[0] * r[1] - w[1] * r[0];
-    p->wx[i] = w[0]; p->wy[i] = w[1]; p->wz[i] = w[2];
+    p->wx[i] = w[0];
+    p->wy[i] = w[1];
+    p->wz[i] = w[2];
   }
 }
 
@@ -102,15 +109,17 @@ int main(void)
   printf("# near-sphere: (I3 - I1)/I3 = %.3g, index %.6f, angle %.3g rad (max %.3g)\n", an,
          s.rot_index, s.spin_angle, amax);
   CHECK(an < 1e-4 && an > 0, "near-sphere moments agree to 1e-4 (%.3g)", an);
-  CHECK(!s.tumbling && s.rot_index == 1.0, "near-sphere, tilted rigid rotation: not tumbling, index +1");
-  CHECK(s.spin_angle <= amax * (1 + 1e-6) + 1e-12, "angle(w, L) %.3g <= asin((I3-I1)/(I3+I1)) = %.3g",
-        s.spin_angle, amax);
+  CHECK(!s.tumbling && s.rot_index == 1.0,
+        "near-sphere, tilted rigid rotation: not tumbling, index +1");
+  CHECK(s.spin_angle <= amax * (1 + 1e-6) + 1e-12,
+        "angle(w, L) %.3g <= asin((I3-I1)/(I3+I1)) = %.3g", s.spin_angle, amax);
   /* the angle test alone, without merging: the raw index is ill-conditioned (anything in
    * [-1, 1]) but w stays parallel to L, so still not tumbling */
   eng_analysis_params raw = ap;
   raw.spin_degenerate = 0;
   s = run(&p, tilt, &raw);
-  printf("# near-sphere, moments not merged: raw index %.6f, angle %.3g rad\n", s.rot_index, s.spin_angle);
+  printf("# near-sphere, moments not merged: raw index %.6f, angle %.3g rad\n", s.rot_index,
+         s.spin_angle);
   CHECK(!s.tumbling, "near-sphere without merging: not tumbling (angle %.3g < %.3g)", s.spin_angle,
         raw.tumble_angle);
   check_particles_free(&p);
@@ -126,11 +135,11 @@ int main(void)
   double ht[3] = {0.2, 0.1, 1.0};
   s = run(&h, ht, &ap);
   double hk = (s.moments[2] - s.moments[0]) / (s.moments[2] + s.moments[0]);
-  printf("# HCP ball N = %zu: moments %.6e %.6e %.6e, index %.6f, angle %.3g\n", h.n,
-         s.moments[0], s.moments[1], s.moments[2], s.rot_index, s.spin_angle);
+  printf("# HCP ball N = %zu: moments %.6e %.6e %.6e, index %.6f, angle %.3g\n", h.n, s.moments[0],
+         s.moments[1], s.moments[2], s.rot_index, s.spin_angle);
   CHECK(hk < sin(ap.tumble_angle), "HCP ball: (I3-I1)/(I3+I1) = %.3g < sin(tumble_angle)", hk);
-  CHECK(!s.tumbling && fabs(s.rot_index) == 1.0, "HCP ball, tilted rigid spin: not tumbling, index %+.0f",
-        s.rot_index);
+  CHECK(!s.tumbling && fabs(s.rot_index) == 1.0,
+        "HCP ball, tilted rigid spin: not tumbling, index %+.0f", s.rot_index);
   eng_particles_free(&h);
 
   /* 3. Clearly triaxial (A, B, C = 1000, 700, 400 m: I1 : I2 : I3 = 0.65 : 1.16 : 1.49),
@@ -147,7 +156,8 @@ int main(void)
   printf("# triaxial: moments %.4e %.4e %.4e, index %.9f (want %.9f), angle %.6f (want %.6f)\n",
          mo[0], mo[1], mo[2], s.rot_index, want, s.spin_angle, wang);
   CHECK(s.tumbling, "triaxial body spinning between e1 and e3: tumbling");
-  CHECK(fabs(s.rot_index - want) < 1e-9, "its index %.9f = docs/design.md 7 value %.9f", s.rot_index, want);
+  CHECK(fabs(s.rot_index - want) < 1e-9, "its index %.9f = docs/design.md 7 value %.9f",
+        s.rot_index, want);
   CHECK(fabs(s.spin_angle - wang) < 1e-9, "its angle(w, L) %.9f = atan((I3-I1)/(I3+I1)) = %.9f",
         s.spin_angle, wang);
   s = run(&p, tilt, &ap);
@@ -155,9 +165,11 @@ int main(void)
         s.rot_index, s.spin_angle);
   const double e3[3] = {0, 0, 1}, e1[3] = {1, 0, 0};
   s = run(&p, e3, &ap);
-  CHECK(!s.tumbling && fabs(s.rot_index - 1) < 1e-9, "triaxial about e3 (largest moment): index +1, not tumbling");
+  CHECK(!s.tumbling && fabs(s.rot_index - 1) < 1e-9,
+        "triaxial about e3 (largest moment): index +1, not tumbling");
   s = run(&p, e1, &ap);
-  CHECK(!s.tumbling && fabs(s.rot_index + 1) < 1e-9, "triaxial about e1 (smallest moment): index -1, not tumbling");
+  CHECK(!s.tumbling && fabs(s.rot_index + 1) < 1e-9,
+        "triaxial about e1 (smallest moment): index -1, not tumbling");
   check_particles_free(&p);
 
   /* 4. Symmetric tops (a pair of equal moments, merged): prolate A = 1000, B = C = 500,
@@ -167,21 +179,23 @@ int main(void)
   p = six(1000.0, 500.0, 500.0);
   const double e23[3] = {0, 0.6, 0.8}, e12[3] = {1, 1, 0};
   s = run(&p, e23, &ap);
-  CHECK(!s.tumbling && s.rot_index == 1.0, "prolate top, axis in the degenerate plane: index +1 (%.9f), not tumbling",
-        s.rot_index);
+  CHECK(!s.tumbling && s.rot_index == 1.0,
+        "prolate top, axis in the degenerate plane: index +1 (%.9f), not tumbling", s.rot_index);
   s = run(&p, e12, &ap);
   want = (s.moments[1] - s.moments[0]) / (s.moments[0] + s.moments[1]);
   CHECK(s.tumbling && fabs(s.rot_index - want) < 1e-9,
-        "prolate top at 45 degrees: tumbling, index %.9f = (I2-I1)/(I1+I2) = %.9f", s.rot_index, want);
+        "prolate top at 45 degrees: tumbling, index %.9f = (I2-I1)/(I1+I2) = %.9f", s.rot_index,
+        want);
   check_particles_free(&p);
   /* oblate A = B = 1000, C = 500: I1 = I2 < I3; a rotation in the e1-e2 plane is -1 */
   p = six(1000.0, 1000.0, 500.0);
   const double e12b[3] = {0.8, -0.6, 0};
   s = run(&p, e12b, &ap);
-  CHECK(!s.tumbling && s.rot_index == -1.0, "oblate top, axis in the degenerate plane: index -1 (%.9f), not tumbling",
-        s.rot_index);
+  CHECK(!s.tumbling && s.rot_index == -1.0,
+        "oblate top, axis in the degenerate plane: index -1 (%.9f), not tumbling", s.rot_index);
   s = run(&p, e3, &ap);
-  CHECK(!s.tumbling && fabs(s.rot_index - 1) < 1e-9, "oblate top about its symmetry axis: index +1");
+  CHECK(!s.tumbling && fabs(s.rot_index - 1) < 1e-9,
+        "oblate top about its symmetry axis: index +1");
   check_particles_free(&p);
   return check_done();
 }

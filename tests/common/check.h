@@ -106,8 +106,8 @@ __attribute__((unused)) static eng_particles check_particles(size_t n)
   eng_particles q, *p = &q;
   memset(p, 0, sizeof *p);
   size_t c = n ? n : 1;
-  double **d[] = {&p->x, &p->y, &p->z, &p->vx, &p->vy, &p->vz, &p->wx, &p->wy, &p->wz,
-                  &p->fx, &p->fy, &p->fz, &p->tx, &p->ty, &p->tz, &p->m, &p->s};
+  double **d[] = {&p->x,  &p->y,  &p->z,  &p->vx, &p->vy, &p->vz, &p->wx, &p->wy, &p->wz,
+                  &p->fx, &p->fy, &p->fz, &p->tx, &p->ty, &p->tz, &p->m,  &p->s};
   for (size_t k = 0; k < sizeof d / sizeof d[0]; k++)
     if (!(*d[k] = calloc(c, sizeof(double)))) check_bail("out of memory for %zu particles", n);
   p->fixed = calloc(c, 1);
@@ -121,8 +121,8 @@ __attribute__((unused)) static eng_particles check_particles(size_t n)
 
 __attribute__((unused)) static void check_particles_free(eng_particles *p)
 {
-  double *d[] = {p->x, p->y, p->z, p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
-                 p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m, p->s};
+  double *d[] = {p->x,  p->y,  p->z,  p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
+                 p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m,  p->s};
   for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) free(d[k]);
   free(p->fixed);
   free(p->id);
@@ -132,8 +132,8 @@ __attribute__((unused)) static void check_particles_free(eng_particles *p)
 /* Swaps particles i and j in every array (order-independence tests). */
 __attribute__((unused)) static void check_particles_swap(eng_particles *p, size_t i, size_t j)
 {
-  double *d[] = {p->x, p->y, p->z, p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
-                 p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m, p->s};
+  double *d[] = {p->x,  p->y,  p->z,  p->vx, p->vy, p->vz, p->wx, p->wy, p->wz,
+                 p->fx, p->fy, p->fz, p->tx, p->ty, p->tz, p->m,  p->s};
   for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
     double t = d[k][i];
     d[k][i] = d[k][j];

@@ -50,8 +50,10 @@ static int scene_same(const eng_particles *a, const eng_particles *b)
   if (a->n != b->n) return 0;
   for (size_t i = 0; i < a->n; i++) {
     if (a->id[i] != b->id[i]) return 0;
-    const double va[] = {a->x[i], a->y[i], a->z[i], a->vx[i], a->vy[i], a->vz[i], a->wx[i], a->wy[i], a->wz[i]};
-    const double vb[] = {b->x[i], b->y[i], b->z[i], b->vx[i], b->vy[i], b->vz[i], b->wx[i], b->wy[i], b->wz[i]};
+    const double va[] = {a->x[i],  a->y[i],  a->z[i],  a->vx[i], a->vy[i],
+                         a->vz[i], a->wx[i], a->wy[i], a->wz[i]};
+    const double vb[] = {b->x[i],  b->y[i],  b->z[i],  b->vx[i], b->vy[i],
+                         b->vz[i], b->wx[i], b->wy[i], b->wz[i]};
     if (memcmp(va, vb, sizeof va) != 0) return 0;
   }
   return 1;

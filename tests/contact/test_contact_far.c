@@ -21,8 +21,11 @@ int main(void)
     p.s[i] = 0.8 + 0.4 * tc_uniform();
     p.m[i] = 1;
   }
-  p.x[n - 1] = 5e6; p.y[n - 1] = 1e7; p.z[n - 1] = -1e7;
-  p.s[n - 1] = 1; p.m[n - 1] = 1;
+  p.x[n - 1] = 5e6;
+  p.y[n - 1] = 1e7;
+  p.z[n - 1] = -1e7;
+  p.s[n - 1] = 1;
+  p.m[n - 1] = 1;
   eng_config cfg;
   eng_config_default(&cfg);
   cfg.mat.k_n = 1e4;

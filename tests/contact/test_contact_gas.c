@@ -28,28 +28,35 @@ enum { NSTEP = 3000 };
  * leapfrog's modified energy, O(h^2)) and that average itself (the slow accumulation of
  * what each collision leaves behind). */
 enum { W = 25 };
-static void stats(double frac, long nstep, long every, double *rms, double *fluct,
-                  double *drift, double *emax)
+static void stats(double frac, long nstep, long every, double *rms, double *fluct, double *drift,
+                  double *emax)
 {
   const size_t n = 1001;
   eng_particles p;
   tc_alloc(&p, n);
   tc_rng_state = 7;
-  p.s[0] = 10; p.m[0] = 1; p.fixed[0] = 1;
+  p.s[0] = 10;
+  p.m[0] = 1;
+  p.fixed[0] = 1;
   for (size_t i = 1; i < n; i++) {
     int bad;
     do {
       double r = 11 + 14 * tc_uniform(), ct = 2 * tc_uniform() - 1, ph = 2 * M_PI * tc_uniform();
       double st = sqrt(1 - ct * ct);
-      p.x[i] = r * st * cos(ph); p.y[i] = r * st * sin(ph); p.z[i] = r * ct;
+      p.x[i] = r * st * cos(ph);
+      p.y[i] = r * st * sin(ph);
+      p.z[i] = r * ct;
       bad = 0;
       for (size_t j = 1; j < i; j++) {
         double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j], dz = p.z[i] - p.z[j];
         bad |= dx * dx + dy * dy + dz * dz < 4;
       }
     } while (bad);
-    p.s[i] = 1; p.m[i] = 1;
-    p.vx[i] = tc_uniform() - 0.5; p.vy[i] = tc_uniform() - 0.5; p.vz[i] = tc_uniform() - 0.5;
+    p.s[i] = 1;
+    p.m[i] = 1;
+    p.vx[i] = tc_uniform() - 0.5;
+    p.vy[i] = tc_uniform() - 0.5;
+    p.vz[i] = tc_uniform() - 0.5;
   }
   eng_config cfg;
   eng_config_default(&cfg);
@@ -94,8 +101,10 @@ int main(void)
   double r1, f1, d1, m1, r2, f2, d2, m2;
   stats(1.0 / 20, NSTEP, 10, &r1, &f1, &d1, &m1);
   stats(1.0 / 40, 2 * NSTEP, 20, &r2, &f2, &d2, &m2);
-  printf("# h = t_c/20: rms %.3e, fluctuation %.3e, moving average %.3e, max %.3e\n", r1, f1, d1, m1);
-  printf("# h = t_c/40: rms %.3e, fluctuation %.3e, moving average %.3e, max %.3e\n", r2, f2, d2, m2);
+  printf("# h = t_c/20: rms %.3e, fluctuation %.3e, moving average %.3e, max %.3e\n", r1, f1, d1,
+         m1);
+  printf("# h = t_c/40: rms %.3e, fluctuation %.3e, moving average %.3e, max %.3e\n", r2, f2, d2,
+         m2);
   printf("# ratios: rms %.3f, fluctuation %.3f, moving average %.3f\n", r1 / r2, f1 / f2, d1 / d2);
   check(m1 < 1e-3, "energy error bounded (max %.2e at h = t_c/20)", m1);
   check(f1 / f2 > 3 && f1 / f2 < 5.5, "about 4x smaller at h/2 (fluctuation ratio %.2f)", f1 / f2);

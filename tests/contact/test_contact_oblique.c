@@ -45,8 +45,11 @@ static double impulse(double mu_s, double vx, double eps_s, double *jn, double *
   cfg.mat.mu_s = mu_s;
   cfg.mat.beta = 0; /* no rolling resistance: the derivation of B assumes a free spin */
   const double R = 1000, r = 1, m = 1;
-  p.s[0] = R; p.m[0] = 1e9; p.fixed[0] = 1;
-  p.s[1] = r; p.m[1] = m;
+  p.s[0] = R;
+  p.m[0] = 1e9;
+  p.fixed[0] = 1;
+  p.s[1] = r;
+  p.m[1] = m;
   cfg.h = eng_sim_default_h(&cfg.mat, &p);
   p.z[1] = R + r + 10.5 * cfg.h;
   p.vx[1] = vx;
@@ -73,17 +76,32 @@ static void angmom(void)
   cfg.mat.k_s = 2.0 / 7.0 * 1e6;
   cfg.mat.mu_s = 0.5;
   cfg.mat.beta = 0.5;
-  p.s[0] = 1; p.m[0] = 1;
-  p.s[1] = 1.5; p.m[1] = 2;
-  p.x[0] = -1.2; p.y[0] = 0.3; p.z[0] = 0.1;
-  p.x[1] = 1.25; p.y[1] = -0.4; p.z[1] = 0.2;
-  p.vx[0] = 1; p.vy[0] = 0.2; p.vx[1] = -0.4; p.vz[1] = 0.1;
-  p.wx[0] = 3; p.wy[0] = -2; p.wz[0] = 5; p.wx[1] = -1; p.wy[1] = 4; p.wz[1] = -2;
+  p.s[0] = 1;
+  p.m[0] = 1;
+  p.s[1] = 1.5;
+  p.m[1] = 2;
+  p.x[0] = -1.2;
+  p.y[0] = 0.3;
+  p.z[0] = 0.1;
+  p.x[1] = 1.25;
+  p.y[1] = -0.4;
+  p.z[1] = 0.2;
+  p.vx[0] = 1;
+  p.vy[0] = 0.2;
+  p.vx[1] = -0.4;
+  p.vz[1] = 0.1;
+  p.wx[0] = 3;
+  p.wy[0] = -2;
+  p.wz[0] = 5;
+  p.wx[1] = -1;
+  p.wy[1] = 4;
+  p.wz[1] = -2;
   cfg.h = eng_sim_default_h(&cfg.mat, &p);
   eng_sim *sim = tc_new(&cfg, &p);
   eng_energy e0, e;
   eng_sim_energy(sim, &e0);
-  double L0 = sqrt(e0.l_com[0] * e0.l_com[0] + e0.l_com[1] * e0.l_com[1] + e0.l_com[2] * e0.l_com[2]);
+  double L0 =
+      sqrt(e0.l_com[0] * e0.l_com[0] + e0.l_com[1] * e0.l_com[1] + e0.l_com[2] * e0.l_com[2]);
   double worst = 0;
   size_t maxc = 0;
   for (int s = 0; s < 2000; s++) {

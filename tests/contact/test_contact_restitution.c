@@ -25,7 +25,9 @@
  * so it is checked to fall at least 4x from t_c/25 to t_c/200 (second order gives 64x). */
 #include "tc.h"
 
-typedef struct { double e, tc; } result;
+typedef struct {
+  double e, tc;
+} result;
 
 static result collide(double eps, double h_frac, double phase)
 {
@@ -89,18 +91,20 @@ int main(void)
              "(bound 2 gamma h = %.2e), <duration>/t_c = %.6f\n",
              eps[k], 1 / frac[f], se, ee[f], worst, bound, st);
       check(worst <= 1.1 * bound + 1e-3,
-               "eps %.2f h = t_c/%.0f: every single collision within the phase bound", eps[k],
-               1 / frac[f]);
+            "eps %.2f h = t_c/%.0f: every single collision within the phase bound", eps[k],
+            1 / frac[f]);
     }
     check(ee[1] < 0.01, "eps %.2f: restitution within 1 %% at h = t_c/50 (%.2e)", eps[k], ee[1]);
     check(et[1] < 0.02, "eps %.2f: duration within 2 %% at h = t_c/50 (%.2e)", eps[k], et[1]);
     for (int f = 1; f < 4; f++) {
-      check(ee[f] < ee[f - 1], "eps %.2f: restitution error shrinks t_c/%.0f -> t_c/%.0f",
-               eps[k], 1 / frac[f - 1], 1 / frac[f]);
+      check(ee[f] < ee[f - 1], "eps %.2f: restitution error shrinks t_c/%.0f -> t_c/%.0f", eps[k],
+            1 / frac[f - 1], 1 / frac[f]);
       check(et[f] < 0.02, "eps %.2f: duration within 2 %% at t_c/%.0f", eps[k], 1 / frac[f]);
     }
-    check(et[3] < et[0] / 4, "eps %.2f: duration error falls >= 4x from t_c/25 to t_c/200 "
-             "(%.2e -> %.2e)", eps[k], et[0], et[3]);
+    check(et[3] < et[0] / 4,
+          "eps %.2f: duration error falls >= 4x from t_c/25 to t_c/200 "
+          "(%.2e -> %.2e)",
+          eps[k], et[0], et[3]);
   }
   return check_done();
 }

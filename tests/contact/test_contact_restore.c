@@ -9,12 +9,23 @@ static void copy_particles(eng_particles *dst, const eng_particles *src)
 {
   tc_alloc(dst, src->n);
   size_t n = src->n, b = n * sizeof(double);
-  memcpy(dst->x, src->x, b); memcpy(dst->y, src->y, b); memcpy(dst->z, src->z, b);
-  memcpy(dst->vx, src->vx, b); memcpy(dst->vy, src->vy, b); memcpy(dst->vz, src->vz, b);
-  memcpy(dst->wx, src->wx, b); memcpy(dst->wy, src->wy, b); memcpy(dst->wz, src->wz, b);
-  memcpy(dst->fx, src->fx, b); memcpy(dst->fy, src->fy, b); memcpy(dst->fz, src->fz, b);
-  memcpy(dst->tx, src->tx, b); memcpy(dst->ty, src->ty, b); memcpy(dst->tz, src->tz, b);
-  memcpy(dst->m, src->m, b); memcpy(dst->s, src->s, b);
+  memcpy(dst->x, src->x, b);
+  memcpy(dst->y, src->y, b);
+  memcpy(dst->z, src->z, b);
+  memcpy(dst->vx, src->vx, b);
+  memcpy(dst->vy, src->vy, b);
+  memcpy(dst->vz, src->vz, b);
+  memcpy(dst->wx, src->wx, b);
+  memcpy(dst->wy, src->wy, b);
+  memcpy(dst->wz, src->wz, b);
+  memcpy(dst->fx, src->fx, b);
+  memcpy(dst->fy, src->fy, b);
+  memcpy(dst->fz, src->fz, b);
+  memcpy(dst->tx, src->tx, b);
+  memcpy(dst->ty, src->ty, b);
+  memcpy(dst->tz, src->tz, b);
+  memcpy(dst->m, src->m, b);
+  memcpy(dst->s, src->s, b);
   memcpy(dst->fixed, src->fixed, n);
   memcpy(dst->id, src->id, n * sizeof *src->id);
 }
@@ -55,9 +66,9 @@ int main(void)
   check(st == ENG_OK, "restore at the sync point");
   tc_run(c, 3 * sync);
   check(eng_sim_step_count(c) == eng_sim_step_count(a) && eng_sim_time(c) == eng_sim_time(a),
-           "same step count and time");
+        "same step count and time");
   check(scene_same(eng_sim_particles(a), eng_sim_particles(c)),
-           "restored run is bit-identical to the uninterrupted one");
+        "restored run is bit-identical to the uninterrupted one");
   eng_sim_free(a);
   eng_sim_free(c);
   free(recs);

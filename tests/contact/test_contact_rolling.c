@@ -33,8 +33,7 @@
 
 enum { STEPS_10S = 0 };
 
-static eng_sim *scene(double theta, double beta, double mu_r, double mu_t, double w[3],
-                      int loaded)
+static eng_sim *scene(double theta, double beta, double mu_r, double mu_t, double w[3], int loaded)
 {
   eng_particles p;
   tc_alloc(&p, 2);
@@ -47,11 +46,16 @@ static eng_sim *scene(double theta, double beta, double mu_r, double mu_t, doubl
   cfg.mat.mu_t = mu_t;
   cfg.mat.beta = beta;
   const double R = 1000, r = 1, m = 1, g = 1;
-  p.s[0] = R; p.m[0] = 1e12; p.fixed[0] = 1;
-  p.s[1] = r; p.m[1] = m;
+  p.s[0] = R;
+  p.m[0] = 1e12;
+  p.fixed[0] = 1;
+  p.s[1] = r;
+  p.m[1] = m;
   double x_eq = m * g * cos(theta) / cfg.mat.k_n;
   p.z[1] = R + r - x_eq; /* start at the static normal overlap */
-  p.wx[1] = w[0]; p.wy[1] = w[1]; p.wz[1] = w[2];
+  p.wx[1] = w[0];
+  p.wy[1] = w[1];
+  p.wz[1] = w[2];
   cfg.g[0] = g * sin(theta);
   cfg.g[2] = -g * cos(theta);
   cfg.h = eng_sim_default_h(&cfg.mat, &p);
@@ -72,9 +76,7 @@ static eng_sim *scene(double theta, double beta, double mu_r, double mu_t, doubl
     memset(p.fz, 0, 2 * sizeof(double));
     char err[256];
     eng_status st = eng_sim_restore(sim, &p, 0, 0, &rec, 1, err, sizeof err);
-    if (st) {
-      check_bail("restore: %s", err);
-    }
+    if (st) { check_bail("restore: %s", err); }
   }
   eng_particles_free(&p);
   return sim;
@@ -123,7 +125,7 @@ static void spins(void)
   printf("# mu_R = mu_T = 0: w = (%.6f, %.6f, %.9f)\n", q->wx[b], q->wy[b], q->wz[b]);
   check(fabs(q->wz[b] - 1) < 1e-4, "mu_T = 0: twist spin kept (w_z = %.9f)", q->wz[b]);
   check(fabs(q->wx[b] / (2.0 / 7.0) - 1) < 0.01,
-           "mu_R = 0: rolling spin kept at 2/7 w0 after the slip phase (w_x = %.5f)", q->wx[b]);
+        "mu_R = 0: rolling spin kept at 2/7 w0 after the slip phase (w_x = %.5f)", q->wx[b]);
   eng_sim_free(sim);
 }
 

@@ -32,8 +32,10 @@ int main(void)
     same &= s;
   }
   check(maxc > 50, "the scene has contacts (up to %zu)", maxc);
-  check(same, "AVX-512 and scalar kernels agree bit for bit over 1000 steps (first "
-           "difference at step %ld)", first_bad);
+  check(same,
+        "AVX-512 and scalar kernels agree bit for bit over 1000 steps (first "
+        "difference at step %ld)",
+        first_bad);
   eng_sim_free(a);
   eng_sim_free(b);
   eng_particles_free(&p);

@@ -94,9 +94,7 @@ static eng_sim *pair(double x, double un, double utx, const eng_config *cfg)
   rec.theta_r[1] = 3 * c.mat.mu_r * b * fc / (KN * b * b);
   rec.theta_t = 3 * c.mat.mu_t * c.mat.mu_s * b * fc / (2 * c.mat.k_s * b * b);
   char err[256];
-  if (eng_sim_restore(sim, &p, 0, 0, &rec, 1, err, sizeof err)) {
-    check_bail("restore: %s", err);
-  }
+  if (eng_sim_restore(sim, &p, 0, 0, &rec, 1, err, sizeof err)) { check_bail("restore: %s", err); }
   eng_particles_free(&p);
   /* the kernel's records: predicted velocities set directly, spins zero */
   size_t i1 = tc_find(&sim->p, 1);
@@ -136,9 +134,7 @@ static pair_out readout(const eng_sim *sim)
   o.tq[2] = sim->p.tz[i];
   const eng_contact_rec *recs;
   size_t n = eng_sim_contacts(sim, &recs);
-  if (n != 1) {
-    check_bail("%zu contacts, expected 1", n);
-  }
+  if (n != 1) { check_bail("%zu contacts, expected 1", n); }
   o.rec = recs[0];
   return o;
 }
@@ -157,22 +153,21 @@ static void at_limits(void)
   check(fabs(fc / (KN * x) - 1) < 1e-10, "F_c = k_N x (%.17g)", fc);
   /* id 1 sits at +z: the pair frame is id 0 -> id 1, its M_R and M_T act on id 1 as -M;
    * F_T on id 1 is -k_S S (opposite to the loaded +x spring) */
-  check(close_to(norm3(o.ft), lim), "u_t = 0: |F_T| = mu_S F_c (%.17g vs %.17g)",
-           norm3(o.ft), lim);
+  check(close_to(norm3(o.ft), lim), "u_t = 0: |F_T| = mu_S F_c (%.17g vs %.17g)", norm3(o.ft), lim);
   check(o.ft[0] < 0 && o.ft[1] == 0, "F_T along the spring (%.3g, %.3g)", o.ft[0], o.ft[1]);
-  check(close_to(cfg.mat.k_s * norm3(o.rec.s), lim),
-           "spring truncated: k_S |S| = mu_S F_c (%.17g)", cfg.mat.k_s * norm3(o.rec.s));
+  check(close_to(cfg.mat.k_s * norm3(o.rec.s), lim), "spring truncated: k_S |S| = mu_S F_c (%.17g)",
+        cfg.mat.k_s * norm3(o.rec.s));
   check(close_to(kr * norm3(o.rec.theta_r), mrmax),
-           "rolling angle truncated: k_R |theta_R| = mu_R b F_c (%.17g vs %.17g)",
-           kr * norm3(o.rec.theta_r), mrmax);
+        "rolling angle truncated: k_R |theta_R| = mu_R b F_c (%.17g vs %.17g)",
+        kr * norm3(o.rec.theta_r), mrmax);
   check(close_to(ktw * fabs(o.rec.theta_t), mtmax),
-           "twist truncated: k_Tw |theta_T| = mu_T mu_S b F_c (%.17g vs %.17g)",
-           ktw * fabs(o.rec.theta_t), mtmax);
+        "twist truncated: k_Tw |theta_T| = mu_T mu_S b F_c (%.17g vs %.17g)",
+        ktw * fabs(o.rec.theta_t), mtmax);
   /* torque on id 1: l_n n x F_T (about y) minus M_R (about y) minus M_T (about z) */
   double ln = 1 - x / 2, tq_ft = -ln * o.ft[0];
   check(close_to(fabs(o.tq[2]), mtmax), "|M_T| = mu_T mu_S b F_c (%.17g)", fabs(o.tq[2]));
   check(close_to(fabs(o.tq[1] - tq_ft), mrmax), "|M_R| = mu_R b F_c (%.17g)",
-           fabs(o.tq[1] - tq_ft));
+        fabs(o.tq[1] - tq_ft));
   eng_sim_free(sim);
 
   /* dashpot alone above the limit: u_t along +x with C_S |u_t| = 5 mu_S F_c */
@@ -180,7 +175,7 @@ static void at_limits(void)
   sim = pair(x, 0, 5 * lim / cs, &cfg);
   o = readout(sim);
   check(close_to(norm3(o.ft), lim), "dashpot over the limit: |F_T| = mu_S F_c (%.17g)",
-           norm3(o.ft));
+        norm3(o.ft));
   check(norm3(o.rec.s) == 0, "dashpot over the limit: S = 0 (|S| = %g)", norm3(o.rec.s));
   eng_sim_free(sim);
 
@@ -190,11 +185,10 @@ static void at_limits(void)
   o = readout(sim);
   check(o.fn < 0, "tension: the normal force pulls id 1 back (F_z = %.3g < 0)", o.fn);
   check(norm3(o.ft) == 0 && norm3(o.tq) == 0,
-           "tension: no friction force or torque (|F_T| = %g, |tau| = %g)", norm3(o.ft),
-           norm3(o.tq));
+        "tension: no friction force or torque (|F_T| = %g, |tau| = %g)", norm3(o.ft), norm3(o.tq));
   check(norm3(o.rec.s) == 0 && norm3(o.rec.theta_r) == 0 && o.rec.theta_t == 0,
-           "tension: springs released (%g %g %g)", norm3(o.rec.s), norm3(o.rec.theta_r),
-           o.rec.theta_t);
+        "tension: springs released (%g %g %g)", norm3(o.rec.s), norm3(o.rec.theta_r),
+        o.rec.theta_t);
   eng_sim_free(sim);
 }
 
@@ -272,8 +266,10 @@ static void sliding(void)
   travel(s.sim, 100000, 50000, &v1, &v2, &creep);
   double acc = (v2 - v1) / (50000 * h), want = sin(a) - mu * cos(a);
   printf("# sliding: a = %.6e, Coulomb g (sin a - mu cos a) = %.6e\n", acc, want);
-  check(fabs(acc / want - 1) < 0.02, "tan(a) = 1.1 mu_S: Coulomb acceleration within 2 %% "
-           "(%.4f of it)", acc / want);
+  check(fabs(acc / want - 1) < 0.02,
+        "tan(a) = 1.1 mu_S: Coulomb acceleration within 2 %% "
+        "(%.4f of it)",
+        acc / want);
   eng_sim_free(s.sim);
 }
 
@@ -301,8 +297,10 @@ static void rolling(double beta)
   double acc = (v2 - v1) / (50000 * h);
   double want = (sin(a) - mu_r * b * cos(a) / s.l) / (1 + 0.4 * r * r / (s.l * s.l));
   printf("# rolling beta %.1f: a = %.6e, expected %.6e\n", beta, acc, want);
-  check(fabs(acc / want - 1) < 0.02, "beta %.1f, tan(a) = 1.1 mu_R b/l: rolls with the "
-           "limit moment, acceleration within 2 %% (%.4f of it)", beta, acc / want);
+  check(fabs(acc / want - 1) < 0.02,
+        "beta %.1f, tan(a) = 1.1 mu_R b/l: rolls with the "
+        "limit moment, acceleration within 2 %% (%.4f of it)",
+        beta, acc / want);
   eng_sim_free(s.sim);
 }
 
@@ -322,9 +320,9 @@ static void projection(void)
   p.m[1] = 1;
   double x = 1.0 / KN;
   p.x[1] = R + r - x;
-  p.vy[1] = 1;  /* round the big sphere */
-  p.wx[1] = 1;  /* twisting about the normal (x at the start) */
-  p.wz[1] = 1;  /* rolling without slipping: w x (-r x) = -v */
+  p.vy[1] = 1; /* round the big sphere */
+  p.wx[1] = 1; /* twisting about the normal (x at the start) */
+  p.wz[1] = 1; /* rolling without slipping: w x (-r x) = -v */
   cfg.central_pull = 1;
   cfg.h = eng_sim_default_h(&cfg.mat, &p);
   eng_sim *sim = tc_new(&cfg, &p);
@@ -336,18 +334,18 @@ static void projection(void)
     const eng_contact_rec *rec;
     if (eng_sim_contacts(sim, &rec) != 1) continue;
     nc++;
-    double sl = norm3(rec->s), sn = rec->s[0] * rec->n_old[0] + rec->s[1] * rec->n_old[1] +
-                                    rec->s[2] * rec->n_old[2];
+    double sl = norm3(rec->s),
+           sn = rec->s[0] * rec->n_old[0] + rec->s[1] * rec->n_old[1] + rec->s[2] * rec->n_old[2];
     if (sl < smin) smin = sl;
     if (sl > 0 && fabs(sn) / sl > worst) worst = fabs(sn) / sl;
   }
   const eng_particles *q = eng_sim_particles(sim);
   size_t b = tc_find(q, 1);
   double turned = atan2(q->y[b], q->x[b]);
-  printf("# projection: normal turned %.3f rad, min |S| %.3e, max |S.n|/|S| %.3e\n", turned,
-         smin, worst);
+  printf("# projection: normal turned %.3f rad, min |S| %.3e, max |S.n|/|S| %.3e\n", turned, smin,
+         worst);
   check(nc == 3000 && smin > 0 && turned > 0.1,
-           "the contact lasts, S is loaded and n turns (%ld samples, %.2f rad)", nc, turned);
+        "the contact lasts, S is loaded and n turns (%ld samples, %.2f rad)", nc, turned);
   check(worst < 1e-13, "|S.n| / |S| stays at round-off (%.2e)", worst);
   eng_sim_free(sim);
 }

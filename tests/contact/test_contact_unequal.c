@@ -19,8 +19,14 @@ static double run(double phase, double *pdrift)
   double mu = ma * mb / (ma + mb), le = log(eps), tc = sqrt(mu * (M_PI * M_PI + le * le) / k);
   cfg.h = tc / 50;
   double gap = (va - vb) * (10 + phase) * cfg.h;
-  p.m[0] = ma; p.s[0] = ra; p.x[0] = -ra - gap / 2; p.vx[0] = va;
-  p.m[1] = mb; p.s[1] = rb; p.x[1] = rb + gap / 2; p.vx[1] = vb;
+  p.m[0] = ma;
+  p.s[0] = ra;
+  p.x[0] = -ra - gap / 2;
+  p.vx[0] = va;
+  p.m[1] = mb;
+  p.s[1] = rb;
+  p.x[1] = rb + gap / 2;
+  p.vx[1] = vb;
   p.y[0] = p.y[1] = 0.25; /* off the axes: rounding in all components */
   eng_sim *sim = tc_new(&cfg, &p);
   const eng_particles *q = eng_sim_particles(sim);

@@ -13,7 +13,8 @@
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
-static void request(const char *line) {
+static void request(const char *line)
+{
   cJSON *j = cJSON_Parse(line);
   const cJSON *t = j ? cJSON_GetObjectItemCaseSensitive(j, "type") : NULL;
   if (cJSON_IsString(t) && strcmp(t->valuestring, "job") == 0) {
@@ -27,7 +28,8 @@ static void request(const char *line) {
   cJSON_Delete(j);
 }
 
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
   if (size > 1 << 20) return 0;
   int fd = memfd_create("fuzz_protocol", MFD_CLOEXEC);
   if (fd < 0) return 0;

@@ -10,7 +10,8 @@
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 static int count(void *ud, int ncol, const char *const *names, const char *const *vals,
-                 const int *types) {
+                 const int *types)
+{
   (void)names;
   (void)types;
   for (int i = 0; i < ncol; i++)
@@ -20,7 +21,8 @@ static int count(void *ud, int ncol, const char *const *names, const char *const
 
 static db *g_db;
 
-int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
   if (size > 1 << 20) return 0;
   char *line = malloc(size + 1);
   if (!line) return 0;

@@ -34,9 +34,14 @@ static double r50(const eng_particles *p)
 {
   double cx = 0, cy = 0, cz = 0, m = 0, r[NP];
   for (size_t i = 0; i < p->n; i++) {
-    cx += p->m[i] * p->x[i]; cy += p->m[i] * p->y[i]; cz += p->m[i] * p->z[i]; m += p->m[i];
+    cx += p->m[i] * p->x[i];
+    cy += p->m[i] * p->y[i];
+    cz += p->m[i] * p->z[i];
+    m += p->m[i];
   }
-  cx /= m; cy /= m; cz /= m;
+  cx /= m;
+  cy /= m;
+  cz /= m;
   for (size_t i = 0; i < p->n; i++) {
     double dx = p->x[i] - cx, dy = p->y[i] - cy, dz = p->z[i] - cz;
     r[i] = sqrt(dx * dx + dy * dy + dz * dz);
@@ -63,7 +68,7 @@ int main(void)
   c.mat.mu_t = 0.0;
   c.skin = 30.0;
   double mu = 0.5 * p.m[0], le = log(c.mat.eps_n);
-  c.mat.k_n = mu * (M_PI * M_PI + le * le) / (tc * tc);   /* docs/design.md section 7: t_c */
+  c.mat.k_n = mu * (M_PI * M_PI + le * le) / (tc * tc); /* docs/design.md section 7: t_c */
   c.mat.k_s = 2.0 / 7.0 * c.mat.k_n;
   c.h = h;
   c.gravity = ENG_GRAVITY_TREE;
@@ -80,12 +85,16 @@ int main(void)
     st = eng_sim_run(sim, c.grav_every, NULL, 0, NULL, err, sizeof err);
     if (st != ENG_OK) break;
     double r = r50(eng_sim_particles(sim));
-    if (r < rmin) { rmin = r; tmin = eng_sim_time(sim); }
+    if (r < rmin) {
+      rmin = r;
+      tmin = eng_sim_time(sim);
+    }
   }
   CHECK(st == ENG_OK, "collapse integrated to 1.2 t_ff (%s)", st == ENG_OK ? "ok" : err);
   printf("# r50: %.0f m -> min %.1f m at t = %.3f t_ff (%ld steps, max overlap %.3f, "
-         "%zu contacts now)\n", r0, rmin, tmin / t_ff, eng_sim_step_count(sim),
-         eng_sim_max_overlap(sim), eng_sim_contact_count(sim));
+         "%zu contacts now)\n",
+         r0, rmin, tmin / t_ff, eng_sim_step_count(sim), eng_sim_max_overlap(sim),
+         eng_sim_contact_count(sim));
   CHECK(fabs(tmin / t_ff - 1.0) < 0.1, "first maximum compression at %.3f t_ff, within 10 %%",
         tmin / t_ff);
   CHECK(rmin < 0.3 * r0, "the sphere did collapse (r50 %.0f -> %.0f m)", r0, rmin);

@@ -29,19 +29,34 @@ int main(void)
   eng_config c = cfg_tree();
   const double thetas[] = {0.0, -0.5, 1.6, NAN, INFINITY};
   const char *tn[] = {"theta = 0", "theta = -0.5", "theta = 1.6", "theta = NaN", "theta = inf"};
-  for (int k = 0; k < 5; k++) { c = cfg_tree(); c.theta = thetas[k]; expect_cfg(c, "theta", tn[k]); }
+  for (int k = 0; k < 5; k++) {
+    c = cfg_tree();
+    c.theta = thetas[k];
+    expect_cfg(c, "theta", tn[k]);
+  }
   const double gs[] = {0.0, -1.0, NAN, INFINITY};
   const char *gn[] = {"G = 0", "G = -1", "G = NaN", "G = inf"};
-  for (int k = 0; k < 4; k++) { c = cfg_tree(); c.G = gs[k]; expect_cfg(c, "G", gn[k]); }
-  c = cfg_tree(); c.gravity = ENG_GRAVITY_DIRECT; c.G = NAN; expect_cfg(c, "G", "direct, G = NaN");
-  c = cfg_tree(); c.gravity = (eng_gravity_kind)7; expect_cfg(c, "gravity", "gravity kind 7");
+  for (int k = 0; k < 4; k++) {
+    c = cfg_tree();
+    c.G = gs[k];
+    expect_cfg(c, "G", gn[k]);
+  }
+  c = cfg_tree();
+  c.gravity = ENG_GRAVITY_DIRECT;
+  c.G = NAN;
+  expect_cfg(c, "G", "direct, G = NaN");
+  c = cfg_tree();
+  c.gravity = (eng_gravity_kind)7;
+  expect_cfg(c, "gravity", "gravity kind 7");
 
   char err[256];
   c = cfg_tree();
   CHECK(eng_gravity_check(&c, err, sizeof err) == ENG_OK, "theta 0.5, G = ENG_G accepted");
   c.theta = 1.5;
   CHECK(eng_gravity_check(&c, err, sizeof err) == ENG_OK, "theta = 1.5 (the limit) accepted");
-  c.gravity = ENG_GRAVITY_OFF; c.G = NAN; c.theta = NAN;
+  c.gravity = ENG_GRAVITY_OFF;
+  c.G = NAN;
+  c.theta = NAN;
   CHECK(eng_gravity_check(&c, err, sizeof err) == ENG_OK, "gravity off ignores G and theta");
 
   eng_particles p;
@@ -57,8 +72,12 @@ int main(void)
   st = eng_gravity_direct(&p, 0.0, ax, ay, az, &w, err, sizeof err);
   CHECK(st == ENG_ERR_CONFIG && strstr(err, "G"), "direct, G = 0: %s", err);
 
-  struct { double *arr; double v; const char *name; } bad[] = {
-    {p.x, NAN, "x"}, {p.z, INFINITY, "z"}, {p.m, -1.0, "m"}, {p.s, 0.0, "s"}, {p.s, NAN, "s"}};
+  struct {
+    double *arr;
+    double v;
+    const char *name;
+  } bad[] = {
+      {p.x, NAN, "x"}, {p.z, INFINITY, "z"}, {p.m, -1.0, "m"}, {p.s, 0.0, "s"}, {p.s, NAN, "s"}};
   for (int k = 0; k < 5; k++) {
     double keep = bad[k].arr[7];
     bad[k].arr[7] = bad[k].v;
@@ -66,8 +85,8 @@ int main(void)
     int okd = st == ENG_ERR_NUMERICAL && strstr(err, "particle 7") && strstr(err, bad[k].name);
     st = eng_tree_build(t, &p, err, sizeof err);
     int okt = st == ENG_ERR_NUMERICAL && strstr(err, "particle 7") && strstr(err, bad[k].name);
-    CHECK(okd && okt, "particle 7 %s = %g rejected by direct and tree: %s", bad[k].name,
-          bad[k].v, err);
+    CHECK(okd && okt, "particle 7 %s = %g rejected by direct and tree: %s", bad[k].name, bad[k].v,
+          err);
     bad[k].arr[7] = keep;
   }
   eng_tree_free(t);

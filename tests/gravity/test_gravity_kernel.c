@@ -66,7 +66,9 @@ int main(void)
   const double ds[] = {2.5, 1.2};
   for (int k = 0; k < 2; k++) {
     double d = ds[k] * s;
-    p.x[1] = d; p.m[0] = p.m[1] = m; p.s[0] = p.s[1] = s;
+    p.x[1] = d;
+    p.m[0] = p.m[1] = m;
+    p.s[0] = p.s[1] = s;
     double ax[2], ay[2], az[2], w, tx[2], ty[2], tz[2], wt;
     char err[200];
     eng_gravity_direct(&p, G, ax, ay, az, &w, err, sizeof err);
@@ -75,11 +77,10 @@ int main(void)
     double a = G * m * fac * d;
     if (k == 0) CHECK(close_rel(a, G * m / (d * d), 1e-15), "d = 2.5 s: kernel is G m / d^2");
     CHECK(close_rel(ax[0], a, 1e-14) && close_rel(ax[1], -a, 1e-14) && ay[0] == 0.0 &&
-          close_rel(w, G * m * m * pot, 1e-14),
+              close_rel(w, G * m * m * pot, 1e-14),
           "direct, d = %.1f s: a = %.6e, W = %.6e", ds[k], ax[0], w);
     double tt = fmax(1e-14, 32.0 * 8.0 * eng_tree_kernel_eps());
-    CHECK(close_rel(tx[0], a, tt) && close_rel(tx[1], -a, tt) &&
-          close_rel(wt, G * m * m * pot, tt),
+    CHECK(close_rel(tx[0], a, tt) && close_rel(tx[1], -a, tt) && close_rel(wt, G * m * m * pot, tt),
           "tree, d = %.1f s: a = %.6e, W = %.6e", ds[k], tx[0], wt);
   }
   check_particles_free(&p);

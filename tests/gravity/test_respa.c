@@ -34,7 +34,8 @@ static void cloud(eng_particles *p, size_t n, double R, double s, double rho, do
   uint64_t st = seed;
   for (size_t i = 0; i < n; i++) {
     for (;;) {
-      double x = 2 * check_uniform(&st) - 1, y = 2 * check_uniform(&st) - 1, z = 2 * check_uniform(&st) - 1;
+      double x = 2 * check_uniform(&st) - 1, y = 2 * check_uniform(&st) - 1,
+             z = 2 * check_uniform(&st) - 1;
       if (x * x + y * y + z * z > 1) continue;
       int clash = 0;
       for (size_t j = 0; j < i && !clash; j++) {
@@ -42,7 +43,9 @@ static void cloud(eng_particles *p, size_t n, double R, double s, double rho, do
         clash = dx * dx + dy * dy + dz * dz < mind * mind;
       }
       if (clash) continue;
-      p->x[i] = R * x; p->y[i] = R * y; p->z[i] = R * z;
+      p->x[i] = R * x;
+      p->y[i] = R * y;
+      p->z[i] = R * z;
       break;
     }
     p->s[i] = s;
@@ -54,9 +57,14 @@ static eng_config config(double h, int K, double k_n, double G)
 {
   eng_config c;
   eng_config_default(&c);
-  c.mat.k_n = k_n; c.mat.k_s = 2.0 / 7.0 * k_n;
-  c.mat.eps_n = 1.0; c.mat.eps_s = 1.0;
-  c.mat.mu_s = 0.0; c.mat.mu_r = 0.0; c.mat.mu_t = 0.0; c.mat.beta = 0.0;
+  c.mat.k_n = k_n;
+  c.mat.k_s = 2.0 / 7.0 * k_n;
+  c.mat.eps_n = 1.0;
+  c.mat.eps_s = 1.0;
+  c.mat.mu_s = 0.0;
+  c.mat.mu_r = 0.0;
+  c.mat.mu_t = 0.0;
+  c.mat.beta = 0.0;
   c.h = h;
   c.gravity = ENG_GRAVITY_DIRECT;
   c.G = G;
@@ -77,21 +85,39 @@ static int part_a(void)
     c.sort_every = 1000000;
     eng_sim *sim;
     eng_status st = eng_sim_new(&sim, &c, &p, err, sizeof err);
-    if (st != ENG_OK) { CHECK(0, "sim created: %s", err); return 1; }
+    if (st != ENG_OK) {
+      CHECK(0, "sim created: %s", err);
+      return 1;
+    }
     /* reference from the sim's own (sorted) initial state */
     eng_particles r;
     const eng_particles *sp = eng_sim_particles(sim);
     r = check_particles(NA);
-    memcpy(r.x, sp->x, NA * sizeof(double)); memcpy(r.y, sp->y, NA * sizeof(double));
-    memcpy(r.z, sp->z, NA * sizeof(double)); memcpy(r.m, sp->m, NA * sizeof(double));
-    memcpy(r.s, sp->s, NA * sizeof(double)); memcpy(r.id, sp->id, NA * sizeof(uint64_t));
+    memcpy(r.x, sp->x, NA * sizeof(double));
+    memcpy(r.y, sp->y, NA * sizeof(double));
+    memcpy(r.z, sp->z, NA * sizeof(double));
+    memcpy(r.m, sp->m, NA * sizeof(double));
+    memcpy(r.s, sp->s, NA * sizeof(double));
+    memcpy(r.id, sp->id, NA * sizeof(uint64_t));
     double ax[NA], ay[NA], az[NA], hh = 0.5 * c.h;
     eng_gravity_direct(&r, G, ax, ay, az, NULL, err, sizeof err);
     for (int k = 0; k < 300; k++) {
-      for (size_t i = 0; i < NA; i++) { r.vx[i] += hh * ax[i]; r.vy[i] += hh * ay[i]; r.vz[i] += hh * az[i]; }
-      for (size_t i = 0; i < NA; i++) { r.x[i] += c.h * r.vx[i]; r.y[i] += c.h * r.vy[i]; r.z[i] += c.h * r.vz[i]; }
+      for (size_t i = 0; i < NA; i++) {
+        r.vx[i] += hh * ax[i];
+        r.vy[i] += hh * ay[i];
+        r.vz[i] += hh * az[i];
+      }
+      for (size_t i = 0; i < NA; i++) {
+        r.x[i] += c.h * r.vx[i];
+        r.y[i] += c.h * r.vy[i];
+        r.z[i] += c.h * r.vz[i];
+      }
       eng_gravity_direct(&r, G, ax, ay, az, NULL, err, sizeof err);
-      for (size_t i = 0; i < NA; i++) { r.vx[i] += hh * ax[i]; r.vy[i] += hh * ay[i]; r.vz[i] += hh * az[i]; }
+      for (size_t i = 0; i < NA; i++) {
+        r.vx[i] += hh * ax[i];
+        r.vy[i] += hh * ay[i];
+        r.vz[i] += hh * az[i];
+      }
     }
     st = eng_sim_run(sim, 300, NULL, 0, NULL, err, sizeof err);
     sp = eng_sim_particles(sim);
@@ -121,14 +147,18 @@ static int part_a(void)
 }
 
 /* Max |E - E0|/|W0| over the first and second halves of T. */
-static void energy_run(const eng_particles *p, double h, int K, double k_n, double G,
-                       double T, double *e1, double *e2)
+static void energy_run(const eng_particles *p, double h, int K, double k_n, double G, double T,
+                       double *e1, double *e2)
 {
   char err[256];
   eng_config c = config(h, K, k_n, G);
   eng_sim *sim;
   eng_status st = eng_sim_new(&sim, &c, p, err, sizeof err);
-  if (st != ENG_OK) { CHECK(0, "sim created: %s", err); *e1 = *e2 = INFINITY; return; }
+  if (st != ENG_OK) {
+    CHECK(0, "sim created: %s", err);
+    *e1 = *e2 = INFINITY;
+    return;
+  }
   eng_energy e;
   eng_sim_energy(sim, &e);
   double E0 = e.total, W0 = fabs(e.grav);
@@ -136,13 +166,21 @@ static void energy_run(const eng_particles *p, double h, int K, double k_n, doub
   *e1 = *e2 = 0.0;
   for (long b = 1; b <= nblocks; b++) {
     st = eng_sim_run(sim, K, NULL, 0, NULL, err, sizeof err);
-    if (st != ENG_OK) { CHECK(0, "run: %s", err); *e1 = *e2 = INFINITY; break; }
+    if (st != ENG_OK) {
+      CHECK(0, "run: %s", err);
+      *e1 = *e2 = INFINITY;
+      break;
+    }
     eng_sim_energy(sim, &e);
     double de = fabs(e.total - E0) / W0;
-    if (2 * b <= nblocks) *e1 = fmax(*e1, de); else *e2 = fmax(*e2, de);
+    if (2 * b <= nblocks)
+      *e1 = fmax(*e1, de);
+    else
+      *e2 = fmax(*e2, de);
   }
   printf("# h = %.3f s, K = %d: max |dE|/|W0| %.2e (first t_dyn), %.2e (second), "
-         "max overlap %.3f\n", h, K, *e1, *e2, eng_sim_max_overlap(sim));
+         "max overlap %.3f\n",
+         h, K, *e1, *e2, eng_sim_max_overlap(sim));
   eng_sim_free(sim);
 }
 
@@ -159,7 +197,9 @@ static void hcp_ball(eng_particles *p, double R, double r, double rho)
         double x = i * dx + (((j + k) % 2 + 2) % 2) * dx / 2;
         double y = j * dy + ((k % 2 + 2) % 2) * dy / 3, z = k * dz;
         if (sqrt(x * x + y * y + z * z) + r > R) continue;
-        p->x[n] = x; p->y[n] = y; p->z[n] = z;
+        p->x[n] = x;
+        p->y[n] = y;
+        p->z[n] = z;
         p->s[n] = r;
         p->m[n] = rho * 4.0 / 3.0 * M_PI * r * r * r;
         n++;
@@ -175,17 +215,18 @@ static void part_b(void)
   double M = 0.0;
   for (size_t i = 0; i < p.n; i++) M += p.m[i];
   double mu = 0.5 * p.m[0];
-  double k_n = M_PI * M_PI * mu / (t_c * t_c);   /* t_c = pi sqrt(mu/k) for eps = 1 */
+  double k_n = M_PI * M_PI * mu / (t_c * t_c); /* t_c = pi sqrt(mu/k) for eps = 1 */
   double G = R * R * R / (M * t_dyn * t_dyn);
   printf("# HCP ball: N = %zu, G = %.3e, k_n = %.3e N/m\n", p.n, G, k_n);
   double h = t_c / 30.0, a1, a2, b1, b2;
   energy_run(&p, h, 10, k_n, G, 2.0 * t_dyn, &a1, &a2);
   energy_run(&p, 0.5 * h, 10, k_n, G, 2.0 * t_dyn, &b1, &b2);
   double ea = fmax(a1, a2), eb = fmax(b1, b2);
-  CHECK(eb < 0.5 * ea, "K = 10: energy error shrinks with h: %.2e (h/2) < 0.5 x %.2e (h)",
-        eb, ea);
-  CHECK(a2 < 2.0 * a1 && b2 < 2.0 * b1, "K = 10: bounded, no secular drift (second/first "
-        "half %.2f and %.2f < 2)", a2 / a1, b2 / b1);
+  CHECK(eb < 0.5 * ea, "K = 10: energy error shrinks with h: %.2e (h/2) < 0.5 x %.2e (h)", eb, ea);
+  CHECK(a2 < 2.0 * a1 && b2 < 2.0 * b1,
+        "K = 10: bounded, no secular drift (second/first "
+        "half %.2f and %.2f < 2)",
+        a2 / a1, b2 / b1);
   check_particles_free(&p);
 }
 

@@ -82,8 +82,8 @@ int main(void)
   CHECK(ss.refits == 2, "scrambled particles: refitted first (policy acts after a walk)");
   eng_slow_accel(s, &p, 0.0, ax, ay, az, err, sizeof err);
   eng_slow_get_stats(s, &ss);
-  CHECK(ss.builds == b0 + 1, "after a costly refit the next call rebuilds (builds %ld -> %ld)",
-        b0, ss.builds);
+  CHECK(ss.builds == b0 + 1, "after a costly refit the next call rebuilds (builds %ld -> %ld)", b0,
+        ss.builds);
   eng_slow_free(s);
 
   /* reproducibility across an invalidation */
@@ -128,15 +128,21 @@ int main(void)
 
   c = cfg_of(ENG_GRAVITY_OFF);
   c.tide = 1;
-  c.orbit.gm = 3.986e14; c.orbit.q = 1.1 * 6.378e6; c.orbit.e = 1.5; c.orbit.t_peri = 0.0;
+  c.orbit.gm = 3.986e14;
+  c.orbit.q = 1.1 * 6.378e6;
+  c.orbit.e = 1.5;
+  c.orbit.t_peri = 0.0;
   st = eng_slow_new(&s, &c, N, err, sizeof err);
   CHECK(st == ENG_OK, "tide-only slow forces created (%s)", st == ENG_OK ? "ok" : err);
   eng_slow_accel(s, &p, -3600.0, ax, ay, az, err, sizeof err);
-  memset(bx, 0, sizeof bx); memset(by, 0, sizeof by); memset(bz, 0, sizeof bz);
+  memset(bx, 0, sizeof bx);
+  memset(by, 0, sizeof by);
+  memset(bz, 0, sizeof bz);
   eng_tide_accel(&c.orbit, -3600.0, &p, bx, by, bz);
   CHECK(same(N) && eng_slow_potential(s) == 0.0, "OFF + tide is the tide alone, bit for bit");
   eng_slow_free(s);
-  c.tide = 1; c.orbit.q = -1.0;
+  c.tide = 1;
+  c.orbit.q = -1.0;
   st = eng_slow_new(&s, &c, N, err, sizeof err);
   CHECK(st == ENG_ERR_CONFIG && strstr(err, "orbit"), "bad orbit with the tide on: %s", err);
 

@@ -77,12 +77,16 @@ int main(void)
   }
   double sdm = sd / sqrt((double)reps);
   double cont = ratio / (1.0 - 1.0 / n1);
-  printf("# N = %zu, %d spheres: W/W0 = %.5f, expected %.5f +- %.5f (continuum %.5f)\n",
-         n1, reps, mean, ratio, sdm, cont);
-  CHECK(fabs(mean - ratio) < 4.0 * sdm, "N = 100: mean W/W0 %.5f = (1 - 1/N)(soft) %.5f "
-        "within 4 sd (%.1e)", mean, ratio, 4.0 * sdm);
-  CHECK(fabs(mean - cont) > 4.0 * sdm, "N = 100: the 1/N deficit is resolved (%.1f sd "
-        "from the continuum value)", fabs(mean - cont) / sdm);
+  printf("# N = %zu, %d spheres: W/W0 = %.5f, expected %.5f +- %.5f (continuum %.5f)\n", n1, reps,
+         mean, ratio, sdm, cont);
+  CHECK(fabs(mean - ratio) < 4.0 * sdm,
+        "N = 100: mean W/W0 %.5f = (1 - 1/N)(soft) %.5f "
+        "within 4 sd (%.1e)",
+        mean, ratio, 4.0 * sdm);
+  CHECK(fabs(mean - cont) > 4.0 * sdm,
+        "N = 100: the 1/N deficit is resolved (%.1f sd "
+        "from the continuum value)",
+        fabs(mean - cont) / sdm);
 
   /* (b) */
   const size_t n2 = 10000;
@@ -94,9 +98,11 @@ int main(void)
   eng_status st = eng_gravity_tree(&p, G, 0.5, ax, ay, az, &w, err, sizeof err);
   double tol = 4.0 * sd + 1e-3;
   printf("# N = %zu tree: W/W0 = %.5f, expected %.5f (sd %.1e)\n", n2, w / W0, ratio, sd);
-  CHECK(st == ENG_OK && fabs(w / W0 - ratio) < tol,
-        "N = 1e4, tree: W/W0 %.5f = %.5f within %.1e", w / W0, ratio, tol);
+  CHECK(st == ENG_OK && fabs(w / W0 - ratio) < tol, "N = 1e4, tree: W/W0 %.5f = %.5f within %.1e",
+        w / W0, ratio, tol);
   check_particles_free(&p);
-  free(ax); free(ay); free(az);
+  free(ax);
+  free(ay);
+  free(az);
   return check_done();
 }

@@ -24,7 +24,9 @@ static double momentum(size_t n, const double *m, const double *ax, const double
 {
   double px = 0.0, py = 0.0, pz = 0.0, s = 0.0;
   for (size_t i = 0; i < n; i++) {
-    px += m[i] * ax[i]; py += m[i] * ay[i]; pz += m[i] * az[i];
+    px += m[i] * ax[i];
+    py += m[i] * ay[i];
+    pz += m[i] * az[i];
     s += m[i] * sqrt(ax[i] * ax[i] + ay[i] * ay[i] + az[i] * az[i]);
   }
   return sqrt(px * px + py * py + pz * pz) / s;
@@ -54,12 +56,14 @@ int main(void)
   st = eng_tree_accel(t, &p, G, 0.01, tx, ty, tz, &wt, err, sizeof err);
   double e0 = check_rms_rel(n, tx, ty, tz, dx, dy, dz);
   double tol0 = fmax(50.0 * eng_tree_kernel_eps(), 1e-12);
-  CHECK(st == ENG_OK && e0 < tol0, "theta = 0.01: pure pair sum, rms rel err %.2e < %.1e",
-        e0, tol0);
+  CHECK(st == ENG_OK && e0 < tol0, "theta = 0.01: pure pair sum, rms rel err %.2e < %.1e", e0,
+        tol0);
   /* W: all terms negative, no cancellation: ~4 eps */
   double tolw = fmax(10.0 * eng_tree_kernel_eps(), 1e-12);
-  CHECK(fabs(wt - wd) < tolw * fabs(wd), "theta = 0.01: W tree %.15e = W direct %.15e "
-        "(rel %.1e < %.1e)", wt, wd, fabs(wt - wd) / fabs(wd), tolw);
+  CHECK(fabs(wt - wd) < tolw * fabs(wd),
+        "theta = 0.01: W tree %.15e = W direct %.15e "
+        "(rel %.1e < %.1e)",
+        wt, wd, fabs(wt - wd) / fabs(wd), tolw);
 
   const double thetas[] = {0.3, 0.5, 0.7, 0.9};
   double e[4];
@@ -69,8 +73,9 @@ int main(void)
     eng_tree_stats ts;
     eng_tree_get_stats(t, &ts);
     printf("# theta %.1f: rms rel err %.3e, momentum drift %.2e, W rel err %.2e, "
-           "p2p %.0f m2p %.0f per particle\n", thetas[k], e[k], momentum(n, p.m, tx, ty, tz),
-           fabs(wt - wd) / fabs(wd), ts.p2p_per_particle, ts.m2p_per_particle);
+           "p2p %.0f m2p %.0f per particle\n",
+           thetas[k], e[k], momentum(n, p.m, tx, ty, tz), fabs(wt - wd) / fabs(wd),
+           ts.p2p_per_particle, ts.m2p_per_particle);
     CHECK(st == ENG_OK, "theta = %.1f evaluates", thetas[k]);
   }
   CHECK(e[1] < 2e-3, "theta = 0.5: rms relative error %.3e < 2e-3", e[1]);
@@ -82,7 +87,8 @@ int main(void)
    * (both < 2e-3 at theta 0.5; same rule, so same order). */
   uint64_t rs = 99;
   for (size_t i = 0; i < n; i++) {
-    p.x[i] += 10.0 * (check_uniform(&rs) - 0.5); p.y[i] += 10.0 * (check_uniform(&rs) - 0.5);
+    p.x[i] += 10.0 * (check_uniform(&rs) - 0.5);
+    p.y[i] += 10.0 * (check_uniform(&rs) - 0.5);
     p.z[i] += 10.0 * (check_uniform(&rs) - 0.5);
   }
   eng_gravity_direct(&p, G, dx, dy, dz, NULL, err, sizeof err);
@@ -104,13 +110,22 @@ int main(void)
   st = eng_tree_build(t, &p, err, sizeof err);
   if (st == ENG_OK) st = eng_tree_accel(t, &p, G, 0.5, tx, ty, tz, NULL, err, sizeof err);
   double es = check_rms_rel(p.n, tx, ty, tz, dx, dy, dz);
-  CHECK(st == ENG_OK && es < 2e-3, "strung-out fragments (1e4 km, 1e6 km): rms rel err "
-        "%.3e < 2e-3", es);
-  CHECK(fabs(tx[3000] / dx[3000] - 1.0) < 1e-3, "the particle at 1e6 km: a = %.6e "
-        "(direct %.6e)", tx[3000], dx[3000]);
+  CHECK(st == ENG_OK && es < 2e-3,
+        "strung-out fragments (1e4 km, 1e6 km): rms rel err "
+        "%.3e < 2e-3",
+        es);
+  CHECK(fabs(tx[3000] / dx[3000] - 1.0) < 1e-3,
+        "the particle at 1e6 km: a = %.6e "
+        "(direct %.6e)",
+        tx[3000], dx[3000]);
 
   eng_tree_free(t);
-  free(dx); free(dy); free(dz); free(tx); free(ty); free(tz);
+  free(dx);
+  free(dy);
+  free(dz);
+  free(tx);
+  free(ty);
+  free(tz);
   check_particles_free(&p);
   return check_done();
 }

@@ -12,7 +12,7 @@
 #include <string.h>
 
 #define BS_MAXDIM 6
-#define BS_KMAX 10
+#define BS_KMAX   10
 
 typedef void (*bs_rhs)(long double t, const long double *y, long double *dy, void *user);
 
@@ -21,12 +21,16 @@ static void bs_midpoint(bs_rhs f, void *u, int dim, long double t, const long do
 {
   long double h = H / n, z0[BS_MAXDIM], z1[BS_MAXDIM], dy[BS_MAXDIM];
   f(t, y, dy, u);
-  for (int i = 0; i < dim; i++) { z0[i] = y[i]; z1[i] = y[i] + h * dy[i]; }
+  for (int i = 0; i < dim; i++) {
+    z0[i] = y[i];
+    z1[i] = y[i] + h * dy[i];
+  }
   for (int m = 1; m < n; m++) {
     f(t + m * h, z1, dy, u);
     for (int i = 0; i < dim; i++) {
       long double z2 = z0[i] + 2.0L * h * dy[i];
-      z0[i] = z1[i]; z1[i] = z2;
+      z0[i] = z1[i];
+      z1[i] = z2;
     }
   }
   f(t + H, z1, dy, u);
@@ -34,15 +38,16 @@ static void bs_midpoint(bs_rhs f, void *u, int dim, long double t, const long do
 }
 
 /* One extrapolated step; returns 1 and writes y(t+H) into yout when converged. */
-static int bs_step(bs_rhs f, void *u, int dim, long double t, const long double *y,
-                   long double H, long double tol, long double *yout)
+static int bs_step(bs_rhs f, void *u, int dim, long double t, const long double *y, long double H,
+                   long double tol, long double *yout)
 {
   long double T[BS_KMAX][BS_MAXDIM];
   /* error relative to the size of each 3-vector (position, velocity), so that neither
    * block's accuracy depends on the units of the other */
   long double scale[BS_MAXDIM / 3 + 1] = {0.0L};
   for (int i = 0; i < dim; i++) scale[i / 3] = fmaxl(scale[i / 3], fabsl(y[i]));
-  for (int b = 0; b <= BS_MAXDIM / 3; b++) if (scale[b] == 0.0L) scale[b] = 1.0L;
+  for (int b = 0; b <= BS_MAXDIM / 3; b++)
+    if (scale[b] == 0.0L) scale[b] = 1.0L;
   for (int k = 0; k < BS_KMAX; k++) {
     int nk = 2 * (k + 1);
     bs_midpoint(f, u, dim, t, y, H, nk, T[k]);
@@ -54,8 +59,7 @@ static int bs_step(bs_rhs f, void *u, int dim, long double t, const long double 
     }
     if (k >= 2) {
       long double errk = 0.0L;
-      for (int i = 0; i < dim; i++)
-        errk = fmaxl(errk, fabsl(T[0][i] - T[1][i]) / scale[i / 3]);
+      for (int i = 0; i < dim; i++) errk = fmaxl(errk, fabsl(T[0][i] - T[1][i]) / scale[i / 3]);
       if (errk <= tol) {
         memcpy(yout, T[0], (size_t)dim * sizeof *yout);
         return 1;
@@ -67,8 +71,8 @@ static int bs_step(bs_rhs f, void *u, int dim, long double t, const long double 
 
 /* Integrates from t0 to t1 (either direction) with relative tolerance tol per step,
  * starting with step guess *H (updated). Returns the number of steps, -1 on failure. */
-static long bs_integrate(bs_rhs f, void *u, int dim, long double t0, long double t1,
-                         long double *y, long double *H, long double tol)
+static long bs_integrate(bs_rhs f, void *u, int dim, long double t0, long double t1, long double *y,
+                         long double *H, long double tol)
 {
   long double t = t0, dir = (t1 >= t0) ? 1.0L : -1.0L, h = fabsl(*H);
   long steps = 0;

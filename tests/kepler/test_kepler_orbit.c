@@ -26,15 +26,18 @@
 #include "../common/check.h"
 #include "bs.h"
 
-
 static void two_body(long double t, const long double *y, long double *dy, void *u)
 {
   (void)t;
   long double gm = *(const long double *)u;
   long double r2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2], r = sqrtl(r2);
   long double k = -gm / (r2 * r);
-  dy[0] = y[3]; dy[1] = y[4]; dy[2] = y[5];
-  dy[3] = k * y[0]; dy[4] = k * y[1]; dy[5] = k * y[2];
+  dy[0] = y[3];
+  dy[1] = y[4];
+  dy[2] = y[5];
+  dy[3] = k * y[0];
+  dy[4] = k * y[1];
+  dy[5] = k * y[2];
 }
 
 static void check_conservation(const eng_orbit *o, double t0, double t1)
@@ -47,9 +50,9 @@ static void check_conservation(const eng_orbit *o, double t0, double t1)
     eng_orbit_state(o, t, P, V);
     double r = hypot(P[0], P[1]), v2 = V[0] * V[0] + V[1] * V[1];
     double de = fabs(0.5 * v2 - o->gm / r - E0) / (0.5 * v2 + o->gm / r);
-    double dh = fabs(P[0] * V[1] - P[1] * V[0] - h0) /
-                (fabs(P[0] * V[1]) + fabs(P[1] * V[0]));
-    emax = fmax(emax, de); hmax = fmax(hmax, dh);
+    double dh = fabs(P[0] * V[1] - P[1] * V[0] - h0) / (fabs(P[0] * V[1]) + fabs(P[1] * V[0]));
+    emax = fmax(emax, de);
+    hmax = fmax(hmax, dh);
     planar &= P[2] == 0.0 && V[2] == 0.0;
   }
   CHECK(planar, "e=%g: the orbit stays in the x-y plane", o->e);
@@ -75,8 +78,8 @@ static void check_against_ode(const eng_orbit *o, double t_end, int nseg)
       integrated &= n > 0;
       double P[3];
       eng_orbit_state(o, (double)tb, P, NULL);
-      double d = sqrt((double)((P[0] - y[0]) * (P[0] - y[0]) + (P[1] - y[1]) * (P[1] - y[1])
-                               + (P[2] - y[2]) * (P[2] - y[2])));
+      double d = sqrt((double)((P[0] - y[0]) * (P[0] - y[0]) + (P[1] - y[1]) * (P[1] - y[1]) +
+                               (P[2] - y[2]) * (P[2] - y[2])));
       worst = fmax(worst, d / hypot(P[0], P[1]));
     }
   }
@@ -96,10 +99,9 @@ static void check_time_to_peri(const eng_orbit *o, double r0)
   long double y[6] = {o->q, 0, 0, 0, sqrt(o->gm * (1.0 + o->e) / o->q), 0};
   bs_integrate(two_body, &gm, 6, 0.0L, -(long double)dt, y, &H, 1e-17L);
   long double r = sqrtl(y[0] * y[0] + y[1] * y[1]);
-  long double rdot = (y[0] * y[3] + y[1] * y[4]) / r;       /* < 0 : incoming */
+  long double rdot = (y[0] * y[3] + y[1] * y[4]) / r; /* < 0 : incoming */
   double dt_err = (double)((r - r0) / rdot);
-  printf("# e=%g time to periapse from r0=%g m: %.9g s, error %.2g s\n", o->e, r0, dt,
-         dt_err);
+  printf("# e=%g time to periapse from r0=%g m: %.9g s, error %.2g s\n", o->e, r0, dt, dt_err);
   CHECK(fabs(dt_err) <= 1e-9 * dt, "e=%g: time to periapse off by %g s of %g s (<= 1e-9)", o->e,
         dt_err, dt);
   /* and the analytic state at t_peri - dt is at r0 on the incoming branch */
@@ -118,8 +120,8 @@ static void check_time_to_peri(const eng_orbit *o, double r0)
  * where rdot -> 0). Every value must be finite (traps are on). */
 static void sweep(double gm, double q)
 {
-  const double es[] = {0.1, 0.5, 0.9, 0.99, 0.997, 1.0 - 1e-6, 1.0 - 1e-12, 1.0,
-                       1.0 + 1e-12, 1.0 + 1e-6, 1.01, 2.0, 10.0, 100.0};
+  const double es[] = {0.1, 0.5,         0.9,        0.99, 0.997, 1.0 - 1e-6, 1.0 - 1e-12,
+                       1.0, 1.0 + 1e-12, 1.0 + 1e-6, 1.01, 2.0,   10.0,       100.0};
   double worst = 0.0;
   for (size_t k = 0; k < sizeof es / sizeof es[0]; k++) {
     int back = 1, tried = 0;
@@ -129,7 +131,7 @@ static void sweep(double gm, double q)
     double a = (es[k] == 1.0) ? 2.0 * q : q / fabs(1.0 - es[k]);
     double n = sqrt(gm / (a * a * a));
     for (double m = 1e-8; m <= 1e6; m *= 3.7) {
-      if (es[k] < 1.0 && m > 3.0) break;          /* one half orbit is enough */
+      if (es[k] < 1.0 && m > 3.0) break; /* one half orbit is enough */
       double t = m / n, P[3], V[3], dt;
       eng_orbit_state(&o, -t, P, V);
       double r = hypot(P[0], P[1]), rdot = fabs(P[0] * V[0] + P[1] * V[1]) / r;
@@ -141,7 +143,8 @@ static void sweep(double gm, double q)
       tried++;
       if (st == ENG_OK) worst = fmax(worst, fabs(dt - t) / tol);
     }
-    CHECK(back, "sweep e=%.15g: %d mean anomalies, t comes back through time_to_peri", es[k], tried);
+    CHECK(back, "sweep e=%.15g: %d mean anomalies, t comes back through time_to_peri", es[k],
+          tried);
   }
   printf("# sweep: worst round trip %.2g of its tolerance\n", worst);
   /* the circle (e = 0) has no time from r: its state stays at r = q, speed sqrt(GM/q) */
@@ -162,7 +165,7 @@ int main(void)
 {
   check_traps();
   const double gm = ENG_G * ENG_EARTH_MASS, RE = ENG_EARTH_RADIUS, q = 1.1 * RE;
-  const double r0 = 25.0 * RE;   /* the default start, 10 x 2.5 R_E */
+  const double r0 = 25.0 * RE; /* the default start, 10 x 2.5 R_E */
   char err[256] = "";
   const double es[] = {0.5, 1.0, 3.0, 0.997};
   for (int k = 0; k < 4; k++) {
@@ -175,13 +178,17 @@ int main(void)
       double tq;
       eng_orbit_time_to_peri(&o, Q, &tq, err, sizeof err);
       printf("# e=%g half period %.12g s, time_to_peri(Q) %.12g s\n", es[k], half, tq);
-      CHECK(fabs(tq - half) <= 64 * DBL_EPSILON * half, "e=%g: time from apoapse %g = "
-            "half period %g (64 eps)", es[k], tq, half);
+      CHECK(fabs(tq - half) <= 64 * DBL_EPSILON * half,
+            "e=%g: time from apoapse %g = "
+            "half period %g (64 eps)",
+            es[k], tq, half);
       double rs = fmin(r0, 0.999 * Q);
       check_time_to_peri(&o, rs);
       /* the whole orbit for e = 0.5; for e = 0.997 the encounter (+-time from 25 R_E) */
-      if (es[k] == 0.5) t_end = 1.5 * half;
-      else eng_orbit_time_to_peri(&o, r0, &t_end, err, sizeof err);
+      if (es[k] == 0.5)
+        t_end = 1.5 * half;
+      else
+        eng_orbit_time_to_peri(&o, r0, &t_end, err, sizeof err);
     } else {
       check_time_to_peri(&o, r0);
       eng_orbit_time_to_peri(&o, r0, &t_end, err, sizeof err);
@@ -198,7 +205,8 @@ int main(void)
   /* a nearly parabolic hyperbola (e - 1 = 1e-12) stays continuous with the parabola:
    * positions differ by O(e - 1) relative, checked at 1e-9 */
   eng_orbit p = o, h = o;
-  p.e = 1.0; h.e = 1.0 + 1e-12;
+  p.e = 1.0;
+  h.e = 1.0 + 1e-12;
   for (double t = -5e4; t <= 5e4; t += 1e4) {
     double A[3], B[3];
     eng_orbit_state(&p, t, A, NULL);

@@ -31,17 +31,17 @@
 #include "../common/check.h"
 #include "bs.h"
 
-
 static void rot(const double n[3], double al, const double v[3], double out[3])
 {
   /* Rodrigues: v cos a + (n x v) sin a + n (n.v)(1 - cos a) */
   double c = cos(al), s = sin(al), d = n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
-  double x[3] = {n[1] * v[2] - n[2] * v[1], n[2] * v[0] - n[0] * v[2],
-                 n[0] * v[1] - n[1] * v[0]};
+  double x[3] = {n[1] * v[2] - n[2] * v[1], n[2] * v[0] - n[0] * v[2], n[0] * v[1] - n[1] * v[0]};
   for (int k = 0; k < 3; k++) out[k] = v[k] * c + x[k] * s + n[k] * d * (1.0 - c);
 }
 
-typedef struct ctx { const eng_orbit *o; } ctx;
+typedef struct ctx {
+  const eng_orbit *o;
+} ctx;
 
 static void frame_rhs(long double t, const long double *y, long double *dy, void *u)
 {
@@ -49,10 +49,17 @@ static void frame_rhs(long double t, const long double *y, long double *dy, void
   double x = (double)y[0], yy = (double)y[1], z = (double)y[2];
   double ax = 0.0, ay = 0.0, az = 0.0;
   eng_particles p = {0};
-  p.n = 1; p.x = &x; p.y = &yy; p.z = &z;
+  p.n = 1;
+  p.x = &x;
+  p.y = &yy;
+  p.z = &z;
   eng_tide_accel(c->o, (double)t, &p, &ax, &ay, &az);
-  dy[0] = y[3]; dy[1] = y[4]; dy[2] = y[5];
-  dy[3] = ax; dy[4] = ay; dy[5] = az;
+  dy[0] = y[3];
+  dy[1] = y[4];
+  dy[2] = y[5];
+  dy[3] = ax;
+  dy[4] = ay;
+  dy[5] = az;
 }
 
 static void oracle(const eng_orbit *o, const double n[3], double al, double tau, double t,
@@ -63,7 +70,10 @@ static void oracle(const eng_orbit *o, const double n[3], double al, double tau,
   eng_orbit_state(o, t + tau, Rs, Vs);
   rot(n, al, Rs, P);
   rot(n, al, Vs, Pd);
-  for (int k = 0; k < 3; k++) { r[k] = P[k] - R[k]; v[k] = Pd[k] - V[k]; }
+  for (int k = 0; k < 3; k++) {
+    r[k] = P[k] - R[k];
+    v[k] = Pd[k] - V[k];
+  }
 }
 
 static void run_case(double v_inf)
@@ -78,7 +88,8 @@ static void run_case(double v_inf)
     check(0, "v_inf=%g: setup: %s", v_inf, err);
     return;
   }
-  const double n[3] = {0.267261241912424, 0.534522483824849, 0.801783725737273}; /* (1,2,3)/sqrt14 */
+  const double n[3] = {0.267261241912424, 0.534522483824849,
+                       0.801783725737273}; /* (1,2,3)/sqrt14 */
   const double al = 1e-5, tau = 0.3;
   double r[3], v[3];
   oracle(&enc.orbit, n, al, tau, 0.0, r, v);
@@ -99,8 +110,8 @@ static void run_case(double v_inf)
     worst = fmax(worst, rel);
     if (k == nseg / 2) at_peri = rel;
   }
-  printf("# v_inf=%g m/s e=%.6g: max relative offset error %.3g (at periapse %.3g)\n",
-         v_inf, enc.orbit.e, worst, at_peri);
+  printf("# v_inf=%g m/s e=%.6g: max relative offset error %.3g (at periapse %.3g)\n", v_inf,
+         enc.orbit.e, worst, at_peri);
   check(worst <= 1e-8, "v_inf=%g: the frame offset follows the Kepler difference to %.3g <= 1e-8",
         v_inf, worst);
 }
@@ -109,7 +120,7 @@ typedef __float128 f128;
 
 static f128 sqrt128(f128 x)
 {
-  f128 r = sqrt((double)x);                 /* Newton doubles the digits: 53 -> 106+ */
+  f128 r = sqrt((double)x); /* Newton doubles the digits: 53 -> 106+ */
   for (int k = 0; k < 3; k++) r = (f128)0.5 * (r + x / r);
   return r;
 }
@@ -126,13 +137,16 @@ static void check_cancellation(void)
   eng_orbit_state(&o, -dt, Rt, NULL);
   double worst = 0.0;
   for (int k = 0; k <= 5; k++) {
-    double len = pow(10.0, k);                /* 1 m .. 100 km */
-    double off[3][3] = {{0.6 * len, 0.8 * len, 0.0}, {-0.48 * len, 0.36 * len, 0.8 * len},
-                        {0.0, 0.0, len}};
+    double len = pow(10.0, k); /* 1 m .. 100 km */
+    double off[3][3] = {
+        {0.6 * len, 0.8 * len, 0.0}, {-0.48 * len, 0.36 * len, 0.8 * len}, {0.0, 0.0, len}};
     for (int j = 0; j < 3; j++) {
       double x = off[j][0], y = off[j][1], z = off[j][2], a[3] = {0, 0, 0};
       eng_particles p = {0};
-      p.n = 1; p.x = &x; p.y = &y; p.z = &z;
+      p.n = 1;
+      p.x = &x;
+      p.y = &y;
+      p.z = &z;
       eng_tide_accel(&o, -dt, &p, &a[0], &a[1], &a[2]);
       f128 Rx = Rt[0], Ry = Rt[1], Rz = Rt[2], sx = Rx + x, sy = Ry + y, sz = Rz + z;
       f128 s = sqrt128(sx * sx + sy * sy + sz * sz), Rm = sqrt128(Rx * Rx + Ry * Ry + Rz * Rz);

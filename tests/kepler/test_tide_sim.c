@@ -24,8 +24,7 @@
 static void rot(const double n[3], double al, const double v[3], double out[3])
 {
   double c = cos(al), s = sin(al), d = n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
-  double x[3] = {n[1] * v[2] - n[2] * v[1], n[2] * v[0] - n[0] * v[2],
-                 n[0] * v[1] - n[1] * v[0]};
+  double x[3] = {n[1] * v[2] - n[2] * v[1], n[2] * v[0] - n[0] * v[2], n[0] * v[1] - n[1] * v[0]};
   for (int k = 0; k < 3; k++) out[k] = v[k] * c + x[k] * s + n[k] * d * (1.0 - c);
 }
 
@@ -38,7 +37,10 @@ static void oracle(const eng_orbit *o, double t, double r[3], double v[3])
   eng_orbit_state(o, t + 0.3, Rs, Vs);
   rot(axis, 1e-5, Rs, P);
   rot(axis, 1e-5, Vs, Pd);
-  for (int k = 0; k < 3; k++) { r[k] = P[k] - R[k]; v[k] = Pd[k] - V[k]; }
+  for (int k = 0; k < 3; k++) {
+    r[k] = P[k] - R[k];
+    v[k] = Pd[k] - V[k];
+  }
 }
 
 /* relative position error after t_end with step h; < 0 on failure */
@@ -49,9 +51,14 @@ static double run(const eng_encounter *enc, double h, double t_end)
   if (eng_particles_alloc(&p, 1, err, sizeof err) != ENG_OK) return -1.0;
   double r[3], v[3];
   oracle(&enc->orbit, 0.0, r, v);
-  p.x[0] = r[0]; p.y[0] = r[1]; p.z[0] = r[2];
-  p.vx[0] = v[0]; p.vy[0] = v[1]; p.vz[0] = v[2];
-  p.m[0] = 1e20; p.s[0] = 1.0;
+  p.x[0] = r[0];
+  p.y[0] = r[1];
+  p.z[0] = r[2];
+  p.vx[0] = v[0];
+  p.vy[0] = v[1];
+  p.vz[0] = v[2];
+  p.m[0] = 1e20;
+  p.s[0] = 1.0;
   eng_config cfg;
   eng_config_default(&cfg);
   cfg.h = h;
@@ -68,8 +75,8 @@ static double run(const eng_encounter *enc, double h, double t_end)
     double d = sqrt((q->x[0] - r[0]) * (q->x[0] - r[0]) + (q->y[0] - r[1]) * (q->y[0] - r[1]) +
                     (q->z[0] - r[2]) * (q->z[0] - r[2]));
     rel = d / sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-    if (!check(fabs(eng_sim_time(sim) - t_end) <= 1e-9 * t_end, "h = %g: sim time %.9g = %.9g",
-               h, eng_sim_time(sim), t_end))
+    if (!check(fabs(eng_sim_time(sim) - t_end) <= 1e-9 * t_end, "h = %g: sim time %.9g = %.9g", h,
+               eng_sim_time(sim), t_end))
       rel = -1.0;
   } else {
     check(0, "h = %g: %s", h, err);
@@ -87,16 +94,14 @@ int main(void)
   eng_encounter_spec_default(&s);
   s.q = 1.1 * ENG_EARTH_RADIUS;
   eng_encounter enc;
-  if (eng_encounter_setup(&s, &enc, err, sizeof err) != ENG_OK) {
-    check_bail("%s", err);
-  }
+  if (eng_encounter_setup(&s, &enc, err, sizeof err) != ENG_OK) { check_bail("%s", err); }
   double t_end = 40.0 * floor(2.0 * enc.t_to_peri / 40.0);
-  double e40 = run(&enc, 40.0, t_end), e20 = run(&enc, 20.0, t_end),
-         e10 = run(&enc, 10.0, t_end);
+  double e40 = run(&enc, 40.0, t_end), e20 = run(&enc, 20.0, t_end), e10 = run(&enc, 10.0, t_end);
   printf("# leapfrog relative error over %.0f s: h=40 %.3e, h=20 %.3e, h=10 %.3e; "
-         "ratios %.3f %.3f\n", t_end, e40, e20, e10, e40 / e20, e20 / e10);
-  CHECK(e40 > 0 && e20 > 0 && e10 > 0 && e40 / e20 >= 3.8 && e40 / e20 <= 4.2 &&
-        e20 / e10 >= 3.8 && e20 / e10 <= 4.2,
+         "ratios %.3f %.3f\n",
+         t_end, e40, e20, e10, e40 / e20, e20 / e10);
+  CHECK(e40 > 0 && e20 > 0 && e10 > 0 && e40 / e20 >= 3.8 && e40 / e20 <= 4.2 && e20 / e10 >= 3.8 &&
+            e20 / e10 <= 4.2,
         "leapfrog with the tide is second order in h: error ratios in [3.8, 4.2]");
   return check_done();
 }

@@ -32,10 +32,13 @@ static void lattice_checks(const eng_particles *p, double R, double r, const cha
       if (d < minsep) minsep = d;
       if (fabs(d - 2 * r) < 1e-9 * r) nb++;
     }
-    if (ri < R - 3 * r) { interior++; bad += nb != 12; }
+    if (ri < R - 3 * r) {
+      interior++;
+      bad += nb != 12;
+    }
   }
-  CHECK(interior > 0 && bad == 0, "%s: all %zu interior spheres have 12 touching neighbours",
-        name, interior);
+  CHECK(interior > 0 && bad == 0, "%s: all %zu interior spheres have 12 touching neighbours", name,
+        interior);
   CHECK(minsep >= 2 * r * (1 - 1e-12), "%s: no overlap (closest pair %.12g r)", name, minsep / r);
 }
 
@@ -72,13 +75,17 @@ static void one(double r, eng_carve carve, const char *name)
   double want = phi * pow(reff / r, 3);
   double pack = (double)p.n * pow(r / R, 3);
   double bulk = check_total_mass(&p) / (4.0 / 3.0 * M_PI * R * R * R);
-  printf("# %s: N = %zu (volume estimate %.0f), packing %.4f, bulk %.4f g/cm^3\n", name, p.n,
-         want, pack, bulk / 1000);
+  printf("# %s: N = %zu (volume estimate %.0f), packing %.4f, bulk %.4f g/cm^3\n", name, p.n, want,
+         pack, bulk / 1000);
   CHECK(fabs(p.n / want - 1) < 0.025, "%s: N = %zu within 2.5 %% of %.0f", name, p.n, want);
   CHECK(p.n == recount(R, r, carve), "%s: N equals an independent count of the lattice", name);
   CHECK(fabs(bulk / (3340.0 * pack) - 1) < 1e-12, "%s: bulk = rho_p N (r/R)^3", name);
   double c[3] = {0, 0, 0};
-  for (size_t i = 0; i < p.n; i++) { c[0] += p.x[i]; c[1] += p.y[i]; c[2] += p.z[i]; }
+  for (size_t i = 0; i < p.n; i++) {
+    c[0] += p.x[i];
+    c[1] += p.y[i];
+    c[2] += p.z[i];
+  }
   CHECK(fabs(c[0]) + fabs(c[1]) + fabs(c[2]) < 1e-9 * R * (double)p.n, "%s: centred", name);
   lattice_checks(&p, R, r, name);
   eng_particles_free(&p);
@@ -110,8 +117,8 @@ int main(void)
         "no density at all: %s", err);
   eng_pile_default(&pp, ENG_PACK_HCP);
   pp.particle_radius = -40;
-  CHECK(eng_pack_hcp(&pp, &p, err, sizeof err) == ENG_ERR_CONFIG &&
-        strstr(err, "particle_radius"), "negative radius: %s", err);
+  CHECK(eng_pack_hcp(&pp, &p, err, sizeof err) == ENG_ERR_CONFIG && strstr(err, "particle_radius"),
+        "negative radius: %s", err);
 
   /* the cache key: stable, complete, short */
   char k1[2048], k2[2048];
@@ -120,9 +127,9 @@ int main(void)
   CHECK(len > 0 && len < 2048, "key fits (%d bytes): %s", len, k1);
   eng_pile_key(&pp, k2, sizeof k2);
   CHECK(strcmp(k1, k2) == 0, "same parameters, same key");
-  double *fields[] = {&pp.body_radius, &pp.particle_radius, &pp.particle_density,
-                      &pp.mat.mu_s, &pp.mat.beta, &pp.period, &pp.spin_axis[0],
-                      &pp.settle_frac, &pp.rcp_k_scale};
+  double *fields[] = {&pp.body_radius,  &pp.particle_radius, &pp.particle_density,
+                      &pp.mat.mu_s,     &pp.mat.beta,        &pp.period,
+                      &pp.spin_axis[0], &pp.settle_frac,     &pp.rcp_k_scale};
   int differ = 1;
   for (size_t f = 0; f < sizeof fields / sizeof fields[0]; f++) {
     double keep = *fields[f];

@@ -15,7 +15,11 @@ static int progress(const char *stage, double f, void *user)
 {
   (void)user;
   static const char *last;
-  if (stage != last) { printf("#   %s ...\n", stage); fflush(stdout); last = stage; }
+  if (stage != last) {
+    printf("#   %s ...\n", stage);
+    fflush(stdout);
+    last = stage;
+  }
   (void)f;
   return 0;
 }
@@ -31,9 +35,10 @@ static void built(eng_packing packing, double r, eng_particles *p, eng_pile_repo
   CHECK(st == ENG_OK, "%s built %s", name, st == ENG_OK ? "" : err);
   if (st != ENG_OK) exit(1);
   printf("# %s: N = %zu, packing %.4f, particle %.3f, bulk %.4f g/cm^3, P = %.4f h, "
-         "eps = %.4f, Omega_hat = %.3f, steps %ld\n", name, rep->n, rep->packing_fraction,
-         rep->particle_density / 1000, rep->bulk_density / 1000, rep->shape.period / 3600,
-         rep->shape.eps, rep->shape.omega_hat, rep->steps);
+         "eps = %.4f, Omega_hat = %.3f, steps %ld\n",
+         name, rep->n, rep->packing_fraction, rep->particle_density / 1000,
+         rep->bulk_density / 1000, rep->shape.period / 3600, rep->shape.eps, rep->shape.omega_hat,
+         rep->steps);
   double rho = packing == ENG_PACK_HCP ? 3340.0 : 3850.0;
   CHECK(fabs(rep->bulk_density / (rho * rep->packing_fraction) - 1) < 1e-12,
         "%s: bulk = particle density x packing", name);
@@ -101,8 +106,7 @@ int main(int argc, char **argv)
   }
   if (want(argc, argv, "rcp")) {
     built(ENG_PACK_RCP, 40, &p, &rep, "RCP r = 40 m");
-    CHECK(rep.packing_fraction >= 0.62, "RCP r = 40 m: packing %.4f >= 0.62",
-          rep.packing_fraction);
+    CHECK(rep.packing_fraction >= 0.62, "RCP r = 40 m: packing %.4f >= 0.62", rep.packing_fraction);
     eng_particles_free(&p);
   }
   if (want(argc, argv, "hold")) {

@@ -23,7 +23,10 @@ static eng_status build(double r, uint64_t seed, double bulk, eng_particles *p,
   eng_pile_default(&pp, ENG_PACK_RCP);
   pp.particle_radius = r;
   pp.seed = seed;
-  if (bulk > 0) { pp.particle_density = 0; pp.bulk_density = bulk; }
+  if (bulk > 0) {
+    pp.particle_density = 0;
+    pp.bulk_density = bulk;
+  }
   return eng_pack_rcp(&pp, p, rep, NULL, NULL, err, 256);
 }
 
@@ -44,8 +47,8 @@ int main(void)
   CHECK(st == ENG_OK, "r = 100 m built %s", st == ENG_OK ? "" : err);
   if (st != ENG_OK) return 1;
   printf("# r = 100 m: N = %zu, packing %.4f, bulk %.4f g/cm^3, collapse %.0f s simulated, "
-         "%ld steps\n", rep.n, rep.packing_fraction, rep.bulk_density / 1000,
-         rep.collapse_time, rep.steps);
+         "%ld steps\n",
+         rep.n, rep.packing_fraction, rep.bulk_density / 1000, rep.collapse_time, rep.steps);
   CHECK(rep.packing_fraction >= 0.60 && rep.packing_fraction <= 0.68,
         "packing fraction %.4f in [0.60, 0.68]", rep.packing_fraction);
   double ov = check_max_overlap(&p);
@@ -55,7 +58,7 @@ int main(void)
   CHECK(ids, "ids 0..N-1");
   double R = 1000.0, M = check_total_mass(&p);
   CHECK(fabs(rep.bulk_density / (M / (4.0 / 3.0 * M_PI * R * R * R)) - 1) < 1e-12 &&
-        fabs(rep.bulk_density / (3850 * rep.packing_fraction) - 1) < 1e-12,
+            fabs(rep.bulk_density / (3850 * rep.packing_fraction) - 1) < 1e-12,
         "bulk density = rho_p * packing");
   eng_particles_free(&p);
 

@@ -29,11 +29,13 @@ static void hold(eng_packing packing, double r, const char *name)
   CHECK(st == ENG_OK, "%s: built %s", name, st == ENG_OK ? "" : err);
   if (st != ENG_OK) return;
   printf("# %s: N = %zu, packing %.4f, settled after %.0f s: P = %.4f h, eps = %.4f, "
-         "Omega_hat = %.3f, KE_rel = %.2e G M^2/R\n", name, rep.n, rep.packing_fraction,
-         rep.settle_time, rep.shape.period / 3600, rep.shape.eps, rep.shape.omega_hat,
-         rep.ke_rel);
-  CHECK(fabs(rep.shape.period / pp.period - 1) < 0.01, "%s: settled period %.4f h within 1 %% "
-        "of 4.3 h", name, rep.shape.period / 3600);
+         "Omega_hat = %.3f, KE_rel = %.2e G M^2/R\n",
+         name, rep.n, rep.packing_fraction, rep.settle_time, rep.shape.period / 3600, rep.shape.eps,
+         rep.shape.omega_hat, rep.ke_rel);
+  CHECK(fabs(rep.shape.period / pp.period - 1) < 0.01,
+        "%s: settled period %.4f h within 1 %% "
+        "of 4.3 h",
+        name, rep.shape.period / 3600);
   CHECK(rep.ke_rel < pp.settle_frac, "%s: settled below %.0e G M^2/R", name, pp.settle_frac);
 
   eng_config cfg;
@@ -56,8 +58,8 @@ static void hold(eng_packing packing, double r, const char *name)
   st = eng_outcome_compute(eng_sim_particles(sim), &ap, &o, err, sizeof err);
   if (st == ENG_OK) {
     const eng_shape *e = &o.shape[0];
-    printf("# %s after 1 h: P = %.4f h, eps = %.4f, clumps %zu\n", name, e->period / 3600,
-           e->eps, o.clumps.nclumps);
+    printf("# %s after 1 h: P = %.4f h, eps = %.4f, clumps %zu\n", name, e->period / 3600, e->eps,
+           o.clumps.nclumps);
     CHECK(o.clumps.nclumps == 1 && o.n_lost == 0, "%s: no particle lost", name);
     CHECK(fabs(e->eps - rep.shape.eps) < 0.01, "%s: eps change %.2e < 0.01", name,
           e->eps - rep.shape.eps);

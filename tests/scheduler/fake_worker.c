@@ -29,23 +29,27 @@
 #include <cjson/cJSON.h>
 
 static volatile sig_atomic_t g_term;
-static void on_term(int s) {
+static void on_term(int s)
+{
   (void)s;
   g_term = 1;
 }
 
-static double jnum(const cJSON *job, const char *g, const char *k, double dflt) {
+static double jnum(const cJSON *job, const char *g, const char *k, double dflt)
+{
   const cJSON *o = cJSON_GetObjectItemCaseSensitive(job, g);
   const cJSON *v = o ? cJSON_GetObjectItemCaseSensitive(o, k) : NULL;
   return cJSON_IsNumber(v) ? v->valuedouble : dflt;
 }
 
-static int env_match(const char *name, double q) {
+static int env_match(const char *name, double q)
+{
   const char *e = getenv(name);
   return e && *e && fabs(atof(e) - q) < 1e-9;
 }
 
-static void write_atomic(const char *path, const char *text) {
+static void write_atomic(const char *path, const char *text)
+{
   char tmp[4200];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   FILE *f = fopen(tmp, "w");
@@ -57,7 +61,8 @@ static void write_atomic(const char *path, const char *text) {
   rename(tmp, path);
 }
 
-static char *read_file(const char *path) {
+static char *read_file(const char *path)
+{
   FILE *f = fopen(path, "r");
   if (!f) return NULL;
   char *s = calloc(1, 1 << 16);
@@ -69,7 +74,8 @@ static char *read_file(const char *path) {
 
 /* A result that is a smooth, deterministic function of the job: tidal damage grows as
  * q and V_inf shrink, so a map of it has structure. */
-static char *make_result(const cJSON *job, const char *id, long steps) {
+static char *make_result(const cJSON *job, const char *id, long steps)
+{
   double q = jnum(job, "encounter", "q", 2), v = jnum(job, "encounter", "v_inf", 0);
   double mu = jnum(job, "material", "mu_s", 0.2), seed = jnum(job, "body", "seed", 1);
   double damage = exp(-(q - 1.0) * 2.0) / (1.0 + 0.2 * v) / (1.0 + mu);
@@ -91,7 +97,10 @@ static char *make_result(const cJSON *job, const char *id, long steps) {
   cJSON_AddNumberToObject(r, "rot_index_lr", 1);
   cJSON_AddBoolToObject(r, "tumbling_lr", damage > 0.3);
   cJSON_AddNumberToObject(r, "bulk_density_lr", 2.47);
-  cJSON_AddStringToObject(r, "outcome_class", m > 0.99 ? "deformation" : m > 0.9 ? "shedding" : "disruption");
+  cJSON_AddStringToObject(r, "outcome_class",
+                          m > 0.99  ? "deformation"
+                          : m > 0.9 ? "shedding"
+                                    : "disruption");
   cJSON_AddNumberToObject(r, "n_fragments", 2);
   cJSON_AddNumberToObject(r, "n_clumps", 3);
   cJSON_AddNumberToObject(r, "t_end_s", 86400.0);
@@ -124,7 +133,8 @@ static char *make_result(const cJSON *job, const char *id, long steps) {
 
 /* Waits up to ms for stdin; returns 1 on EOF. */
 static int g_run_mode;
-static int stdin_eof(int ms) {
+static int stdin_eof(int ms)
+{
   if (g_run_mode) {
     usleep((useconds_t)ms * 1000);
     return 0;
@@ -140,7 +150,8 @@ static int stdin_eof(int ms) {
   return 0;
 }
 
-static int run_job(cJSON *job) {
+static int run_job(cJSON *job)
+{
   const cJSON *idv = cJSON_GetObjectItemCaseSensitive(job, "id");
   const char *id = cJSON_IsString(idv) ? idv->valuestring : "noid";
   const cJSON *out = cJSON_GetObjectItemCaseSensitive(job, "output");
@@ -181,7 +192,8 @@ static int run_job(cJSON *job) {
       write_atomic(ck, t);
       exit(75);
     }
-    printf("{\"type\":\"progress\",\"job\":\"%s\",\"t\":%ld,\"step\":%ld,\"fraction\":%.4f,\"eta_s\":%.3f}\n",
+    printf("{\"type\":\"progress\",\"job\":\"%s\",\"t\":%ld,\"step\":%ld,\"fraction\":%.4f,\"eta_"
+           "s\":%.3f}\n",
            id, step, step, (double)step / (double)steps, (double)(steps - step) * ms * 1e-3);
     fflush(stdout);
   }
@@ -217,7 +229,8 @@ static int run_job(cJSON *job) {
   return 0;
 }
 
-int main(int argc, char **argv) {
+int main(int argc, char **argv)
+{
   signal(SIGTERM, on_term);
   if (argc == 3 && !strcmp(argv[1], "run")) {
     char *text = read_file(argv[2]);

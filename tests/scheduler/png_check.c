@@ -6,7 +6,8 @@
 
 #include <cairo.h>
 
-int main(int argc, char **argv) {
+int main(int argc, char **argv)
+{
   if (argc != 4) {
     fprintf(stderr, "usage: png_check FILE WIDTH HEIGHT\n");
     return 2;
@@ -28,7 +29,8 @@ int main(int argc, char **argv) {
   int ih = (hd[20] << 24) | (hd[21] << 16) | (hd[22] << 8) | hd[23];
   cairo_surface_t *s = cairo_image_surface_create_from_png(argv[1]);
   int ok = cairo_surface_status(s) == CAIRO_STATUS_SUCCESS;
-  int cw = ok ? cairo_image_surface_get_width(s) : -1, ch = ok ? cairo_image_surface_get_height(s) : -1;
+  int cw = ok ? cairo_image_surface_get_width(s) : -1,
+      ch = ok ? cairo_image_surface_get_height(s) : -1;
   cairo_surface_destroy(s);
   printf("png_check: IHDR %d x %d, decoded %s %d x %d, expected %d x %d\n", iw, ih,
          ok ? "ok" : "FAILED", cw, ch, w, h);

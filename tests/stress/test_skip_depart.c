@@ -74,29 +74,34 @@ static void test_two_body(void)
   long skipped = -1;
   eng_status st = eng_depart_skip(skip, (double)k * cfg.h + 0.5 * cfg.h, &skipped, err, sizeof err);
   check(st == ENG_OK && skipped == k, "two-body: skip status %s, %ld steps skipped (want %ld): %s",
-           eng_status_name(st), skipped, k, st ? err : "");
+        eng_status_name(st), skipped, k, st ? err : "");
   st = eng_sim_run(full, k, NULL, 0, NULL, err, sizeof err);
   if (st) { check_bail("two-body run: %s", err); }
   double rf[3], rs[3];
   rel(eng_sim_particles(full), rf);
   rel(eng_sim_particles(skip), rs);
   double d = sqrt(pow(rf[0] - rs[0], 2) + pow(rf[1] - rs[1], 2) + pow(rf[2] - rs[2], 2));
-  check(d < 1e-4 * R0, "two-body: skip's relative position matches the sim's to %.3g m (%.2g of r0; tolerance 1e-4)",
-           d, d / R0);
+  check(
+      d < 1e-4 * R0,
+      "two-body: skip's relative position matches the sim's to %.3g m (%.2g of r0; tolerance 1e-4)",
+      d, d / R0);
   /* the straight-line drift the conic replaces */
   double t = (double)k * cfg.h, rl[3] = {R0, 0.8 * vc * t, 0};
   double dl = sqrt(pow(rf[0] - rl[0], 2) + pow(rf[1] - rl[1], 2) + pow(rf[2] - rl[2], 2));
-  check(dl > 0.3 * R0, "two-body: a straight drift would miss by %.3g m (> 0.3 r0): the test can fail", dl);
+  check(dl > 0.3 * R0,
+        "two-body: a straight drift would miss by %.3g m (> 0.3 r0): the test can fail", dl);
   const eng_particles *pf = eng_sim_particles(full), *ps = eng_sim_particles(skip);
   size_t i = st_find(pf, 0), j = st_find(ps, 0);
-  double dlr = sqrt(pow(pf->x[i] - ps->x[j], 2) + pow(pf->y[i] - ps->y[j], 2) + pow(pf->z[i] - ps->z[j], 2));
+  double dlr =
+      sqrt(pow(pf->x[i] - ps->x[j], 2) + pow(pf->y[i] - ps->y[j], 2) + pow(pf->z[i] - ps->z[j], 2));
   /* the skip drifts the LR at its start velocity -f1 v0; the sim's stays at -f1 r(t) */
   double f1 = M2 / (M1 + M2), ref = f1 * hypot(R0 - rf[0], 0.8 * vc * t - rf[1]);
-  check(fabs(dlr - ref) < 1e-2 * ref, "two-body: LR position off by its neglected reflex motion only (%.4g m, predicted %.4g m)",
-           dlr, ref);
+  check(fabs(dlr - ref) < 1e-2 * ref,
+        "two-body: LR position off by its neglected reflex motion only (%.4g m, predicted %.4g m)",
+        dlr, ref);
   check(fabs(eng_sim_time(skip) - t) <= 1e-12 * t && eng_sim_step_count(skip) == k,
-           "two-body: time %.9g s and step %ld after the skip (want %.9g, %ld)", eng_sim_time(skip),
-           eng_sim_step_count(skip), t, k);
+        "two-body: time %.9g s and step %ld after the skip (want %.9g, %ld)", eng_sim_time(skip),
+        eng_sim_step_count(skip), t, k);
   eng_sim_free(full);
   eng_sim_free(skip);
   eng_particles_free(&p);
@@ -138,14 +143,15 @@ static void test_dumbbell(void)
   st = eng_depart_skip(sim, t_end, &skipped, err, sizeof err);
   sp = eng_sim_particles(sim);
   double d1 = hypot(hypot(sp->x[1] - sp->x[0], sp->y[1] - sp->y[0]), sp->z[1] - sp->z[0]);
-  check(st == ENG_OK && skipped > 0 && fabs(d1 - d0) <= 1e-9 * d0 && eng_sim_contact_count(sim) == c0 && c0 == 1,
-           "dumbbell: skip status %s, %ld steps, separation %.12g -> %.12g m, contacts %zu -> %zu",
-           eng_status_name(st), skipped, d0, d1, c0, eng_sim_contact_count(sim));
+  check(st == ENG_OK && skipped > 0 && fabs(d1 - d0) <= 1e-9 * d0 &&
+            eng_sim_contact_count(sim) == c0 && c0 == 1,
+        "dumbbell: skip status %s, %ld steps, separation %.12g -> %.12g m, contacts %zu -> %zu",
+        eng_status_name(st), skipped, d0, d1, c0, eng_sim_contact_count(sim));
   eng_sim_reset_max_overlap(sim);
   st = eng_sim_run(sim, 10 * sync, NULL, 0, NULL, err, sizeof err);
   check(st == ENG_OK && eng_sim_contact_count(sim) == 1 && eng_sim_max_overlap(sim) < 0.01,
-           "dumbbell: SSDEM runs on after the skip (status %s, %zu contact, max overlap %.3g)",
-           eng_status_name(st), eng_sim_contact_count(sim), eng_sim_max_overlap(sim));
+        "dumbbell: SSDEM runs on after the skip (status %s, %zu contact, max overlap %.3g)",
+        eng_status_name(st), eng_sim_contact_count(sim), eng_sim_max_overlap(sim));
   eng_sim_free(sim);
   eng_particles_free(&p);
 }
@@ -168,13 +174,17 @@ static void test_clear(void)
   double mu = ENG_G * (M1 + M2), vesc = sqrt(2 * mu / R0), vc = sqrt(mu / R0);
   /* hyperbola: 1.5 v_esc, mostly radial with a little tangential speed */
   check(clear_of(R0, 1.5 * vesc, 0.1 * vesc, 1e9) == 1, "clear: receding on a hyperbola");
-  check(clear_of(R0, -1.5 * vesc, 0.01 * vesc, 1e9) == 0, "clear: approaching, periapse inside the reach: blocked");
-  check(clear_of(R0, 0, 0.8 * vc, 1e9) == 1, "clear: ellipse with periapse 941 m beyond the reach 121 m");
+  check(clear_of(R0, -1.5 * vesc, 0.01 * vesc, 1e9) == 0,
+        "clear: approaching, periapse inside the reach: blocked");
+  check(clear_of(R0, 0, 0.8 * vc, 1e9) == 1,
+        "clear: ellipse with periapse 941 m beyond the reach 121 m");
   /* periapse 50 m: from apoapse r0 the tangential speed v with r0 v^2 = 2 mu q/(r0 + q) */
   double q = 50, v = sqrt(2 * mu * q / (R0 * (R0 + q))), a = (R0 + q) / 2;
   double T = 2 * M_PI * sqrt(a * a * a / mu);
-  check(clear_of(R0, 0, v, 0.6 * T) == 0, "clear: ellipse of periapse 50 m, end after its next periapse: blocked");
-  check(clear_of(R0, 0, v, 0.3 * T) == 1, "clear: the same ellipse, end before it comes within reach (0.3 T)");
+  check(clear_of(R0, 0, v, 0.6 * T) == 0,
+        "clear: ellipse of periapse 50 m, end after its next periapse: blocked");
+  check(clear_of(R0, 0, v, 0.3 * T) == 1,
+        "clear: the same ellipse, end before it comes within reach (0.3 T)");
 }
 
 static void test_quiet(void)
@@ -189,17 +199,20 @@ static void test_quiet(void)
     double t_quiet = -1;
     for (double t = 0; t <= 36000; t += 600) {
       double sw = 0.03 * sin(2 * M_PI * t / 36000);
-      eng_settle_sample x = {t, 0.97, 0.73 + (which ? sw : 0), 1.65 * (1 + (which ? 0 : sw)), t > 0 ? 0.01 : 1};
+      eng_settle_sample x = {t, 0.97, 0.73 + (which ? sw : 0), 1.65 * (1 + (which ? 0 : sw)),
+                             t > 0 ? 0.01 : 1};
       eng_settle_verdict v;
       eng_settle_feed(&s, &x, &v, err, sizeof err);
       settled |= v == ENG_SETTLE_SETTLED;
       if (t_quiet < 0 && eng_settle_quiet(&s)) t_quiet = t;
     }
     if (which == 0)
-      check(!settled && t_quiet == par.window, "quiet: P swinging 3 %%: settled %d, quiet from t = %g s (want never, %g s)",
-               settled, t_quiet, par.window);
+      check(!settled && t_quiet == par.window,
+            "quiet: P swinging 3 %%: settled %d, quiet from t = %g s (want never, %g s)", settled,
+            t_quiet, par.window);
     else
-      check(!settled && t_quiet < 0, "quiet: eps swinging: settled %d, quiet at %g s (want never, never)", settled, t_quiet);
+      check(!settled && t_quiet < 0,
+            "quiet: eps swinging: settled %d, quiet at %g s (want never, never)", settled, t_quiet);
   }
 }
 

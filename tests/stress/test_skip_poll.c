@@ -9,7 +9,9 @@
  *    max_angle. */
 #include "st.h"
 
-typedef struct polls { int calls, stop_at; } polls;
+typedef struct polls {
+  int calls, stop_at;
+} polls;
 
 static int poll_fn(double fraction, void *user)
 {
@@ -50,10 +52,11 @@ int main(void)
   b.poll_user = &pb;
   eng_rigid_advance(&b, dt);
   check(memcmp(a.q, b.q, sizeof a.q) == 0 && a.t == b.t && !b.stopped,
-           "a poll that never stops leaves the rotation bit-identical");
+        "a poll that never stops leaves the rotation bit-identical");
   /* the sub-step count comes from a bound on |w| (>= 1e5 here): calls = count / ENG_POLL_EVERY */
   check(pb.calls >= 6 && pb.calls < 10000,
-           "the poll was called every %d sub-steps (%d calls, for >= 1e5 sub-steps)", ENG_POLL_EVERY, pb.calls);
+        "the poll was called every %d sub-steps (%d calls, for >= 1e5 sub-steps)", ENG_POLL_EVERY,
+        pb.calls);
   polls pc = {0, 3};
   c.poll = poll_fn;
   c.poll_user = &pc;
@@ -61,11 +64,12 @@ int main(void)
   char err[256] = "";
   eng_status st = eng_rigid_status(&c, "test", dt, err, sizeof err);
   check(c.stopped == 1 && pc.calls == 3 && c.t == 0 && st == ENG_STOPPED,
-           "a poll asking to stop at its 3rd call stops the advance (stopped %d, t %g, status %d: %s)",
-           c.stopped, c.t, (int)st, err);
+        "a poll asking to stop at its 3rd call stops the advance (stopped %d, t %g, status %d: %s)",
+        c.stopped, c.t, (int)st, err);
   eng_rigid_advance(&d, 1e13); /* 1e13 sub-steps needed */
   st = eng_rigid_status(&d, "test", 1e13, err, sizeof err);
-  check(d.stopped == 2 && st == ENG_ERR_CONFIG && strstr(err, "more than 1e+09 RK4 sub-steps") && d.t == 0,
-           "a rotation needing more than 1e9 sub-steps is refused: %s", err);
+  check(d.stopped == 2 && st == ENG_ERR_CONFIG && strstr(err, "more than 1e+09 RK4 sub-steps") &&
+            d.t == 0,
+        "a rotation needing more than 1e9 sub-steps is refused: %s", err);
   return check_done();
 }

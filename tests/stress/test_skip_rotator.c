@@ -78,13 +78,12 @@ static double top_error(double max_angle, double T, eng_rigid *out)
   }
   eng_rigid rb;
   char err[256];
-  if (eng_rigid_init(&rb, &p, NULL, 0, err, sizeof err) != ENG_OK) {
-    check_bail("init: %s", err);
-  }
+  if (eng_rigid_init(&rb, &p, NULL, 0, err, sizeof err) != ENG_OK) { check_bail("init: %s", err); }
   rb.max_angle = max_angle;
   /* principal moments from the construction: A about x (= y), C about z */
   double ms = 0.4 * 100; /* 0.4 s^2 per unit mass */
-  double A = 6 * ms + 3 * 100.0 * 100 + 2 * 50.0 * 50 + 2 * ms, C = 6 * ms + 6 * 100.0 * 100 + 2 * ms;
+  double A = 6 * ms + 3 * 100.0 * 100 + 2 * 50.0 * 50 + 2 * ms,
+         C = 6 * ms + 6 * 100.0 * 100 + 2 * ms;
   double L[3] = {A * w0[0], A * w0[1], C * w0[2]};
   double Ln = sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);
   eng_rigid_advance(&rb, T);
@@ -113,13 +112,14 @@ static void test_top(void)
   double T = 1000; /* |w| ~ 3.2e-3: ~3 rad */
   double e1 = top_error(0.04, T, NULL), e2 = top_error(0.02, T, NULL);
   check(e2 > 0 && e1 / e2 > 12 && e1 / e2 < 20,
-           "symmetric top: RK4 error ratio at max_angle 0.04/0.02 = %.3g (4th order: 16)", e1 / e2);
+        "symmetric top: RK4 error ratio at max_angle 0.04/0.02 = %.3g (4th order: 16)", e1 / e2);
   eng_rigid rb;
   double e0 = top_error(1e-3, T, &rb);
   check(e0 < 1e-9, "symmetric top: relative position error at max_angle 1e-3 = %.3g (< 1e-9)", e0);
   double E0 = 0.5 * (rb.w0[0] * rb.L[0] + rb.w0[1] * rb.L[1] + rb.w0[2] * rb.L[2]);
   double E1 = 0.5 * (rb.w[0] * rb.L[0] + rb.w[1] * rb.L[1] + rb.w[2] * rb.L[2]);
-  check(fabs(E1 / E0 - 1) < 1e-9, "symmetric top: rotational energy kept to %.3g (< 1e-9)", fabs(E1 / E0 - 1));
+  check(fabs(E1 / E0 - 1) < 1e-9, "symmetric top: rotational energy kept to %.3g (< 1e-9)",
+        fabs(E1 / E0 - 1));
 }
 
 /* L of free particles about their centre of mass (spheres 0.4 m s^2). */
@@ -128,10 +128,18 @@ static void ang_mom(const eng_particles *p, double L[3])
   double m = 0, c[3] = {0, 0, 0}, v[3] = {0, 0, 0};
   for (size_t i = 0; i < p->n; i++) {
     m += p->m[i];
-    c[0] += p->m[i] * p->x[i]; c[1] += p->m[i] * p->y[i]; c[2] += p->m[i] * p->z[i];
-    v[0] += p->m[i] * p->vx[i]; v[1] += p->m[i] * p->vy[i]; v[2] += p->m[i] * p->vz[i];
+    c[0] += p->m[i] * p->x[i];
+    c[1] += p->m[i] * p->y[i];
+    c[2] += p->m[i] * p->z[i];
+    v[0] += p->m[i] * p->vx[i];
+    v[1] += p->m[i] * p->vy[i];
+    v[2] += p->m[i] * p->vz[i];
   }
-  for (int a = 0; a < 3; a++) { c[a] /= m; v[a] /= m; L[a] = 0; }
+  for (int a = 0; a < 3; a++) {
+    c[a] /= m;
+    v[a] /= m;
+    L[a] = 0;
+  }
   for (size_t i = 0; i < p->n; i++) {
     double r[3] = {p->x[i] - c[0], p->y[i] - c[1], p->z[i] - c[2]};
     double u[3] = {p->vx[i] - v[0], p->vy[i] - v[1], p->vz[i] - v[2]};
@@ -185,8 +193,11 @@ static void test_ssdem(void)
   const eng_particles *sp = eng_sim_particles(sim);
   for (int k = 0; k < 6; k++) {
     size_t i = st_find(sp, (uint64_t)k);
-    q.x[k] = sp->x[i]; q.y[k] = sp->y[i]; q.z[k] = sp->z[i];
-    q.m[k] = sp->m[i]; q.s[k] = sp->s[i];
+    q.x[k] = sp->x[i];
+    q.y[k] = sp->y[i];
+    q.z[k] = sp->z[i];
+    q.m[k] = sp->m[i];
+    q.s[k] = sp->s[i];
   }
   eng_sim_free(sim);
   double ax[3] = {1, 0.4, 0.8}, an = sqrt(1 + 0.16 + 0.64), w0[3];
@@ -203,7 +214,10 @@ static void test_ssdem(void)
   eng_rigid_advance(&rb, t_run);
   eng_particles r;
   st_alloc(&r, 6);
-  for (int k = 0; k < 6; k++) { r.m[k] = q.m[k]; r.s[k] = q.s[k]; }
+  for (int k = 0; k < 6; k++) {
+    r.m[k] = q.m[k];
+    r.s[k] = q.s[k];
+  }
   eng_rigid_apply(&rb, &q, &r, NULL, 0);
   double delta = 2 * m0 * (c + w * w * a) / cfg.mat.k_n;
   double dev = 0, dev_const = 0, Rc[3][3];
@@ -218,16 +232,19 @@ static void test_ssdem(void)
     double e[3] = {sp->x[i] - xc[0], sp->y[i] - xc[1], sp->z[i] - xc[2]};
     dev_const = fmax(dev_const, sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]));
   }
-  check(dev < 10 * delta, "octahedron vs SSDEM after %.0f s: rigid rotator off by %.3g m (< 10 delta = %.3g m)",
-           t_run, dev, 10 * delta);
-  check(dev_const > 100 * delta, "octahedron: a constant-w0 rotation is off by %.3g m (> 100 delta = %.3g m)",
-           dev_const, 100 * delta);
+  check(dev < 10 * delta,
+        "octahedron vs SSDEM after %.0f s: rigid rotator off by %.3g m (< 10 delta = %.3g m)",
+        t_run, dev, 10 * delta);
+  check(dev_const > 100 * delta,
+        "octahedron: a constant-w0 rotation is off by %.3g m (> 100 delta = %.3g m)", dev_const,
+        100 * delta);
   double L0[3], L1[3];
   ang_mom(&q, L0);
   ang_mom(&r, L1);
   double Ln = sqrt(L0[0] * L0[0] + L0[1] * L0[1] + L0[2] * L0[2]);
   double dL = sqrt(pow(L1[0] - L0[0], 2) + pow(L1[1] - L0[1], 2) + pow(L1[2] - L0[2], 2));
-  check(dL < 1e-12 * Ln, "rigid rotator keeps L of the particles to %.3g relative (< 1e-12)", dL / Ln);
+  check(dL < 1e-12 * Ln, "rigid rotator keeps L of the particles to %.3g relative (< 1e-12)",
+        dL / Ln);
 
   /* 4. the one call for a scene, on this sim (at a sync point after the run) */
   long sync = eng_sim_sync_interval(sim);
@@ -242,23 +259,36 @@ static void test_ssdem(void)
   st_alloc(&before, 6);
   sp = eng_sim_particles(sim);
   for (size_t i = 0; i < 6; i++) {
-    before.x[i] = sp->x[i]; before.y[i] = sp->y[i]; before.z[i] = sp->z[i];
-    before.vx[i] = sp->vx[i]; before.vy[i] = sp->vy[i]; before.vz[i] = sp->vz[i];
-    before.wx[i] = sp->wx[i]; before.wy[i] = sp->wy[i]; before.wz[i] = sp->wz[i];
-    before.fx[i] = sp->fx[i]; before.fy[i] = sp->fy[i]; before.fz[i] = sp->fz[i];
-    before.tx[i] = sp->tx[i]; before.ty[i] = sp->ty[i]; before.tz[i] = sp->tz[i];
-    before.m[i] = sp->m[i]; before.s[i] = sp->s[i]; before.id[i] = sp->id[i];
+    before.x[i] = sp->x[i];
+    before.y[i] = sp->y[i];
+    before.z[i] = sp->z[i];
+    before.vx[i] = sp->vx[i];
+    before.vy[i] = sp->vy[i];
+    before.vz[i] = sp->vz[i];
+    before.wx[i] = sp->wx[i];
+    before.wy[i] = sp->wy[i];
+    before.wz[i] = sp->wz[i];
+    before.fx[i] = sp->fx[i];
+    before.fy[i] = sp->fy[i];
+    before.fz[i] = sp->fz[i];
+    before.tx[i] = sp->tx[i];
+    before.ty[i] = sp->ty[i];
+    before.tz[i] = sp->tz[i];
+    before.m[i] = sp->m[i];
+    before.s[i] = sp->s[i];
+    before.id[i] = sp->id[i];
   }
   size_t nrec0 = eng_sim_contact_count(sim);
   long skipped = -1;
   double t_switch = t_a + 3.3 * sync * cfg.h;
   st = eng_approach_skip(sim, t_switch, &skipped, err, sizeof err);
-  check(st == ENG_OK && skipped == 3 * sync, "approach skip: status %s, skipped %ld steps (3 sync intervals = %ld): %s",
-           eng_status_name(st), skipped, 3 * sync, st ? err : "");
+  check(st == ENG_OK && skipped == 3 * sync,
+        "approach skip: status %s, skipped %ld steps (3 sync intervals = %ld): %s",
+        eng_status_name(st), skipped, 3 * sync, st ? err : "");
   check(eng_sim_step_count(sim) == step_a + skipped &&
-               fabs(eng_sim_time(sim) - (t_a + skipped * cfg.h)) <= 1e-12 * eng_sim_time(sim),
-           "approach skip: step %ld, t = %.9g s (expected %ld, %.9g s)", eng_sim_step_count(sim),
-           eng_sim_time(sim), step_a + skipped, t_a + skipped * cfg.h);
+            fabs(eng_sim_time(sim) - (t_a + skipped * cfg.h)) <= 1e-12 * eng_sim_time(sim),
+        "approach skip: step %ld, t = %.9g s (expected %ld, %.9g s)", eng_sim_step_count(sim),
+        eng_sim_time(sim), step_a + skipped, t_a + skipped * cfg.h);
   eng_rigid rb2;
   eng_rigid_init(&rb2, &before, NULL, 0, err, sizeof err);
   eng_rigid_advance(&rb2, skipped * cfg.h);
@@ -267,16 +297,18 @@ static void test_ssdem(void)
   double dmax = 0;
   for (size_t k = 0; k < 6; k++) {
     size_t i = st_find(sp, before.id[k]);
-    dmax = fmax(dmax, fabs(sp->x[i] - before.x[k]) + fabs(sp->y[i] - before.y[k]) + fabs(sp->z[i] - before.z[k]));
+    dmax = fmax(dmax, fabs(sp->x[i] - before.x[k]) + fabs(sp->y[i] - before.y[k]) +
+                          fabs(sp->z[i] - before.z[k]));
   }
-  check(dmax < 1e-9 * a, "approach skip: sim state is the rigid prediction (max |dx| = %.3g m)", dmax);
+  check(dmax < 1e-9 * a, "approach skip: sim state is the rigid prediction (max |dx| = %.3g m)",
+        dmax);
   check(eng_sim_contact_count(sim) == nrec0, "approach skip: %zu contacts kept (before %zu)",
-           eng_sim_contact_count(sim), nrec0);
+        eng_sim_contact_count(sim), nrec0);
   eng_sim_reset_max_overlap(sim);
   st = eng_sim_run(sim, 2000, NULL, 0, NULL, err, sizeof err);
   check(st == ENG_OK && eng_sim_max_overlap(sim) < 0.01 && eng_sim_contact_count(sim) == nrec0,
-           "after the skip, SSDEM runs on: status %s, max overlap %.3g of a radius, %zu contacts",
-           eng_status_name(st), eng_sim_max_overlap(sim), eng_sim_contact_count(sim));
+        "after the skip, SSDEM runs on: status %s, max overlap %.3g of a radius, %zu contacts",
+        eng_status_name(st), eng_sim_max_overlap(sim), eng_sim_contact_count(sim));
   eng_sim_free(sim);
   eng_particles_free(&p);
   eng_particles_free(&q);

@@ -39,16 +39,12 @@ static double first(const eng_settle_params *par, gen_fn gen, const void *u, dou
 {
   eng_settle s;
   char err[256];
-  if (eng_settle_init(&s, par, err, sizeof err)) {
-    check_bail("init: %s", err);
-  }
+  if (eng_settle_init(&s, par, err, sizeof err)) { check_bail("init: %s", err); }
   for (double t = 0; t <= t_end; t += 600) {
     eng_settle_sample x;
     gen(t, &x, u);
     eng_settle_verdict v;
-    if (eng_settle_feed(&s, &x, &v, err, sizeof err)) {
-      check_bail("feed: %s", err);
-    }
+    if (eng_settle_feed(&s, &x, &v, err, sizeof err)) { check_bail("feed: %s", err); }
     if (v == want) return t;
     if (v != ENG_SETTLE_RUNNING) return -2;
   }
@@ -90,13 +86,15 @@ int main(void)
   check(t == 7200, "constant: settled at t = %g s (W = 7200)", t);
   par.t_min = 12345;
   t = first(&par, g_const, NULL, 50000, ENG_SETTLE_SETTLED);
-  check(t == 12600, "constant with t_min = 12345 s: settled at %g s (first sample after: 12600)", t);
+  check(t == 12600, "constant with t_min = 12345 s: settled at %g s (first sample after: 12600)",
+        t);
 
   par = base();
   double tau = 3600;
   t = first(&par, g_osc, &tau, 100000, ENG_SETTLE_SETTLED);
   double t_lo = tau * log(1.5 * 0.05 / 0.002), t_hi = 7200 + tau * log(2 * 0.05 / 0.002) + 600;
-  check(t >= t_lo && t <= t_hi, "decaying oscillation: settled at %g s, in [%.0f, %.0f]", t, t_lo, t_hi);
+  check(t >= t_lo && t <= t_hi, "decaying oscillation: settled at %g s, in [%.0f, %.0f]", t, t_lo,
+        t_hi);
   par.tol_eps = 0.02; /* ten times looser: settles earlier by tau ln 10 at most... or the window */
   double t2 = first(&par, g_osc, &tau, 100000, ENG_SETTLE_SETTLED);
   check(t2 > 0 && t2 < t, "looser tolerance settles earlier (%g s < %g s)", t2, t);
@@ -105,7 +103,10 @@ int main(void)
     par = base();
     t = first(&par, g_step, &which, 100000, ENG_SETTLE_SETTLED);
     check(t == 27000, "step in %s at 19800 s: settled at %g s (19800 + W = 27000)",
-             which == 0 ? "M_lr/M0" : which == 1 ? "eps_lr" : "P_lr/P0", t);
+          which == 0   ? "M_lr/M0"
+          : which == 1 ? "eps_lr"
+                       : "P_lr/P0",
+          t);
   }
 
   par = base();
@@ -141,12 +142,14 @@ int main(void)
     eng_shape_compute(&q, NULL, 2, &ap, &sh, e2, sizeof e2);
     double erot = 0.5 * (sh.w[0] * sh.L[0] + sh.w[1] * sh.L[1] + sh.w[2] * sh.L[2]);
     double k0 = eng_settle_internal_ke(&q, NULL, 2, &sh);
-    check(erot > 0 && k0 < 1e-12 * erot, "rigid rotation: internal ke %.3g J (rotation %.3g J)", k0, erot);
+    check(erot > 0 && k0 < 1e-12 * erot, "rigid rotation: internal ke %.3g J (rotation %.3g J)", k0,
+          erot);
     q.vx[0] = u;
     q.vx[1] = -u;
     eng_shape_compute(&q, NULL, 2, &ap, &sh, e2, sizeof e2);
     double k1 = eng_settle_internal_ke(&q, NULL, 2, &sh);
-    check(fabs(k1 / (5 * u * u) - 1) < 1e-12, "breathing +-u: internal ke %.6g J (m u^2 = %.6g J)", k1, 5 * u * u);
+    check(fabs(k1 / (5 * u * u) - 1) < 1e-12, "breathing +-u: internal ke %.6g J (m u^2 = %.6g J)",
+          k1, 5 * u * u);
     eng_particles_free(&q);
   }
 

@@ -23,7 +23,8 @@ int main(void)
   const double RE = ENG_EARTH_RADIUS, Mp = ENG_EARTH_MASS, r = 1000;
   const double Mb = 4.0 / 3.0 * M_PI * r * r * r * 2470;
   double chi10 = eng_approach_ratio(Mp, Mb, r, 25 * RE);
-  check(fabs(chi10 / 2.847e-4 - 1) < 1e-3, "chi at 25 R_E = %.4g (docs/design.md 3.7: ~3e-4; 2.847e-4)", chi10);
+  check(fabs(chi10 / 2.847e-4 - 1) < 1e-3,
+        "chi at 25 R_E = %.4g (docs/design.md 3.7: ~3e-4; 2.847e-4)", chi10);
 
   eng_orbit o;
   if (eng_orbit_from_vinf(&o, ENG_G * Mp, 1.6 * RE, 6000, 50000, err, sizeof err)) {
@@ -35,8 +36,8 @@ int main(void)
     double d = eng_approach_switch_distance(Mp, Mb, r, f, 0, 0);
     double want = r * cbrt(2 * Mp / (f * Mb));
     check(fabs(d / want - 1) < 1e-14 && fabs(eng_approach_ratio(Mp, Mb, r, d) / f - 1) < 1e-13,
-             "f = %g: d_switch = %.6g R_E = r (2 M_p/(f M_b))^(1/3), chi(d) = %.15g", f, d / RE,
-             eng_approach_ratio(Mp, Mb, r, d));
+          "f = %g: d_switch = %.6g R_E = r (2 M_p/(f M_b))^(1/3), chi(d) = %.15g", f, d / RE,
+          eng_approach_ratio(Mp, Mb, r, d));
     double ts;
     eng_status st = eng_approach_switch_time(&o, d, &ts, err, sizeof err);
     if (!check(st == ENG_OK, "f = %g: switch time: %s", f, st ? err : "ok")) continue;
@@ -45,8 +46,9 @@ int main(void)
     double dn = sqrt(R[0] * R[0] + R[1] * R[1] + R[2] * R[2]);
     double vr = (R[0] * V[0] + R[1] * V[1] + R[2] * V[2]) / dn;
     check(fabs(dn / d - 1) < 1e-9 && vr < 0 && ts < o.t_peri,
-             "f = %g: |R(t_switch)| / d_switch - 1 = %.2g, incoming (v_r = %.3g m/s), %.0f s before periapse",
-             f, dn / d - 1, vr, o.t_peri - ts);
+          "f = %g: |R(t_switch)| / d_switch - 1 = %.2g, incoming (v_r = %.3g m/s), %.0f s before "
+          "periapse",
+          f, dn / d - 1, vr, o.t_peri - ts);
     /* exact tide at the sub-planet surface point, frame riding R(t_switch) */
     eng_particles p;
     st_alloc(&p, 1);
@@ -57,17 +59,19 @@ int main(void)
     eng_tide_accel(&o, ts, &p, &ax, &ay, &az);
     double ratio = sqrt(ax * ax + ay * ay + az * az) / (ENG_G * Mb / (r * r));
     check(fabs(ratio / f - 1) < 3 * r / d,
-             "f = %g: exact tide / surface gravity at the switch = %.6g (|rel - 1| = %.2g < 3 r/d = %.2g)",
-             f, ratio, fabs(ratio / f - 1), 3 * r / d);
+          "f = %g: exact tide / surface gravity at the switch = %.6g (|rel - 1| = %.2g < 3 r/d = "
+          "%.2g)",
+          f, ratio, fabs(ratio / f - 1), 3 * r / d);
     eng_particles_free(&p);
   }
   /* the distance criterion and its combination */
   double dl = 2.5 * RE;
   double d_f = eng_approach_switch_distance(Mp, Mb, r, 1e-2, 0, 0);
   double d_both = eng_approach_switch_distance(Mp, Mb, r, 1e-2, 5, dl);
-  check(d_both == fmax(d_f, 5 * dl), "f = 0.01 or 5 d_limit: the larger distance, %.4g R_E", d_both / RE);
+  check(d_both == fmax(d_f, 5 * dl), "f = 0.01 or 5 d_limit: the larger distance, %.4g R_E",
+        d_both / RE);
   check(eng_approach_switch_distance(Mp, Mb, r, 1e-2, 2, dl) == d_f,
-           "f = 0.01 (%.4g R_E) beats 2 d_limit", d_f / RE);
+        "f = 0.01 (%.4g R_E) beats 2 d_limit", d_f / RE);
   check(eng_approach_switch_distance(Mp, Mb, r, 0, 0, dl) == 0, "both criteria off: 0");
   double ts;
   eng_status st = eng_approach_switch_time(&o, 1.5 * RE, &ts, err, sizeof err);
@@ -75,7 +79,12 @@ int main(void)
   /* eng_body_size on a two-sphere body */
   eng_particles b;
   st_alloc(&b, 2);
-  b.x[0] = -10; b.x[1] = 30; b.m[0] = 3; b.m[1] = 1; b.s[0] = 2; b.s[1] = 5;
+  b.x[0] = -10;
+  b.x[1] = 30;
+  b.m[0] = 3;
+  b.m[1] = 1;
+  b.s[0] = 2;
+  b.s[1] = 5;
   double m, rr;
   eng_body_size(&b, &m, &rr);
   /* com at 0: outer radius = max(10 + 2, 30 + 5) = 35 */

@@ -50,17 +50,18 @@ int main(void)
     eng_status st = eng_sim_run(sim, 10, NULL, 0, NULL, err, sizeof err);
     check_traps();
     check(st == ENG_ERR_NUMERICAL && strstr(err, "step 1") && strstr(err, "id 1") &&
-                 strstr(err, "non-finite") && strstr(err, "probable cause"),
-             "NaN velocity: %s: %s", eng_status_name(st), err);
+              strstr(err, "non-finite") && strstr(err, "probable cause"),
+          "NaN velocity: %s: %s", eng_status_name(st), err);
     eng_sim_free(sim);
   }
   /* static overlap above 50 % */
   {
-    eng_sim *sim = pair(-1.2, 0, 3.9e9, 0, &cfg); /* centres 0.8 m apart: overlap 1.2 m = 1.2 radii */
+    eng_sim *sim =
+        pair(-1.2, 0, 3.9e9, 0, &cfg); /* centres 0.8 m apart: overlap 1.2 m = 1.2 radii */
     eng_status st = eng_sim_run(sim, 10, NULL, 0, NULL, err, sizeof err);
-    check(st == ENG_ERR_NUMERICAL && strstr(err, "step 1") && strstr(err, "id 0") && strstr(err, "id 1") &&
-                 strstr(err, "50 %"),
-             "placed overlap: %s: %s", eng_status_name(st), err);
+    check(st == ENG_ERR_NUMERICAL && strstr(err, "step 1") && strstr(err, "id 0") &&
+              strstr(err, "id 1") && strstr(err, "50 %"),
+          "placed overlap: %s: %s", eng_status_name(st), err);
     eng_sim_free(sim);
   }
   /* dynamic overlap above 50 % */
@@ -71,7 +72,8 @@ int main(void)
     eng_status st = eng_sim_run(sim, n, NULL, 0, NULL, err, sizeof err);
     long at = eng_sim_step_count(sim);
     check(st == ENG_ERR_NUMERICAL && strstr(err, "50 %") && strstr(err, "id 0") && at < n,
-             "head-on at 60 m/s, k_N = 1e3: %s at step %ld of %ld: %s", eng_status_name(st), at, n, err);
+          "head-on at 60 m/s, k_N = 1e3: %s at step %ld of %ld: %s", eng_status_name(st), at, n,
+          err);
     eng_sim_free(sim);
   }
   /* runaway particle */
@@ -85,8 +87,9 @@ int main(void)
     cfg.h = eng_contact_time(&cfg.mat, &p) / 30;
     eng_sim *sim = st_new(&cfg, &p);
     eng_status st = eng_sim_run(sim, 10, NULL, 0, NULL, err, sizeof err);
-    check(st == ENG_ERR_NUMERICAL && strstr(err, "step 1") && strstr(err, "id 1") && strstr(err, "v_max"),
-             "runaway at 150 m/s over v_max = 100: %s: %s", eng_status_name(st), err);
+    check(st == ENG_ERR_NUMERICAL && strstr(err, "step 1") && strstr(err, "id 1") &&
+              strstr(err, "v_max"),
+          "runaway at 150 m/s over v_max = 100: %s: %s", eng_status_name(st), err);
     eng_sim_free(sim);
     eng_particles_free(&p);
   }
@@ -96,7 +99,8 @@ int main(void)
     double tc = eng_contact_time(&cfg.mat, eng_sim_particles(sim));
     long n = (long)(0.001 / cfg.h) + 3 * (long)(tc / cfg.h);
     eng_status st = eng_sim_run(sim, n, NULL, 0, NULL, err, sizeof err);
-    check(st == ENG_OK, "gentle collision at 1 m/s runs clean: %s %s", eng_status_name(st), st ? err : "");
+    check(st == ENG_OK, "gentle collision at 1 m/s runs clean: %s %s", eng_status_name(st),
+          st ? err : "");
     eng_sim_free(sim);
   }
   return check_done();

@@ -34,7 +34,10 @@ static double mean_radius(const eng_particles *p)
 {
   double c[3] = {0, 0, 0}, m = 0, r = 0;
   for (size_t i = 0; i < p->n; i++) {
-    m += p->m[i]; c[0] += p->m[i] * p->x[i]; c[1] += p->m[i] * p->y[i]; c[2] += p->m[i] * p->z[i];
+    m += p->m[i];
+    c[0] += p->m[i] * p->x[i];
+    c[1] += p->m[i] * p->y[i];
+    c[2] += p->m[i] * p->z[i];
   }
   for (size_t i = 0; i < p->n; i++) {
     double dx = p->x[i] - c[0] / m, dy = p->y[i] - c[1] / m, dz = p->z[i] - c[2] / m;
@@ -53,9 +56,12 @@ int main(void)
   for (int k = -9; k <= 9; k++)
     for (int j = -9; j <= 9; j++)
       for (int i = -9; i <= 9; i++) {
-        double x = i * dx + (((j + k) % 2 + 2) % 2) * dx / 2, y = j * dy + ((k % 2 + 2) % 2) * dy / 3, z = k * dz;
+        double x = i * dx + (((j + k) % 2 + 2) % 2) * dx / 2,
+               y = j * dy + ((k % 2 + 2) % 2) * dy / 3, z = k * dz;
         if (x * x + y * y + z * z <= (6.3 * s) * (6.3 * s) && n < 3000) {
-          X[n][0] = x; X[n][1] = y; X[n][2] = z;
+          X[n][0] = x;
+          X[n][1] = y;
+          X[n][2] = z;
           n++;
         }
       }
@@ -63,9 +69,14 @@ int main(void)
   st_alloc(&p, n);
   double w = 2 * M_PI / (4.3 * 3600);
   for (size_t i = 0; i < n; i++) {
-    p.x[i] = X[i][0]; p.y[i] = X[i][1]; p.z[i] = X[i][2];
-    p.vx[i] = -w * p.y[i]; p.vy[i] = w * p.x[i]; p.wz[i] = w;
-    p.m[i] = m; p.s[i] = s;
+    p.x[i] = X[i][0];
+    p.y[i] = X[i][1];
+    p.z[i] = X[i][2];
+    p.vx[i] = -w * p.y[i];
+    p.vy[i] = w * p.x[i];
+    p.wz[i] = w;
+    p.m[i] = m;
+    p.s[i] = s;
   }
   eng_config cfg;
   eng_config_default(&cfg);
@@ -75,7 +86,8 @@ int main(void)
   char err[512];
   eng_energy e0, e;
   eng_sim_energy(sim, &e0);
-  double Ln0 = sqrt(e0.l_com[0] * e0.l_com[0] + e0.l_com[1] * e0.l_com[1] + e0.l_com[2] * e0.l_com[2]);
+  double Ln0 =
+      sqrt(e0.l_com[0] * e0.l_com[0] + e0.l_com[1] * e0.l_com[1] + e0.l_com[2] * e0.l_com[2]);
   double emin = e0.total, worst_rise = 0, spring_max = e0.spring, worst_dl = 0, r_half = 0;
   const long every = NSTEPS / 200;
   for (long k = every; k <= NSTEPS; k += every) {
@@ -85,8 +97,9 @@ int main(void)
     spring_max = fmax(spring_max, e.spring);
     double rise = (e.total - emin) / (0.025 * spring_max + 1e-9 * fabs(e.total));
     if (rise > worst_rise)
-      printf("# step %ld: E - min(E) = %.4g J, spring %.4g J (max %.4g), kinetic %.4g J, grav %.6g J\n", k,
-             e.total - emin, e.spring, spring_max, e.kin_trans + e.kin_rot, e.grav);
+      printf("# step %ld: E - min(E) = %.4g J, spring %.4g J (max %.4g), kinetic %.4g J, grav %.6g "
+             "J\n",
+             k, e.total - emin, e.spring, spring_max, e.kin_trans + e.kin_rot, e.grav);
     worst_rise = fmax(worst_rise, rise);
     emin = fmin(emin, e.total);
     double d[3] = {e.l_com[0] - e0.l_com[0], e.l_com[1] - e0.l_com[1], e.l_com[2] - e0.l_com[2]};
@@ -94,12 +107,17 @@ int main(void)
     if (k == NSTEPS / 2) r_half = mean_radius(eng_sim_particles(sim));
   }
   double r_end = mean_radius(eng_sim_particles(sim));
-  printf("# N = %zu, %ld steps of h = %.4g s (%.3g h of sim time)\n", n, NSTEPS, cfg.h, NSTEPS * cfg.h / 3600);
-  check(worst_dl < 1e-9, "angular momentum about the centre of mass: max relative drift %.3g (< 1e-9)", worst_dl);
-  check(worst_rise <= 1, "energy never rises above its running minimum by more than the bound (worst %.3g of it)", worst_rise);
+  printf("# N = %zu, %ld steps of h = %.4g s (%.3g h of sim time)\n", n, NSTEPS, cfg.h,
+         NSTEPS * cfg.h / 3600);
+  check(worst_dl < 1e-9,
+        "angular momentum about the centre of mass: max relative drift %.3g (< 1e-9)", worst_dl);
+  check(worst_rise <= 1,
+        "energy never rises above its running minimum by more than the bound (worst %.3g of it)",
+        worst_rise);
   check(e.total < e0.total, "energy dissipated: %.6g J -> %.6g J", e0.total, e.total);
-  check(fabs(r_end / r_half - 1) < 1e-3, "settled state: mean radius %.6g m at half, %.6g m at end (|rel| %.2g < 1e-3)",
-           r_half, r_end, fabs(r_end / r_half - 1));
+  check(fabs(r_end / r_half - 1) < 1e-3,
+        "settled state: mean radius %.6g m at half, %.6g m at end (|rel| %.2g < 1e-3)", r_half,
+        r_end, fabs(r_end / r_half - 1));
   eng_sim_free(sim);
   eng_particles_free(&p);
   return check_done();

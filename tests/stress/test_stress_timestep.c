@@ -76,14 +76,16 @@ int main(void)
   long n;
   eng_status st = oscillate(1.9, 0, &g, &n);
   check(st == ENG_OK && g < 5, "w h = 1.9: %s after %ld steps, amplitude %.3g x initial (< 5)",
-           eng_status_name(st), n, g);
+        eng_status_name(st), n, g);
   st = oscillate(2.1, 0, &g, &n);
-  check(st == ENG_ERR_NUMERICAL || g > 1e3, "w h = 2.1: %s after %ld steps, amplitude %.3g x initial (blown up: guard or > 1e3)",
-           eng_status_name(st), n, g);
+  check(st == ENG_ERR_NUMERICAL || g > 1e3,
+        "w h = 2.1: %s after %ld steps, amplitude %.3g x initial (blown up: guard or > 1e3)",
+        eng_status_name(st), n, g);
 
   st = oscillate(2.1, 1.0, &g, &n);
-  check(st == ENG_ERR_NUMERICAL && n < 2000, "w h = 2.1 with v_max = 1 m/s: %s after %ld steps (guard within 2000)",
-           eng_status_name(st), n);
+  check(st == ENG_ERR_NUMERICAL && n < 2000,
+        "w h = 2.1 with v_max = 1 m/s: %s after %ld steps (guard within 2000)", eng_status_name(st),
+        n);
 
   const double kn[2] = {3.9e9, 3.9e10};
   for (int a = 0; a < 2; a++) {
@@ -106,8 +108,9 @@ int main(void)
     eng_status s2 = eng_config_check(&cfg, &p, err, sizeof err);
     char want[64];
     snprintf(want, sizeof want, "%.3g s", tc / 10);
-    check(s1 == ENG_OK && s2 == ENG_ERR_TIMESTEP && strstr(err, "t_contact/10") && strstr(err, want),
-             "k_N = %.2g: h = t_c/10 = %.4g s accepted, just above refused: %s", kn[a], tc / 10, err);
+    check(s1 == ENG_OK && s2 == ENG_ERR_TIMESTEP && strstr(err, "t_contact/10") &&
+              strstr(err, want),
+          "k_N = %.2g: h = t_c/10 = %.4g s accepted, just above refused: %s", kn[a], tc / 10, err);
     eng_particles_free(&p);
   }
   return check_done();

@@ -34,11 +34,10 @@
 #include <string.h>
 #include "../common/check.h"
 
-
 /* the defining integral alpha beta int du / ((u + ax^2) Delta(u)), axis squares sq[3] */
 static double integrand(double w, const double sq[3], int axis)
 {
-  if (w <= 0.0) return 0.0;                 /* the integrand vanishes like 2 w^2 */
+  if (w <= 0.0) return 0.0; /* the integrand vanishes like 2 w^2 */
   double u = 1.0 / (w * w) - 1.0;
   double D = sqrt((u + sq[0]) * (u + sq[1]) * (u + sq[2]));
   return sqrt(sq[1] * sq[2]) / ((u + sq[axis]) * D) * 2.0 / (w * w * w);
@@ -69,14 +68,15 @@ static void test_coeffs(void)
     eng_ellipsoid_coeffs(a, a, A);
     CHECK(fabs(A[0] - ax) <= 1e-13, "prolate 1:%g: A_x %.17g vs closed form %.17g", a, A[0], ax);
   }
-  const double sq[3] = {1.0, 0.49, 0.25};   /* 1 : 0.7 : 0.5 */
+  const double sq[3] = {1.0, 0.49, 0.25}; /* 1 : 0.7 : 0.5 */
   eng_ellipsoid_coeffs(0.7, 0.5, A);
   for (int k = 0; k < 3; k++) {
     double s1 = simpson(sq, k, 4000), s2 = simpson(sq, k, 8000);
-    printf("# 1:0.7:0.5 A[%d] = %.15f, Simpson %.15f (n vs 2n diff %.1e)\n", k, A[k], s2,
-           s1 - s2);
-    CHECK(fabs(s1 - s2) <= 1e-10 && fabs(A[k] - s2) <= 1e-11, "A[%d] = %.15g vs quadrature "
-          "%.15g", k, A[k], s2);
+    printf("# 1:0.7:0.5 A[%d] = %.15f, Simpson %.15f (n vs 2n diff %.1e)\n", k, A[k], s2, s1 - s2);
+    CHECK(fabs(s1 - s2) <= 1e-10 && fabs(A[k] - s2) <= 1e-11,
+          "A[%d] = %.15g vs quadrature "
+          "%.15g",
+          k, A[k], s2);
   }
 }
 
@@ -119,12 +119,11 @@ static void test_d_limit(void)
     CHECK(eng_theory_d_limit(phis[j], P, rho, M, RE, &d, err, sizeof err) == ENG_OK, "%s", err);
     double tau = (-W + sqrt(12.0 * s * s * (3.0 - 2.0 * W) * (3.0 - 2.0 * W) - 3.0 * W * W)) / 6.0;
     double dh = cbrt(ENG_G * M / (k * tau));
-    printf("# phi = %g: d_limit = %.4f R_E (closed form %.4f, paper %.1f)\n", phis[j],
-           d / RE, dh / RE, paper[j]);
-    CHECK(fabs(d - dh) <= 1e-12 * dh, "phi=%g: d_limit %.15g vs closed form %.15g", phis[j],
-          d, dh);
-    CHECK(fabs(d / RE - paper[j]) <= 0.05, "phi=%g: d_limit %.3f R_E, paper %.1f", phis[j],
-          d / RE, paper[j]);
+    printf("# phi = %g: d_limit = %.4f R_E (closed form %.4f, paper %.1f)\n", phis[j], d / RE,
+           dh / RE, paper[j]);
+    CHECK(fabs(d - dh) <= 1e-12 * dh, "phi=%g: d_limit %.15g vs closed form %.15g", phis[j], d, dh);
+    CHECK(fabs(d / RE - paper[j]) <= 0.05, "phi=%g: d_limit %.3f R_E, paper %.1f", phis[j], d / RE,
+          paper[j]);
   }
   /* no spin: tau = sqrt3 s; the spin makes the body weaker (d_limit grows) */
   double d0, d1;
@@ -147,25 +146,25 @@ static void test_roche(void)
   CHECK(fabs(cbrt(4.0 / (3.0 * mu)) - 2.455) <= 0.001, "fluid Roche distance %g",
         cbrt(4.0 / (3.0 * mu)));
   CHECK(eng_theory_d_limit_ellipsoid(0.001, b, c, ENG_THEORY_SYNCHRONOUS, rho, Mp, &d, err,
-                                     sizeof err) == ENG_OK, "%s", err);
-  printf("# Drucker-Prager, phi = 0.001 deg, synchronous, critical shape: d = %.5f R_p\n",
-         d / Rp);
+                                     sizeof err) == ENG_OK,
+        "%s", err);
+  printf("# Drucker-Prager, phi = 0.001 deg, synchronous, critical shape: d = %.5f R_p\n", d / Rp);
   CHECK(fabs(d / Rp - 2.455) <= 0.001, "DP fluid limit d = %.5f R_p, want 2.455", d / Rp);
   const double others[2] = {0.3, 0.7};
   for (int j = 0; j < 2; j++) {
     double bo, muo, dd;
     eng_theory_roche_member(others[j], &bo, &muo, err, sizeof err);
-    CHECK(eng_theory_d_limit_ellipsoid(0.001, bo, others[j], ENG_THEORY_SYNCHRONOUS, rho, Mp,
-                                       &dd, err, sizeof err) == ENG_OK, "%s", err);
-    CHECK(dd > d, "member c/a=%g fails at %g R_p, outside the critical %g", others[j],
-          dd / Rp, d / Rp);
+    CHECK(eng_theory_d_limit_ellipsoid(0.001, bo, others[j], ENG_THEORY_SYNCHRONOUS, rho, Mp, &dd,
+                                       err, sizeof err) == ENG_OK,
+          "%s", err);
+    CHECK(dd > d, "member c/a=%g fails at %g R_p, outside the critical %g", others[j], dd / Rp,
+          d / Rp);
   }
 }
 
 static void expect_bad(eng_status st, const char *err, const char *field)
 {
-  CHECK(st == ENG_ERR_CONFIG && strstr(err, field), "bad input named %s: \"%s\"", field,
-        err);
+  CHECK(st == ENG_ERR_CONFIG && strstr(err, field), "bad input named %s: \"%s\"", field, err);
   printf("# %s\n", err);
 }
 
@@ -175,26 +174,23 @@ static void test_bad_input(void)
   double d, lo, hi;
   expect_bad(eng_theory_d_limit(0.0, 1e4, 2470, 6e24, 6e6, &d, err, sizeof err), err, "phi");
   expect_bad(eng_theory_d_limit(95.0, 1e4, 2470, 6e24, 6e6, &d, err, sizeof err), err, "phi");
-  expect_bad(eng_theory_d_limit(30.0, -5.0, 2470, 6e24, 6e6, &d, err, sizeof err), err,
-             "period");
+  expect_bad(eng_theory_d_limit(30.0, -5.0, 2470, 6e24, 6e6, &d, err, sizeof err), err, "period");
   expect_bad(eng_theory_d_limit(30.0, 1e4, 0.0, 6e24, 6e6, &d, err, sizeof err), err,
              "bulk_density");
   expect_bad(eng_theory_d_limit(30.0, 1e4, 2470, -1.0, 6e6, &d, err, sizeof err), err,
              "planet.mass");
   expect_bad(eng_theory_d_limit(30.0, 1e4, 2470, 6e24, 0.0, &d, err, sizeof err), err,
              "planet.radius");
-  expect_bad(eng_theory_spin_limits(30.0, 1.2, 0.5, &lo, &hi, err, sizeof err), err,
-             "b_over_a");
-  expect_bad(eng_theory_spin_limits(30.0, 0.5, 0.6, &lo, &hi, err, sizeof err), err,
-             "c_over_a");
+  expect_bad(eng_theory_spin_limits(30.0, 1.2, 0.5, &lo, &hi, err, sizeof err), err, "b_over_a");
+  expect_bad(eng_theory_spin_limits(30.0, 0.5, 0.6, &lo, &hi, err, sizeof err), err, "c_over_a");
   /* near the fluid limit only figures of equilibrium stand; a prolate spheroid spinning
    * about a short axis is none (its b and c stresses differ by the centrifugal term),
    * so at phi = 0.1 deg no spin holds 1 : 0.5 : 0.5 */
   expect_bad(eng_theory_spin_limits(0.1, 0.5, 0.5, &lo, &hi, err, sizeof err), err,
              "no permitted spin");
   /* a sphere spinning faster than its own spin limit cannot stand even far away */
-  expect_bad(eng_theory_d_limit(18.0, 2.0 * 3600.0, 2470, 6e24, 6e6, &d, err, sizeof err),
-             err, "no permitted distance");
+  expect_bad(eng_theory_d_limit(18.0, 2.0 * 3600.0, 2470, 6e24, 6e6, &d, err, sizeof err), err,
+             "no permitted distance");
 }
 
 int main(void)

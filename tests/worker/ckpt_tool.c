@@ -25,7 +25,10 @@ static int shrink(const char *path, const char *blob)
 {
   wrk_ckpt c;
   char err[600] = "no such block of 8 bytes or more";
-  if (wrk_ckpt_read(path, &c, err, sizeof err) != 0) { fprintf(stderr, "%s\n", err); return 1; }
+  if (wrk_ckpt_read(path, &c, err, sizeof err) != 0) {
+    fprintf(stderr, "%s\n", err);
+    return 1;
+  }
   int rc = 1;
   for (size_t b = 0; b < c.nblobs; b++)
     if (strcmp(c.blob[b].name, blob) == 0 && c.blob[b].size >= 8) {

@@ -13,12 +13,18 @@
 static char *slurp(const char *path)
 {
   FILE *f = fopen(path, "rb");
-  if (!f) { perror(path); exit(2); }
+  if (!f) {
+    perror(path);
+    exit(2);
+  }
   fseek(f, 0, SEEK_END);
   long n = ftell(f);
   fseek(f, 0, SEEK_SET);
   char *b = malloc((size_t)n + 1);
-  if (fread(b, 1, (size_t)n, f) != (size_t)n) { perror(path); exit(2); }
+  if (fread(b, 1, (size_t)n, f) != (size_t)n) {
+    perror(path);
+    exit(2);
+  }
   b[n] = '\0';
   fclose(f);
   return b;
@@ -32,7 +38,10 @@ static const char *type_of(const cJSON *j)
 
 int main(int argc, char **argv)
 {
-  if (argc < 3) { fprintf(stderr, "usage: see jtool.c\n"); return 2; }
+  if (argc < 3) {
+    fprintf(stderr, "usage: see jtool.c\n");
+    return 2;
+  }
   const char *cmd = argv[1];
   int validate = strcmp(cmd, "validate") == 0;
   cJSON *schema = NULL;
@@ -41,7 +50,10 @@ int main(int argc, char **argv)
     char *s = slurp(argv[2]);
     schema = cJSON_Parse(s);
     free(s);
-    if (!schema) { fprintf(stderr, "jtool: %s: not JSON\n", argv[2]); return 2; }
+    if (!schema) {
+      fprintf(stderr, "jtool: %s: not JSON\n", argv[2]);
+      return 2;
+    }
   }
   const char *file = validate ? argv[3] : argv[2];
   const char *want = validate ? argv[4] : argc > 3 ? argv[3] : "";
@@ -52,7 +64,8 @@ int main(int argc, char **argv)
     cJSON *j = cJSON_Parse(line);
     if (strcmp(cmd, "lines") == 0) {
       const char *t = j ? type_of(j) : "";
-      if (!cJSON_IsObject(j) || (strcmp(t, "progress") && strcmp(t, "result") && strcmp(t, "error"))) {
+      if (!cJSON_IsObject(j) ||
+          (strcmp(t, "progress") && strcmp(t, "result") && strcmp(t, "error"))) {
         printf("not a protocol line: %.200s\n", line);
         bad = 1;
       }
@@ -60,7 +73,10 @@ int main(int argc, char **argv)
       cJSON_Delete(j);
       continue;
     }
-    if (!j || strcmp(type_of(j), want) != 0) { cJSON_Delete(j); continue; }
+    if (!j || strcmp(type_of(j), want) != 0) {
+      cJSON_Delete(j);
+      continue;
+    }
     count++;
     if (validate) {
       wrk_errlist e;
@@ -77,19 +93,31 @@ int main(int argc, char **argv)
     last = j;
   }
   int rc = bad;
-  if (strcmp(cmd, "count") == 0) printf("%d\n", count);
-  else if (validate && count == 0) { printf("no %s line\n", want); rc = 1; }
-  else if (strcmp(cmd, "lines") == 0 && count == 0) { printf("no lines\n"); rc = 1; }
-  else if (strcmp(cmd, "get") == 0) {
+  if (strcmp(cmd, "count") == 0)
+    printf("%d\n", count);
+  else if (validate && count == 0) {
+    printf("no %s line\n", want);
+    rc = 1;
+  } else if (strcmp(cmd, "lines") == 0 && count == 0) {
+    printf("no lines\n");
+    rc = 1;
+  } else if (strcmp(cmd, "get") == 0) {
     if (argc != 5 || !last) return 1;
     const cJSON *v = last;
     char *path = strdup(argv[4]);
-    for (char *k = strtok(path, "."); k && v; k = strtok(NULL, ".")) v = cJSON_GetObjectItemCaseSensitive(v, k);
+    for (char *k = strtok(path, "."); k && v; k = strtok(NULL, "."))
+      v = cJSON_GetObjectItemCaseSensitive(v, k);
     free(path);
     if (!v) return 1;
-    if (cJSON_IsString(v)) printf("%s\n", v->valuestring);
-    else if (cJSON_IsNumber(v)) printf("%.17g\n", v->valuedouble);
-    else { char *s = cJSON_PrintUnformatted(v); printf("%s\n", s); free(s); }
+    if (cJSON_IsString(v))
+      printf("%s\n", v->valuestring);
+    else if (cJSON_IsNumber(v))
+      printf("%.17g\n", v->valuedouble);
+    else {
+      char *s = cJSON_PrintUnformatted(v);
+      printf("%s\n", s);
+      free(s);
+    }
   }
   cJSON_Delete(last);
   cJSON_Delete(schema);

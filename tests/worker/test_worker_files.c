@@ -34,11 +34,21 @@ static void make_particles(eng_particles *p)
   eng_particles_alloc(p, N, NULL, 0);
   for (size_t i = 0; i < N; i++) {
     double u = (double)i;
-    p->x[i] = u; p->y[i] = 2 * u; p->z[i] = 3 * u;
-    p->vx[i] = 0.1 * u; p->vy[i] = 0.2 * u; p->vz[i] = 0.3 * u;
-    p->wx[i] = 1e-3 * u; p->wy[i] = 2e-3 * u; p->wz[i] = 3e-3 * u;
-    p->fx[i] = -u; p->fy[i] = -2 * u; p->fz[i] = -3 * u;
-    p->tx[i] = 7 * u; p->ty[i] = 8 * u; p->tz[i] = 9 * u;
+    p->x[i] = u;
+    p->y[i] = 2 * u;
+    p->z[i] = 3 * u;
+    p->vx[i] = 0.1 * u;
+    p->vy[i] = 0.2 * u;
+    p->vz[i] = 0.3 * u;
+    p->wx[i] = 1e-3 * u;
+    p->wy[i] = 2e-3 * u;
+    p->wz[i] = 3e-3 * u;
+    p->fx[i] = -u;
+    p->fy[i] = -2 * u;
+    p->fz[i] = -3 * u;
+    p->tx[i] = 7 * u;
+    p->ty[i] = 8 * u;
+    p->tz[i] = 9 * u;
     p->m[i] = 1e9 + u;
     p->s[i] = 40 + 1e-3 * u;
     p->id[i] = N - 1 - i;
@@ -69,8 +79,8 @@ static int vlen_utf8(hid_t loc, const char *name)
   hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
   if (a < 0) return 0;
   hid_t t = H5Aget_type(a);
-  int ok = H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) > 0 &&
-           H5Tget_cset(t) == H5T_CSET_UTF8;
+  int ok =
+      H5Tget_class(t) == H5T_STRING && H5Tis_variable_str(t) > 0 && H5Tget_cset(t) == H5T_CSET_UTF8;
   H5Tclose(t);
   H5Aclose(a);
   return ok;
@@ -94,8 +104,11 @@ static void test_snapshot(const char *dir, const eng_particles *p)
   snprintf(path, sizeof path, "%s/snap_0000.h5", dir);
   int64_t *cl = malloc(N * sizeof *cl);
   for (size_t i = 0; i < N; i++) cl[i] = (int64_t)(i % 3);
-  wrk_snapinfo info = {.time = 123.5, .step = 42, .planet_pos = {-3e7, 4e7, 0},
-                       .job_json = "{\"encounter\":{\"q\":1.6}}", .resolved_json = "{}"};
+  wrk_snapinfo info = {.time = 123.5,
+                       .step = 42,
+                       .planet_pos = {-3e7, 4e7, 0},
+                       .job_json = "{\"encounter\":{\"q\":1.6}}",
+                       .resolved_json = "{}"};
   CHECK(wrk_snapshot_write(path, p, cl, &info, err, sizeof err) == 0, "snapshot written (%s)", err);
   hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
   hid_t g = H5Gopen2(f, "Header", H5P_DEFAULT);
@@ -124,11 +137,12 @@ static void test_snapshot(const char *dir, const eng_particles *p)
   int same = ok;
   for (size_t k = 0; same && k < N; k++) {
     size_t i = N - 1 - k;
-    same = ids[k] == k && c[3 * k] == p->x[i] && c[3 * k + 1] == p->y[i] && c[3 * k + 2] == p->z[i] &&
-           m[k] == p->m[i] && cid[k] == (int64_t)(i % 3);
+    same = ids[k] == k && c[3 * k] == p->x[i] && c[3 * k + 1] == p->y[i] &&
+           c[3 * k + 2] == p->z[i] && m[k] == p->m[i] && cid[k] == (int64_t)(i % 3);
   }
   CHECK(same, "rows in increasing id with the particle's own values (bit for bit)");
-  const char *ds[] = {"Coordinates", "Velocities", "Spins", "Masses", "Radii", "ParticleIDs", "ClumpIDs"};
+  const char *ds[] = {"Coordinates", "Velocities",  "Spins",   "Masses",
+                      "Radii",       "ParticleIDs", "ClumpIDs"};
   int all = 1;
   for (size_t k = 0; k < 7; k++) all &= has_filters(f, ds[k]);
   CHECK(all, "every particle dataset is chunked with shuffle + deflate");
@@ -140,18 +154,25 @@ static void test_snapshot(const char *dir, const eng_particles *p)
   g = H5Gopen2(f, "Parameters", H5P_DEFAULT);
   char *job = wrk_h5_attr_read_str(g, "job");
   CHECK(job && strstr(job, "\"q\":1.6"), "/Parameters job holds the job JSON");
-  CHECK(vlen_utf8(g, "job") && vlen_utf8(g, "resolved"), "/Parameters job and resolved: UTF-8 variable-length");
+  CHECK(vlen_utf8(g, "job") && vlen_utf8(g, "resolved"),
+        "/Parameters job and resolved: UTF-8 variable-length");
   free(job);
   H5Gclose(g);
   g = H5Gopen2(f, "Code", H5P_DEFAULT);
   char *ver = wrk_h5_attr_read_str(g, "version"), *bid = wrk_h5_attr_read_str(g, "build_id");
-  CHECK(ver && bid && strcmp(ver, RUBBLE_VERSION) == 0 && strcmp(bid, RUBBLE_BUILD_ID) == 0, "/Code version and build_id");
+  CHECK(ver && bid && strcmp(ver, RUBBLE_VERSION) == 0 && strcmp(bid, RUBBLE_BUILD_ID) == 0,
+        "/Code version and build_id");
   free(ver);
   free(bid);
   H5Gclose(g);
   H5Fclose(f);
-  free(c); free(m); free(ids); free(cid); free(cl);
-  CHECK(wrk_xdmf_snapshot(dir, 0, N, 123.5, err, sizeof err) == 0 && wrk_xdmf_series(dir, 1, err, sizeof err) == 0,
+  free(c);
+  free(m);
+  free(ids);
+  free(cid);
+  free(cl);
+  CHECK(wrk_xdmf_snapshot(dir, 0, N, 123.5, err, sizeof err) == 0 &&
+            wrk_xdmf_series(dir, 1, err, sizeof err) == 0,
         "XDMF sidecars written");
 }
 
@@ -182,24 +203,27 @@ static void test_series(const char *dir)
   char path[512], err[512];
   snprintf(path, sizeof path, "%s/series.h5", dir);
   for (int k = 0; k < 3; k++) {
-    wrk_series_row row = {.time = 10.0 * k, .step = 1000000007LL * k, .eps = 0.1 * k,
-                          .m_lr = 1e13, .n_lr = 9857 - k};
+    wrk_series_row row = {
+        .time = 10.0 * k, .step = 1000000007LL * k, .eps = 0.1 * k, .m_lr = 1e13, .n_lr = 9857 - k};
     CHECK(wrk_series_append(path, &row, err, sizeof err) == 0, "series row %d appended", k);
   }
   CHECK(wrk_series_rows(path) == 3, "3 rows");
   hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
   double t[3] = {0}, e[3] = {0};
   int64_t st[3] = {0}, nl[3] = {0};
-  int ok = wrk_h5_read(f, "Time", H5T_NATIVE_DOUBLE, t, 3, 1) == 0 && wrk_h5_read(f, "Eps", H5T_NATIVE_DOUBLE, e, 3, 1) == 0;
+  int ok = wrk_h5_read(f, "Time", H5T_NATIVE_DOUBLE, t, 3, 1) == 0 &&
+           wrk_h5_read(f, "Eps", H5T_NATIVE_DOUBLE, e, 3, 1) == 0;
   int oki = wrk_h5_read(f, "Step", H5T_NATIVE_INT64, st, 3, 1) == 0 &&
             wrk_h5_read(f, "NumberLR", H5T_NATIVE_INT64, nl, 3, 1) == 0;
-  CHECK(stored_i64(f, "Step") && stored_i64(f, "NumberLR"), "Step and NumberLR are stored as int64");
+  CHECK(stored_i64(f, "Step") && stored_i64(f, "NumberLR"),
+        "Step and NumberLR are stored as int64");
   CHECK(!stored_i64(f, "Time") && !stored_i64(f, "MassLR"), "the other columns are not");
   CHECK(vlen_utf8(f, "Description"), "the Description attribute is a UTF-8 variable-length string");
   H5Fclose(f);
   CHECK(ok && t[2] == 20 && e[1] == 0.1, "Time and Eps read back");
   CHECK(oki && st[2] == 2000000014LL && nl[1] == 9856, "Step and NumberLR read back exactly");
-  CHECK(wrk_series_truncate(path, 2, err, sizeof err) == 0 && wrk_series_rows(path) == 2, "truncated to 2 rows");
+  CHECK(wrk_series_truncate(path, 2, err, sizeof err) == 0 && wrk_series_rows(path) == 2,
+        "truncated to 2 rows");
   wrk_series_row row = {.time = 99};
   wrk_series_append(path, &row, err, sizeof err);
   CHECK(wrk_series_rows(path) == 3, "append after truncation: 3 rows");
@@ -279,10 +303,11 @@ static void test_checkpoint(const char *dir, const eng_particles *p)
   int same = r.p.n == N && r.step == 200 && r.time == 0.03 * 200 && r.next_snap == 3 &&
              r.next_snap_step == 210 && r.series_rows == 7 && strcmp(r.job, "{\"job\":1}") == 0;
   for (size_t i = 0; same && i < N; i++)
-    same = r.p.x[i] == p->x[i] && r.p.fz[i] == p->fz[i] && r.p.tz[i] == p->tz[i] && r.p.s[i] == p->s[i] &&
-           r.p.id[i] == p->id[i] && r.p.wy[i] == p->wy[i];
+    same = r.p.x[i] == p->x[i] && r.p.fz[i] == p->fz[i] && r.p.tz[i] == p->tz[i] &&
+           r.p.s[i] == p->s[i] && r.p.id[i] == p->id[i] && r.p.wy[i] == p->wy[i];
   const wrk_blob *b = wrk_ckpt_blob(&r, "zeta");
-  same = same && b && b->size == 5 * sizeof(double) && ((double *)b->data)[4] == 200 && wrk_ckpt_blob(&r, "contacts");
+  same = same && b && b->size == 5 * sizeof(double) && ((double *)b->data)[4] == 200 &&
+         wrk_ckpt_blob(&r, "contacts");
   CHECK(same, "every scalar, array and blob equal after the round trip");
   wrk_ckpt_free(&r);
 
@@ -293,7 +318,8 @@ static void test_checkpoint(const char *dir, const eng_particles *p)
   if (which >= 0) wrk_ckpt_free(&r);
   damage(prev, 1);
   which = wrk_ckpt_load(path, &r, note, sizeof note);
-  CHECK(which == -1 && strstr(note, "starting the job from the beginning"), "both bad: start clean, and say so: %s", note);
+  CHECK(which == -1 && strstr(note, "starting the job from the beginning"),
+        "both bad: start clean, and say so: %s", note);
 }
 
 static void test_pilecache(const char *dir, const eng_particles *p)
@@ -302,10 +328,12 @@ static void test_pilecache(const char *dir, const eng_particles *p)
   const char *key = "00112233445566778899aabbccddeeff";
   eng_particles q;
   CHECK(wrk_pile_load(dir, key, &q, err, sizeof err) == 0, "absent pile: a miss");
-  CHECK(wrk_pile_store(dir, key, "{\"packing\":\"hcp\"}", p, err, sizeof err) == 0, "pile stored (%s)", err);
+  CHECK(wrk_pile_store(dir, key, "{\"packing\":\"hcp\"}", p, err, sizeof err) == 0,
+        "pile stored (%s)", err);
   CHECK(wrk_pile_load(dir, key, &q, err, sizeof err) == 1, "stored pile: a hit");
   int same = q.n == N;
-  for (size_t i = 0; same && i < N; i++) same = q.x[i] == p->x[i] && q.vz[i] == p->vz[i] && q.m[i] == p->m[i] && q.id[i] == p->id[i];
+  for (size_t i = 0; same && i < N; i++)
+    same = q.x[i] == p->x[i] && q.vz[i] == p->vz[i] && q.m[i] == p->m[i] && q.id[i] == p->id[i];
   CHECK(same, "pile read back bit for bit");
   eng_particles_free(&q);
   snprintf(path, sizeof path, "%s/%s.h5", dir, key);

@@ -44,10 +44,17 @@ static void com(const eng_particles *p, double c[3], double vc[3])
   for (int a = 0; a < 3; a++) c[a] = vc[a] = 0;
   for (size_t i = 0; i < p->n; i++) {
     m += p->m[i];
-    c[0] += p->m[i] * p->x[i]; c[1] += p->m[i] * p->y[i]; c[2] += p->m[i] * p->z[i];
-    vc[0] += p->m[i] * p->vx[i]; vc[1] += p->m[i] * p->vy[i]; vc[2] += p->m[i] * p->vz[i];
+    c[0] += p->m[i] * p->x[i];
+    c[1] += p->m[i] * p->y[i];
+    c[2] += p->m[i] * p->z[i];
+    vc[0] += p->m[i] * p->vx[i];
+    vc[1] += p->m[i] * p->vy[i];
+    vc[2] += p->m[i] * p->vz[i];
   }
-  for (int a = 0; a < 3; a++) { c[a] /= m; vc[a] /= m; }
+  for (int a = 0; a < 3; a++) {
+    c[a] /= m;
+    vc[a] /= m;
+  }
 }
 
 static void sums(const eng_particles *p, const double *ax, const double *ay, const double *az,
@@ -87,13 +94,19 @@ int main(void)
 {
   feenableexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
   char dir[] = "/tmp/rubble-test-health-XXXXXX";
-  if (!mkdtemp(dir)) { perror("mkdtemp"); return 1; }
+  if (!mkdtemp(dir)) {
+    perror("mkdtemp");
+    return 1;
+  }
   const char *text = "{\"encounter\":{\"q\":1.6,\"v_inf\":6},"
                      "\"body\":{\"packing\":\"hcp\",\"particle_radius\":150,\"radius\":1000}}";
   wrk_job job;
   wrk_errlist e;
   wrk_errlist_init(&e);
-  if (wrk_job_parse(text, strlen(text), &job, &e) != 0) { printf("Bail out! job does not parse\n"); return 1; }
+  if (wrk_job_parse(text, strlen(text), &job, &e) != 0) {
+    printf("Bail out! job does not parse\n");
+    return 1;
+  }
   wrk_errlist_free(&e);
   eng_particles p;
   wrk_pile_info info;
@@ -129,12 +142,15 @@ int main(void)
   double l0 = angmom(&p), T = (double)info.health_steps * cfg.h;
   double bound_tree = 2 * T * tau / l0;
   printf("# tree: N = %zu, h = %.4g s, T = %.4g s, energy_err = %.3g, angmom_err = %.3g "
-         "(bound %.3g), dissipated %.3g\n", p.n, cfg.h, T, info.energy_err, info.angmom_err,
-         bound_tree, info.energy_dissipated_frac);
+         "(bound %.3g), dissipated %.3g\n",
+         p.n, cfg.h, T, info.energy_err, info.angmom_err, bound_tree, info.energy_dissipated_frac);
   CHECK(info.health_steps == WRK_HEALTH_STEPS, "%ld steps", info.health_steps);
-  CHECK(isfinite(info.energy_err) && info.energy_err >= 0, "energy_err finite and >= 0: %g", info.energy_err);
-  CHECK(isfinite(info.angmom_err) && info.angmom_err >= 0, "angmom_err finite and >= 0: %g", info.angmom_err);
-  CHECK(isfinite(info.energy_dissipated_frac), "energy_dissipated_frac finite: %g", info.energy_dissipated_frac);
+  CHECK(isfinite(info.energy_err) && info.energy_err >= 0, "energy_err finite and >= 0: %g",
+        info.energy_err);
+  CHECK(isfinite(info.angmom_err) && info.angmom_err >= 0, "angmom_err finite and >= 0: %g",
+        info.angmom_err);
+  CHECK(isfinite(info.energy_dissipated_frac), "energy_dissipated_frac finite: %g",
+        info.energy_dissipated_frac);
   CHECK(info.angmom_err <= bound_tree, "tree: angmom_err %.3g <= 2 T tau_tree/|L| = %.3g",
         info.angmom_err, bound_tree);
 
@@ -143,21 +159,23 @@ int main(void)
   wrk_pile_info again = info;
   wrk_pile_health(&cfg, &p, WRK_HEALTH_STEPS, &again, err, sizeof err);
   CHECK(memcmp(&again.energy_err, &info.energy_err, sizeof(double)) == 0 &&
-        memcmp(&again.angmom_err, &info.angmom_err, sizeof(double)) == 0,
+            memcmp(&again.angmom_err, &info.angmom_err, sizeof(double)) == 0,
         "deterministic: same energy_err and angmom_err bits on a second call");
 
   /* the health cache beside the pile: a miss computes and stores, a hit reads back the
    * same bits (cJSON prints doubles so that they round-trip) */
   int hit1 = -1, hit2 = -1;
   wrk_pile_info c1 = info, c2 = info;
-  int rc1 = wrk_pile_health_cached(&cfg, &p, WRK_HEALTH_STEPS, dir, &c1, &hit1, NULL, NULL, err, sizeof err);
-  int rc2 = wrk_pile_health_cached(&cfg, &p, WRK_HEALTH_STEPS, dir, &c2, &hit2, NULL, NULL, err, sizeof err);
+  int rc1 = wrk_pile_health_cached(&cfg, &p, WRK_HEALTH_STEPS, dir, &c1, &hit1, NULL, NULL, err,
+                                   sizeof err);
+  int rc2 = wrk_pile_health_cached(&cfg, &p, WRK_HEALTH_STEPS, dir, &c2, &hit2, NULL, NULL, err,
+                                   sizeof err);
   CHECK(rc1 == 0 && rc2 == 0 && hit1 == 0 && hit2 == 1, "health cache: miss, then hit");
   CHECK(memcmp(&c1.energy_err, &info.energy_err, sizeof(double)) == 0 &&
-        memcmp(&c2.energy_err, &info.energy_err, sizeof(double)) == 0 &&
-        memcmp(&c2.angmom_err, &info.angmom_err, sizeof(double)) == 0 &&
-        memcmp(&c2.energy_dissipated_frac, &info.energy_dissipated_frac, sizeof(double)) == 0 &&
-        c2.health_steps == info.health_steps,
+            memcmp(&c2.energy_err, &info.energy_err, sizeof(double)) == 0 &&
+            memcmp(&c2.angmom_err, &info.angmom_err, sizeof(double)) == 0 &&
+            memcmp(&c2.energy_dissipated_frac, &info.energy_dissipated_frac, sizeof(double)) == 0 &&
+            c2.health_steps == info.health_steps,
         "health cache hit: the bits of a recomputation");
 
   /* 3. Direct gravity: every force is then pairwise, so only round-off moves L. Each
@@ -175,7 +193,8 @@ int main(void)
    * energy error is tiny; the spring energy of the self-weight contacts is ~1e-4 |E_0|
    * (k x^2/2 with x = m g/k per contact, a few hundred contacts, |E_0| ~ 0.6 G M^2/R) and
    * only a fraction of it moves */
-  CHECK(rc == 0 && info.energy_err < 1e-4, "direct, settled pile: energy_err %.3g < 1e-4", info.energy_err);
+  CHECK(rc == 0 && info.energy_err < 1e-4, "direct, settled pile: energy_err %.3g < 1e-4",
+        info.energy_err);
 
   /* 4. A bad time step shows. The settled pile hardly moves, so excite it: every particle
    * gets a random velocity of 0.05 m/s (xorshift, fixed seed; kinetic energy ~1e-3 |E_0|,
@@ -194,11 +213,15 @@ int main(void)
   for (size_t i = 0; i < p.n; i++) {
     double u[3];
     for (int k = 0; k < 3; k++) {
-      s ^= s << 13; s ^= s >> 7; s ^= s << 17;
+      s ^= s << 13;
+      s ^= s >> 7;
+      s ^= s << 17;
       u[k] = (double)(s >> 11) / 9007199254740992.0 - 0.5;
     }
     double nu = norm3(u);
-    p.vx[i] += 0.05 * u[0] / nu; p.vy[i] += 0.05 * u[1] / nu; p.vz[i] += 0.05 * u[2] / nu;
+    p.vx[i] += 0.05 * u[0] / nu;
+    p.vy[i] += 0.05 * u[1] / nu;
+    p.vz[i] += 0.05 * u[2] / nu;
   }
   double err_h[2], spcs[2] = {50, 10.5};
   for (int k = 0; k < 2; k++) {
@@ -210,8 +233,9 @@ int main(void)
     cfg.grav_every = 1;
     rc = wrk_pile_health(&cfg, &p, WRK_HEALTH_STEPS, &info, err, sizeof err);
     err_h[k] = rc == 0 ? info.energy_err : NAN;
-    printf("# excited, elastic, h = t_c/%g: energy_err = %.3g, angmom_err = %.3g, dissipated %.3g\n",
-           spcs[k], info.energy_err, info.angmom_err, info.energy_dissipated_frac);
+    printf(
+        "# excited, elastic, h = t_c/%g: energy_err = %.3g, angmom_err = %.3g, dissipated %.3g\n",
+        spcs[k], info.energy_err, info.angmom_err, info.energy_dissipated_frac);
   }
   CHECK(err_h[1] > 5 * err_h[0], "h = t_c/10.5 gives energy_err %.3g > 5 x that of t_c/50 (%.3g)",
         err_h[1], err_h[0]);

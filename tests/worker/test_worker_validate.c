@@ -27,8 +27,10 @@ static char *errors_of(const char *text, int *n, wrk_job *job_out)
   *n = e.count;
   char *m = wrk_errlist_message(&e);
   wrk_errlist_free(&e);
-  if (job_out) *job_out = job;
-  else wrk_job_free(&job);
+  if (job_out)
+    *job_out = job;
+  else
+    wrk_job_free(&job);
   return m;
 }
 
@@ -43,17 +45,21 @@ static void expect_one(const char *text, const char *want)
 
 /* Walks the schema: every property with a literal default must equal the resolved job
  * at that path. */
-static void check_defaults(const cJSON *schema, const cJSON *resolved, const char *path, int *checked)
+static void check_defaults(const cJSON *schema, const cJSON *resolved, const char *path,
+                           int *checked)
 {
   const cJSON *props = cJSON_GetObjectItem(schema, "properties"), *p;
-  cJSON_ArrayForEach(p, props) {
+  cJSON_ArrayForEach(p, props)
+  {
     char cp[256];
     snprintf(cp, sizeof cp, "%s%s%s", path, path[0] ? "." : "", p->string);
     const cJSON *def = cJSON_GetObjectItem(p, "default");
     const cJSON *got = cJSON_GetObjectItem(resolved, p->string);
     if (def) {
-      int same = got && (cJSON_IsNumber(def) ? cJSON_IsNumber(got) && fabs(got->valuedouble - def->valuedouble) <= 1e-12 * fabs(def->valuedouble)
-                                             : cJSON_Compare(def, got, 1));
+      int same = got && (cJSON_IsNumber(def)
+                             ? cJSON_IsNumber(got) && fabs(got->valuedouble - def->valuedouble) <=
+                                                          1e-12 * fabs(def->valuedouble)
+                             : cJSON_Compare(def, got, 1));
       char *g = got ? cJSON_PrintUnformatted(got) : strdup("(absent)");
       char *d = cJSON_PrintUnformatted(def);
       CHECK(same, "schema default of %s = %s, resolved %s", cp, d, g);
@@ -95,25 +101,38 @@ int main(int argc, char **argv)
   expect_one("{" MIN_ENC ",\"body\":{\"N\":0}}", "body.N: must be >= 2, got 0");
   expect_one("{\"encounter\":{\"v_inf\":6}}", "encounter.q: required field missing");
   expect_one("{}", "encounter: required field missing");
-  expect_one("{" MIN_ENC ",\"body\":{\"radius\":\"big\"}}", "body.radius: must be a number, got string \"big\"");
+  expect_one("{" MIN_ENC ",\"body\":{\"radius\":\"big\"}}",
+             "body.radius: must be a number, got string \"big\"");
   expect_one("{" MIN_ENC ",\"body\":{\"N\":2.5}}", "body.N: must be an integer, got 2.5");
   expect_one("{" MIN_ENC ",\"material\":{\"eps_n\":1.5}}", "material.eps_n: must be <= 1, got 1.5");
-  expect_one("{" MIN_ENC ",\"body\":{\"particle_radius\":-40}}", "body.particle_radius: must be >= 0.001, got -40");
+  expect_one("{" MIN_ENC ",\"body\":{\"particle_radius\":-40}}",
+             "body.particle_radius: must be >= 0.001, got -40");
   expect_one("{" MIN_ENC ",\"body\":{\"colour\":\"grey\"}}", "body.colour: unknown field");
   expect_one("{" MIN_ENC ",\"foo\":1}", "foo: unknown field");
-  expect_one("{" MIN_ENC ",\"body\":{\"packing\":\"fcc\"}}", "body.packing: must be one of \"rcp\", \"hcp\", got string \"fcc\"");
-  expect_one("{" MIN_ENC ",\"body\":{\"spin_axis\":[1,\"a\",0]}}", "body.spin_axis[1]: must be a number, got string \"a\"");
-  expect_one("{" MIN_ENC ",\"body\":{\"spin_axis\":[1,0]}}", "body.spin_axis: must have 3 items, got 2");
-  expect_one("{" MIN_ENC ",\"body\":{\"spin_axis\":\"up\"}}", "body.spin_axis: must be \"prograde\" or an array of 3 numbers, got string \"up\"");
-  expect_one("{" MIN_ENC ",\"body\":{\"spin_axis\":[0,0,0]}}", "body.spin_axis: must be a nonzero finite vector");
-  expect_one("{" MIN_ENC ",\"numerics\":{\"gravity_every\":0}}", "numerics.gravity_every: must be >= 1, got 0");
+  expect_one("{" MIN_ENC ",\"body\":{\"packing\":\"fcc\"}}",
+             "body.packing: must be one of \"rcp\", \"hcp\", got string \"fcc\"");
+  expect_one("{" MIN_ENC ",\"body\":{\"spin_axis\":[1,\"a\",0]}}",
+             "body.spin_axis[1]: must be a number, got string \"a\"");
+  expect_one("{" MIN_ENC ",\"body\":{\"spin_axis\":[1,0]}}",
+             "body.spin_axis: must have 3 items, got 2");
+  expect_one("{" MIN_ENC ",\"body\":{\"spin_axis\":\"up\"}}",
+             "body.spin_axis: must be \"prograde\" or an array of 3 numbers, got string \"up\"");
+  expect_one("{" MIN_ENC ",\"body\":{\"spin_axis\":[0,0,0]}}",
+             "body.spin_axis: must be a nonzero finite vector");
+  expect_one("{" MIN_ENC ",\"numerics\":{\"gravity_every\":0}}",
+             "numerics.gravity_every: must be >= 1, got 0");
   expect_one("{" MIN_ENC ",\"run\":[]}", "run: must be an object, got an array of 0 items");
-  expect_one("{\"encounter\":{\"q\":1.6,\"v_inf\":6,\"e\":0.9}}", "encounter.e: give v_inf or e, not both");
-  expect_one("{" MIN_ENC ",\"body\":{\"N\":100,\"particle_radius\":40}}", "body.N: give N or particle_radius, not both");
-  expect_one("{\"encounter\":{\"q\":1.6,\"start_distance\":1.2}}", "encounter.start_distance: the start distance 1.2 planet radii must exceed q = 1.6");
-  expect_one("{\"planet\":{\"name\":\"custom\",\"mass\":1e20}," MIN_ENC "}", "planet.radius: required when planet.name is \"custom\"");
+  expect_one("{\"encounter\":{\"q\":1.6,\"v_inf\":6,\"e\":0.9}}",
+             "encounter.e: give v_inf or e, not both");
+  expect_one("{" MIN_ENC ",\"body\":{\"N\":100,\"particle_radius\":40}}",
+             "body.N: give N or particle_radius, not both");
+  expect_one("{\"encounter\":{\"q\":1.6,\"start_distance\":1.2}}",
+             "encounter.start_distance: the start distance 1.2 planet radii must exceed q = 1.6");
+  expect_one("{\"planet\":{\"name\":\"custom\",\"mass\":1e20}," MIN_ENC "}",
+             "planet.radius: required when planet.name is \"custom\"");
   expect_one("{\"id\":\"../x\"," MIN_ENC "}", "id: must use letters, digits");
-  expect_one("{" MIN_ENC ",\"body\":{\"particle_radius\":900}}", "body.particle_radius: must be small enough");
+  expect_one("{" MIN_ENC ",\"body\":{\"particle_radius\":900}}",
+             "body.particle_radius: must be small enough");
   expect_one("{\"type\":\"jab\"," MIN_ENC "}", "type: must be one of \"job\", got string \"jab\"");
   {
     int n;
@@ -125,10 +144,15 @@ int main(int argc, char **argv)
   /* several wrong fields, one message naming each */
   {
     int n;
-    char *m = errors_of("{\"encounter\":{\"q\":-1},\"body\":{\"N\":0,\"seed\":\"x\"},\"material\":{\"mu_s\":-0.1,\"zz\":1},\"numerics\":{\"gravity\":\"fmm\"}}", &n, NULL);
-    const char *want[] = {"encounter.q: must be > 1, got -1", "body.N: must be >= 2, got 0",
-                          "body.seed: must be an integer, got string \"x\"", "material.mu_s: must be >= 0, got -0.1",
-                          "material.zz: unknown field", "numerics.gravity: must be one of"};
+    char *m = errors_of("{\"encounter\":{\"q\":-1},\"body\":{\"N\":0,\"seed\":\"x\"},\"material\":{"
+                        "\"mu_s\":-0.1,\"zz\":1},\"numerics\":{\"gravity\":\"fmm\"}}",
+                        &n, NULL);
+    const char *want[] = {"encounter.q: must be > 1, got -1",
+                          "body.N: must be >= 2, got 0",
+                          "body.seed: must be an integer, got string \"x\"",
+                          "material.mu_s: must be >= 0, got -0.1",
+                          "material.zz: unknown field",
+                          "numerics.gravity: must be one of"};
     int all = 1;
     for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) all &= strstr(m, want[k]) != NULL;
     CHECK(n == 6 && all, "six wrong fields, six errors in one message: %s", m);
@@ -144,23 +168,30 @@ int main(int argc, char **argv)
   const double RE = 6.378e6; /* ENG_EARTH_RADIUS, m */
   CHECK(fabs(job.enc.q - 1.6 * RE) < 1e-6, "q = 1.6 R_E in m: %.17g", job.enc.q);
   CHECK(job.enc.v_inf == 6000.0, "v_inf = 6 km/s = 6000 m/s: %g", job.enc.v_inf);
-  CHECK(fabs(job.enc.start_distance - 25 * RE) < 1e-6, "start at 10 d_limit = 25 R_E: %g", job.enc.start_distance);
+  CHECK(fabs(job.enc.start_distance - 25 * RE) < 1e-6, "start at 10 d_limit = 25 R_E: %g",
+        job.enc.start_distance);
   CHECK(job.body.period == 4.3 * 3600, "P0 = 4.3 h = 15480 s: %g", job.body.period);
-  CHECK(job.body.packing == WRK_PACK_RCP && job.body.particle_radius == 40 && job.body.radius == 1000 &&
-        job.body.particle_density == 3850, "RCP, r = 40 m, R = 1 km, 3.85 g/cm^3");
-  CHECK(job.body.spin_axis[0] == 0 && job.body.spin_axis[1] == 0 && job.body.spin_axis[2] == 1, "prograde = +z");
-  CHECK(job.mat.k_n == 3.9e9 && fabs(job.mat.k_s - 2.0 / 7.0 * 3.9e9) < 1e-3 && job.mat.eps_n == 0.55 &&
-        job.mat.eps_s == 0.55 && job.mat.mu_s == 0.2 && job.mat.mu_r == 1.05 && job.mat.mu_t == 1.3 &&
-        job.mat.beta == 0.3, "paper material (docs/design.md section 8)");
+  CHECK(job.body.packing == WRK_PACK_RCP && job.body.particle_radius == 40 &&
+            job.body.radius == 1000 && job.body.particle_density == 3850,
+        "RCP, r = 40 m, R = 1 km, 3.85 g/cm^3");
+  CHECK(job.body.spin_axis[0] == 0 && job.body.spin_axis[1] == 0 && job.body.spin_axis[2] == 1,
+        "prograde = +z");
+  CHECK(job.mat.k_n == 3.9e9 && fabs(job.mat.k_s - 2.0 / 7.0 * 3.9e9) < 1e-3 &&
+            job.mat.eps_n == 0.55 && job.mat.eps_s == 0.55 && job.mat.mu_s == 0.2 &&
+            job.mat.mu_r == 1.05 && job.mat.mu_t == 1.3 && job.mat.beta == 0.3,
+        "paper material (docs/design.md section 8)");
   /* the defaults the accuracy benchmark chose (docs/performance.md) */
   CHECK(job.num.steps_per_contact == 30 && job.num.theta == 0.7 && job.num.gravity_every == 20 &&
-        job.num.gravity == ENG_GRAVITY_TREE && job.num.approach_f == 0.01 &&
-        job.num.departure_f == 0.01 && !job.num.reference,
-        "numerics defaults: t_c/30, theta 0.7, K = 20, tree, approach and departure skips at f = 0.01");
-  CHECK(job.run.end_after_periapse == 48 * 3600.0 && job.run.checkpoint_every == 60 && job.run.settled_end,
+            job.num.gravity == ENG_GRAVITY_TREE && job.num.approach_f == 0.01 &&
+            job.num.departure_f == 0.01 && !job.num.reference,
+        "numerics defaults: t_c/30, theta 0.7, K = 20, tree, approach and departure skips at f = "
+        "0.01");
+  CHECK(job.run.end_after_periapse == 48 * 3600.0 && job.run.checkpoint_every == 60 &&
+            job.run.settled_end,
         "run defaults: settled end, capped 48 h after periapse, checkpoint every 60 s");
   CHECK(strcmp(job.out_dir, "runs") == 0, "output.dir = runs");
-  CHECK(strlen(job.id) == 32 && !job.id_given, "id = 32 hex digits of the content hash: %s", job.id);
+  CHECK(strlen(job.id) == 32 && !job.id_given, "id = 32 hex digits of the content hash: %s",
+        job.id);
 
   char id1[129];
   snprintf(id1, sizeof id1, "%s", job.id);
@@ -191,19 +222,23 @@ int main(int argc, char **argv)
   free(m);
 
   /* presets and packing-dependent defaults */
-  m = errors_of("{" MIN_ENC ",\"material\":{\"preset\":\"phi27\"},\"body\":{\"packing\":\"hcp\"},\"planet\":{\"name\":\"jupiter\"}}", &n, &job);
+  m = errors_of("{" MIN_ENC ",\"material\":{\"preset\":\"phi27\"},\"body\":{\"packing\":\"hcp\"},"
+                            "\"planet\":{\"name\":\"jupiter\"}}",
+                &n, &job);
   CHECK(n == 0 && job.mat.mu_s == 0.6 && job.mat.beta == 0.5, "phi27: (mu_S, beta) = (0.6, 0.5)");
   CHECK(job.body.particle_density == 3340, "hcp: 3.34 g/cm^3");
   CHECK(job.enc.planet.mass == 1.898e27 && job.enc.planet.radius == 7.1492e7, "jupiter preset");
   wrk_job_free(&job);
   free(m);
   m = errors_of("{" MIN_ENC ",\"material\":{\"preset\":\"phi32\",\"mu_s\":0.7}}", &n, &job);
-  CHECK(n == 0 && job.mat.mu_s == 0.7 && job.mat.beta == 0.8, "an explicit field overrides the preset");
+  CHECK(n == 0 && job.mat.mu_s == 0.7 && job.mat.beta == 0.8,
+        "an explicit field overrides the preset");
   wrk_job_free(&job);
   free(m);
   m = errors_of("{" MIN_ENC ",\"body\":{\"N\":1000,\"radius\":500}}", &n, &job);
   /* N = phi (R/r)^3 with phi = 0.641: r = R (phi/N)^(1/3) = 500 * 0.0862... */
-  CHECK(n == 0 && fabs(job.body.particle_radius - 500 * cbrt(0.641 / 1000)) < 1e-9, "N -> particle radius by the RCP packing fraction: %g", job.body.particle_radius);
+  CHECK(n == 0 && fabs(job.body.particle_radius - 500 * cbrt(0.641 / 1000)) < 1e-9,
+        "N -> particle radius by the RCP packing fraction: %g", job.body.particle_radius);
   wrk_job_free(&job);
   free(m);
   return check_done();

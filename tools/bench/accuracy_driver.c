@@ -71,16 +71,16 @@ typedef struct enc {
 
 typedef struct setting {
   char label[64];
-  int spc;          /* steps per contact: h = t_c/spc */
-  int K;            /* gravity every K steps */
+  int spc; /* steps per contact: h = t_c/spc */
+  int K;   /* gravity every K steps */
   double theta;
-  double f;         /* approach_fraction, 0 = off */
-  double dep;       /* departure_f, 0 = off */
-  int settled;      /* run.end = "settled" */
-  int role;         /* ROLE_* */
-  double pert;      /* body.perturb_m, m (0: none) */
-  int parent;       /* ROLE_DRAW: the setting it is a draw of */
-  int ndraw;        /* runs of an ensemble: itself and its draws (1: no ensemble) */
+  double f;    /* approach_fraction, 0 = off */
+  double dep;  /* departure_f, 0 = off */
+  int settled; /* run.end = "settled" */
+  int role;    /* ROLE_* */
+  double pert; /* body.perturb_m, m (0: none) */
+  int parent;  /* ROLE_DRAW: the setting it is a draw of */
+  int ndraw;   /* runs of an ensemble: itself and its draws (1: no ensemble) */
 } setting;
 
 /* A chaotic outcome is a random variable: one run of a candidate against one run of the
@@ -98,10 +98,10 @@ typedef struct res {
 } res;
 
 static enc ENCS[] = {
-  {"disrupt_v2_q1.3", "rcp", 2, 1.3},
-  {"shed_v6_q1.6", "rcp", 6, 1.6},
-  {"deform_v10_q1.9", "rcp", 10, 1.9},
-  {"hcp_v6_q1.6", "hcp", 6, 1.6},
+    {"disrupt_v2_q1.3", "rcp", 2, 1.3},
+    {"shed_v6_q1.6", "rcp", 6, 1.6},
+    {"deform_v10_q1.9", "rcp", 10, 1.9},
+    {"hcp_v6_q1.6", "hcp", 6, 1.6},
 };
 
 static setting *SETS;
@@ -152,12 +152,19 @@ static void ensembles(void)
   add("control", 50, 1, 0.3, 0, 0, ROLE_CONTROL);
   SETS[NSETS - 1].pert = PERTS[4];
   add_draws(NSETS - 1, 5, 4);
-  static const struct { const char *l; int n, K; double th, f, dep; } E[] = {
-    {"n30_K10_th0.5_f0.01_set", 30, 10, 0.5, 0.01, 0}, {"n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01, 0},
-    {"n30_K10_th0.7_f0.01_set", 30, 10, 0.7, 0.01, 0},
-    {"n20_K10_th0.5_f0.01_set", 20, 10, 0.5, 0.01, 0}, {"n20_K20_th0.7_f0.01_set", 20, 20, 0.7, 0.01, 0},
-    {"n20_K20_th0.7_f0.03_set", 20, 20, 0.7, 0.03, 0}, {"n20_K50_th0.7_f0.03_set", 20, 50, 0.7, 0.03, 0},
-    {"n30_K20_th0.7_f0.01_dep0.01_set", 30, 20, 0.7, 0.01, 0.01},
+  static const struct {
+    const char *l;
+    int n, K;
+    double th, f, dep;
+  } E[] = {
+      {"n30_K10_th0.5_f0.01_set", 30, 10, 0.5, 0.01, 0},
+      {"n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01, 0},
+      {"n30_K10_th0.7_f0.01_set", 30, 10, 0.7, 0.01, 0},
+      {"n20_K10_th0.5_f0.01_set", 20, 10, 0.5, 0.01, 0},
+      {"n20_K20_th0.7_f0.01_set", 20, 20, 0.7, 0.01, 0},
+      {"n20_K20_th0.7_f0.03_set", 20, 20, 0.7, 0.03, 0},
+      {"n20_K50_th0.7_f0.03_set", 20, 50, 0.7, 0.03, 0},
+      {"n30_K20_th0.7_f0.01_dep0.01_set", 30, 20, 0.7, 0.01, 0.01},
   };
   for (size_t i = 0; i < sizeof E / sizeof E[0]; i++) {
     int found = -1;
@@ -210,22 +217,35 @@ static void matrix(int mode)
   if (mode == 2) {
     /* the combinations (the candidates for the defaults) run before the single-knob
      * sweeps, so that a benchmark cut short still answers the question */
-    for (int i = 0; i < 2; i++) { snprintf(b, sizeof b, "n%d", ns[i]); add(b, ns[i], 1, 0.3, 0, 0, ROLE_CAND); }
+    for (int i = 0; i < 2; i++) {
+      snprintf(b, sizeof b, "n%d", ns[i]);
+      add(b, ns[i], 1, 0.3, 0, 0, ROLE_CAND);
+    }
     add("n30_th0.5", 30, 1, 0.5, 0, 0, ROLE_CAND); /* an earlier default */
     add("n30_th0.5_set", 30, 1, 0.5, 0, 1, ROLE_CAND);
     add("n30_th0.7_set", 30, 1, 0.7, 0, 1, ROLE_CAND);
     add("n30_K2_th0.5_set", 30, 2, 0.5, 0, 1, ROLE_CAND);
     add("n30_K5_th0.5_f0.003_set", 30, 5, 0.5, 0.003, 1, ROLE_CAND);
-    add("n30_K5_th0.5_f0.01_set", 30, 5, 0.5, 0.01, 1, ROLE_CAND); /* examples/job-paper-shedding-fast.json's */
+    add("n30_K5_th0.5_f0.01_set", 30, 5, 0.5, 0.01, 1,
+        ROLE_CAND); /* examples/job-paper-shedding-fast.json's */
     add("n30_K10_th0.5_f0.01_set", 30, 10, 0.5, 0.01, 1, ROLE_CAND);
     add("n30_K20_th0.7_f0.01_set", 30, 20, 0.7, 0.01, 1, ROLE_CAND); /* the defaults now */
     add("n20_K10_th0.5_f0.01_set", 20, 10, 0.5, 0.01, 1, ROLE_CAND);
     add("n20_K50_th0.7_f0.03_set", 20, 50, 0.7, 0.03, 1, ROLE_CAND);
     add("settled", 50, 1, 0.3, 0, 1, ROLE_CAND);
     ensembles();
-    for (int i = 0; i < 5; i++) { snprintf(b, sizeof b, "K%d", Ks[i]); add(b, 50, Ks[i], 0.3, 0, 0, ROLE_CAND); }
-    for (int i = 0; i < 2; i++) { snprintf(b, sizeof b, "theta%.1f", ths[i]); add(b, 50, 1, ths[i], 0, 0, ROLE_CAND); }
-    for (int i = 0; i < 4; i++) { snprintf(b, sizeof b, "f%g", fs[i]); add(b, 50, 1, 0.3, fs[i], 0, ROLE_CAND); }
+    for (int i = 0; i < 5; i++) {
+      snprintf(b, sizeof b, "K%d", Ks[i]);
+      add(b, 50, Ks[i], 0.3, 0, 0, ROLE_CAND);
+    }
+    for (int i = 0; i < 2; i++) {
+      snprintf(b, sizeof b, "theta%.1f", ths[i]);
+      add(b, 50, 1, ths[i], 0, 0, ROLE_CAND);
+    }
+    for (int i = 0; i < 4; i++) {
+      snprintf(b, sizeof b, "f%g", fs[i]);
+      add(b, 50, 1, 0.3, fs[i], 0, ROLE_CAND);
+    }
   } else { /* quick */
     add("n30", 30, 1, 0.3, 0, 0, ROLE_CAND);
     add("K10", 50, 10, 0.3, 0, 0, ROLE_CAND);
@@ -241,12 +261,12 @@ static char *job_text(const enc *e, const setting *s, double radius, double end_
   char *t = NULL;
   int seed = s->role == ROLE_SEED ? 2 : 1;
   /* the references and the control (and its draws) name the reference computation */
-  int refnum = s->role != ROLE_CAND &&
-               (s->role != ROLE_DRAW || SETS[s->parent].role == ROLE_CONTROL);
+  int refnum =
+      s->role != ROLE_CAND && (s->role != ROLE_DRAW || SETS[s->parent].role == ROLE_CONTROL);
   char body[256], num[256], run[256], pert[64] = "";
   if (s->pert != 0) snprintf(pert, sizeof pert, ",\"perturb_m\":%g", s->pert);
-  snprintf(body, sizeof body,
-           "{\"packing\":\"%s\",\"particle_radius\":%g,\"seed\":%d%s}", e->packing, radius, seed, pert);
+  snprintf(body, sizeof body, "{\"packing\":\"%s\",\"particle_radius\":%g,\"seed\":%d%s}",
+           e->packing, radius, seed, pert);
   /* a candidate names every knob (defaults change); the reference fixes them itself */
   char fa[64] = "";
   if (!refnum) snprintf(fa, sizeof fa, ",\"approach_f\":%g,\"departure_f\":%g", s->f, s->dep);
@@ -254,7 +274,8 @@ static char *job_text(const enc *e, const setting *s, double radius, double end_
            "{\"steps_per_contact\":%d,\"theta\":%g,\"gravity\":\"tree\",\"gravity_every\":%d%s%s}",
            s->spc, s->theta, s->K, refnum ? ",\"accuracy\":\"reference\"" : "", fa);
   snprintf(run, sizeof run, "{\"end_after_periapse\":%g,\"snapshot_every\":0%s}", end_h,
-           s->settled ? ",\"end\":\"settled\"" : ",\"end\":\"fixed\""); /* explicit: defaults change */
+           s->settled ? ",\"end\":\"settled\""
+                      : ",\"end\":\"fixed\""); /* explicit: defaults change */
   char *core = NULL;
   if (asprintf(&core,
                "\"planet\":{\"name\":\"earth\"},"
@@ -282,7 +303,10 @@ static char *slurp(const char *path)
   long n = ftell(f);
   fseek(f, 0, SEEK_SET);
   char *b = malloc((size_t)n + 1);
-  if (b && fread(b, 1, (size_t)n, f) != (size_t)n) { free(b); b = NULL; }
+  if (b && fread(b, 1, (size_t)n, f) != (size_t)n) {
+    free(b);
+    b = NULL;
+  }
   if (b) b[n] = 0;
   fclose(f);
   return b;
@@ -311,8 +335,10 @@ static void parse(const char *out, double cpu, res *r)
     free(l);
     const cJSON *ty = j ? cJSON_GetObjectItem(j, "type") : NULL;
     if (cJSON_IsString(ty) && strcmp(ty->valuestring, "result") == 0) {
-      const cJSON *m = cJSON_GetObjectItem(j, "m_lr_over_m0"), *e = cJSON_GetObjectItem(j, "eps_lr"),
-                  *p = cJSON_GetObjectItem(j, "p_lr_over_p0"), *c = cJSON_GetObjectItem(j, "outcome_class"),
+      const cJSON *m = cJSON_GetObjectItem(j, "m_lr_over_m0"),
+                  *e = cJSON_GetObjectItem(j, "eps_lr"),
+                  *p = cJSON_GetObjectItem(j, "p_lr_over_p0"),
+                  *c = cJSON_GetObjectItem(j, "outcome_class"),
                   *w = cJSON_GetObjectItem(j, "wall_s");
       if (cJSON_IsNumber(m) && cJSON_IsNumber(e) && cJSON_IsNumber(p) && cJSON_IsString(c)) {
         r->ok = 1;
@@ -323,11 +349,13 @@ static void parse(const char *out, double cpu, res *r)
         snprintf(r->cls, sizeof r->cls, "%s", c->valuestring);
         r->err[0] = 0;
       } else {
-        snprintf(r->err, sizeof r->err, "result line without m_lr_over_m0/eps_lr/p_lr_over_p0/outcome_class");
+        snprintf(r->err, sizeof r->err,
+                 "result line without m_lr_over_m0/eps_lr/p_lr_over_p0/outcome_class");
       }
     } else if (cJSON_IsString(ty) && strcmp(ty->valuestring, "error") == 0) {
       const cJSON *msg = cJSON_GetObjectItem(j, "message");
-      snprintf(r->err, sizeof r->err, "worker error: %.230s", cJSON_IsString(msg) ? msg->valuestring : "?");
+      snprintf(r->err, sizeof r->err, "worker error: %.230s",
+               cJSON_IsString(msg) ? msg->valuestring : "?");
     }
     cJSON_Delete(j);
     line = nl ? nl + 1 : NULL;
@@ -388,8 +416,8 @@ static int cached(task *t, res *r)
   free(s);
   const cJSON *job = c ? cJSON_GetObjectItem(c, "job") : NULL;
   const cJSON *ver = c ? cJSON_GetObjectItem(c, "version") : NULL;
-  int hit = cJSON_IsString(job) && strcmp(job->valuestring, t->text) == 0 &&
-            cJSON_IsString(ver) && strcmp(ver->valuestring, CACHE_VERSION) == 0 &&
+  int hit = cJSON_IsString(job) && strcmp(job->valuestring, t->text) == 0 && cJSON_IsString(ver) &&
+            strcmp(ver->valuestring, CACHE_VERSION) == 0 &&
             cJSON_IsTrue(cJSON_GetObjectItem(c, "ok"));
   if (hit) {
     memset(r, 0, sizeof *r);
@@ -482,11 +510,17 @@ typedef struct score {
 } score;
 
 static int inside1(const score *c) { return c->complete && c->rel <= 1 && !c->cls_bad; }
-static int inside_ens(const score *c) { return c->ens && c->ecomplete && c->erel <= 1 && !c->ecls_bad; }
+static int inside_ens(const score *c)
+{
+  return c->ens && c->ecomplete && c->erel <= 1 && !c->ecls_bad;
+}
 static int is_variant(int s) { return SETS[s].role == ROLE_SEED || SETS[s].role == ROLE_PERT; }
 static int is_ref_draw(int s) { return SETS[s].role == ROLE_REF || SETS[s].role == ROLE_PERT; }
 /* whether setting v is one of the runs of ensemble base: base itself or one of its draws */
-static int run_of(int v, int base) { return v == base || (SETS[v].role == ROLE_DRAW && SETS[v].parent == base); }
+static int run_of(int v, int base)
+{
+  return v == base || (SETS[v].role == ROLE_DRAW && SETS[v].parent == base);
+}
 static double qty(const res *r, int q) { return q == 0 ? r->m : q == 1 ? r->eps : r->p; }
 
 /* the class must be one the reference or its variants (seed, round-off) reached: where
@@ -494,7 +528,8 @@ static double qty(const res *r, int q) { return q == 0 ? r->m : q == 1 ? r->eps 
 static int class_seen(int e, const res *R, const char *cls)
 {
   for (int v = 0; v < NSETS; v++)
-    if ((v == 0 || is_variant(v)) && R[e * NSETS + v].ok && !strcmp(cls, R[e * NSETS + v].cls)) return 1;
+    if ((v == 0 || is_variant(v)) && R[e * NSETS + v].ok && !strcmp(cls, R[e * NSETS + v].cls))
+      return 1;
   return 0;
 }
 
@@ -512,7 +547,8 @@ static int tolerances(int nenc, const res *R, double tol[][3], double spread[][3
       spread[e][q] = 0;
       for (int s = 1; s < NSETS; s++) {
         const res *r = &R[e * NSETS + s];
-        if (is_variant(s) && r->ok && r0->ok) spread[e][q] = fmax(spread[e][q], fabs(qty(r, q) - qty(r0, q)));
+        if (is_variant(s) && r->ok && r0->ok)
+          spread[e][q] = fmax(spread[e][q], fabs(qty(r, q) - qty(r0, q)));
       }
       tol[e][q] = fmax(0.02, spread[e][q]);
     }
@@ -525,7 +561,10 @@ static void score_one(int s, int nenc, const res *R, double tol[][3], int ref_ok
   o->complete = ref_ok;
   for (int e = 0; e < nenc; e++) {
     const res *r = &R[e * NSETS + s], *r0 = &R[e * NSETS + 0];
-    if (!r->ok || !r0->ok) { o->complete = 0; continue; }
+    if (!r->ok || !r0->ok) {
+      o->complete = 0;
+      continue;
+    }
     o->cost += r->cpu;
     for (int q = 0; q < 3; q++) {
       double d = fabs(qty(r, q) - qty(r0, q));
@@ -538,7 +577,8 @@ static void score_one(int s, int nenc, const res *R, double tol[][3], int ref_ok
 
 /* mean over the runs of setting base (itself and its draws), or over the reference's draws
  * (base < 0); returns the count of runs, 0 when one failed */
-static int ens_mean(int base, int e, const res *R, double mean[3], double lo[3], double hi[3], double *cpu)
+static int ens_mean(int base, int e, const res *R, double mean[3], double lo[3], double hi[3],
+                    double *cpu)
 {
   int n = 0;
   for (int q = 0; q < 3; q++) mean[q] = 0, lo[q] = INFINITY, hi[q] = -INFINITY;
@@ -624,7 +664,8 @@ static void plot(const char *path, const score *sc, double ref_cost)
     }
   cmax = fmax(cmax, ref_cost);
   if (!isfinite(cmin)) cmin = ref_cost / 10;
-  double lx0 = log10(cmin) - 0.2, lx1 = log10(cmax) + 0.2, ly0 = log10(emin) - 0.2, ly1 = log10(emax) + 0.2;
+  double lx0 = log10(cmin) - 0.2, lx1 = log10(cmax) + 0.2, ly0 = log10(emin) - 0.2,
+         ly1 = log10(emax) + 0.2;
 #define PX(c) (L + (log10(c) - lx0) / (lx1 - lx0) * (W - L - Rm))
 #define PY(e) (H - B - (log10(e) - ly0) / (ly1 - ly0) * (H - B - T))
   cairo_set_source_rgb(cr, 0, 0, 0);
@@ -650,7 +691,9 @@ static void plot(const char *path, const score *sc, double ref_cost)
   cairo_move_to(cr, L + 150, H - 15);
   cairo_show_text(cr, "worker CPU time over the encounter set, s (log)");
   cairo_move_to(cr, 10, T - 10);
-  cairo_show_text(cr, "worst |error| / tolerance of M_lr/M0, eps_lr, P_lr/P0 (log); o one run, [] ensemble mean");
+  cairo_show_text(
+      cr,
+      "worst |error| / tolerance of M_lr/M0, eps_lr, P_lr/P0 (log); o one run, [] ensemble mean");
   /* the tolerance */
   cairo_set_source_rgb(cr, 0.8, 0, 0);
   double dash[] = {6, 4};
@@ -678,8 +721,10 @@ static void plot(const char *path, const score *sc, double ref_cost)
       double x = PX(en ? sc[s].ecost : sc[s].cost), y = PY(e);
       int in = en ? inside_ens(&sc[s]) : inside1(&sc[s]);
       cairo_set_source_rgb(cr, in ? 0 : 0.85, in ? 0.6 : 0, 0);
-      if (en) cairo_rectangle(cr, x - 4, y - 4, 8, 8);
-      else cairo_arc(cr, x, y, 4, 0, 2 * M_PI);
+      if (en)
+        cairo_rectangle(cr, x - 4, y - 4, 8, 8);
+      else
+        cairo_arc(cr, x, y, 4, 0, 2 * M_PI);
       cairo_fill(cr);
       char lb[80];
       snprintf(lb, sizeof lb, en ? "%s [%d]" : "%s", SETS[s].label, SETS[s].ndraw);
@@ -704,24 +749,36 @@ typedef struct report {
 
 static void table_runs(FILE *f, const report *p)
 {
-  fprintf(f, "accuracy benchmark: %s mode, particle radius %g m, end %g h after periapse, %d encounter(s)\n\n",
-          p->mode == 3 ? "large" : p->mode == 2 ? "full" : p->mode == 1 ? "quick" : "smoke", p->radius, p->end_h, p->nenc);
-  fprintf(f, "| encounter | run | M_lr/M0 | eps_lr | P_lr/P0 | class | cpu s | wall s |\n|---|---|---|---|---|---|---|---|\n");
+  fprintf(f,
+          "accuracy benchmark: %s mode, particle radius %g m, end %g h after periapse, %d "
+          "encounter(s)\n\n",
+          p->mode == 3   ? "large"
+          : p->mode == 2 ? "full"
+          : p->mode == 1 ? "quick"
+                         : "smoke",
+          p->radius, p->end_h, p->nenc);
+  fprintf(f, "| encounter | run | M_lr/M0 | eps_lr | P_lr/P0 | class | cpu s | wall s "
+             "|\n|---|---|---|---|---|---|---|---|\n");
   for (int e = 0; e < p->nenc; e++)
     for (int s = 0; s < NSETS; s++) {
       const res *r = &p->R[e * NSETS + s];
       if (r->ok)
-        fprintf(f, "| %s | %s | %.4f | %.4f | %.4f | %s | %.1f | %.1f |\n", ENCS[e].name, SETS[s].label, r->m,
-                r->eps, r->p, r->cls, r->cpu, r->wall);
+        fprintf(f, "| %s | %s | %.4f | %.4f | %.4f | %s | %.1f | %.1f |\n", ENCS[e].name,
+                SETS[s].label, r->m, r->eps, r->p, r->cls, r->cpu, r->wall);
       else
-        fprintf(f, "| %s | %s | - | - | - | failed: %s | %.1f | - |\n", ENCS[e].name, SETS[s].label, r->err, r->cpu);
+        fprintf(f, "| %s | %s | - | - | - | failed: %s | %.1f | - |\n", ENCS[e].name, SETS[s].label,
+                r->err, r->cpu);
     }
-  fprintf(f, "\nTolerance per encounter (0.02 or the reference spread, the larger: the largest difference from the reference of its variants: seed 2 (not in --large) and the round-off draws perturb_m = +-1e-12 m (and +-2e-12 m in --full and --large)):\n\n");
-  fprintf(f, "| encounter | spread M | spread eps | spread P | tol M | tol eps | tol P |\n|---|---|---|---|---|---|---|\n");
+  fprintf(f, "\nTolerance per encounter (0.02 or the reference spread, the larger: the largest "
+             "difference from the reference of its variants: seed 2 (not in --large) and the "
+             "round-off draws perturb_m = +-1e-12 m (and +-2e-12 m in --full and --large)):\n\n");
+  fprintf(f, "| encounter | spread M | spread eps | spread P | tol M | tol eps | tol P "
+             "|\n|---|---|---|---|---|---|---|\n");
   for (int e = 0; e < p->nenc; e++) {
     fprintf(f, "| %s", ENCS[e].name);
     for (int q = 0; q < 3; q++) fprintf(f, " | %.4f", p->spread[e][q]);
-    for (int q = 0; q < 3; q++) fprintf(f, " | %.4f%s", p->tol[e][q], p->spread[e][q] > 0.02 ? " (spread)" : "");
+    for (int q = 0; q < 3; q++)
+      fprintf(f, " | %.4f%s", p->tol[e][q], p->spread[e][q] > 0.02 ? " (spread)" : "");
     fprintf(f, " |\n");
   }
 }
@@ -729,19 +786,23 @@ static void table_runs(FILE *f, const report *p)
 static void table_settings(FILE *f, const report *p)
 {
   fprintf(f, "\nOne run of each setting against the reference run:\n\n"
-             "| setting | h | K | theta | approach f | end | cpu s | speedup | max err M | max err eps | max err P | class diffs | worst err/tol | inside |\n"
+             "| setting | h | K | theta | approach f | end | cpu s | speedup | max err M | max err "
+             "eps | max err P | class diffs | worst err/tol | inside |\n"
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int s = 0; s < NSETS; s++) {
     const setting *g = &SETS[s];
     const score *c = &p->sc[s];
     if (is_variant(s) || g->role == ROLE_DRAW) continue;
     fprintf(f, "| %s | t_c/%d | %d | %.1f | %g | %s", g->label, g->spc, g->K, g->theta, g->f,
-            !g->settled ? "fixed" : g->dep > 0 ? "settled, departure" : "settled");
+            !g->settled  ? "fixed"
+            : g->dep > 0 ? "settled, departure"
+                         : "settled");
     if (!c->complete)
       fprintf(f, " | - | - | - | - | - | - | - | incomplete |\n");
     else
-      fprintf(f, " | %.1f | %.2f | %.4f | %.4f | %.4f | %d | %.2f | %s |\n", c->cost, p->ref_cost / c->cost,
-              c->err[0], c->err[1], c->err[2], c->cls_bad, c->rel, inside1(c) ? "yes" : "no");
+      fprintf(f, " | %.1f | %.2f | %.4f | %.4f | %.4f | %d | %.2f | %s |\n", c->cost,
+              p->ref_cost / c->cost, c->err[0], c->err[1], c->err[2], c->cls_bad, c->rel,
+              inside1(c) ? "yes" : "no");
   }
 }
 
@@ -750,22 +811,34 @@ static void table_ensembles(FILE *f, const report *p)
   int any = 0;
   for (int s = 0; s < NSETS; s++) any |= p->sc[s].ens;
   if (!any) return;
-  fprintf(f, "\nEnsembles: the mean of each setting's runs (itself and its round-off draws) against the mean of the reference's %s; speedup against the reference draws' mean cost (%.1f s); bias = |mean difference|, the largest over the encounters; spread = the largest range of the setting's own runs; one-run inside = how many of its runs pass the one-run test above:\n\n"
-             "| setting | runs | cpu s (mean) | speedup | bias M | bias eps | bias P | spread M | spread eps | spread P | class diffs | worst bias/tol | worst at | inside | one-run inside |\n"
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-          NDRAW == 4 ? "five runs (the reference and its four draws)" : "runs (the reference and its draws)", p->ref_ecost);
+  fprintf(
+      f,
+      "\nEnsembles: the mean of each setting's runs (itself and its round-off draws) against the "
+      "mean of the reference's %s; speedup against the reference draws' mean cost (%.1f s); bias = "
+      "|mean difference|, the largest over the encounters; spread = the largest range of the "
+      "setting's own runs; one-run inside = how many of its runs pass the one-run test above:\n\n"
+      "| setting | runs | cpu s (mean) | speedup | bias M | bias eps | bias P | spread M | spread "
+      "eps | spread P | class diffs | worst bias/tol | worst at | inside | one-run inside |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+      NDRAW == 4 ? "five runs (the reference and its four draws)"
+                 : "runs (the reference and its draws)",
+      p->ref_ecost);
   for (int s = 0; s < NSETS; s++) {
     const score *c = &p->sc[s];
     if (!c->ens) continue;
     if (!c->ecomplete) {
-      fprintf(f, "| %s | %d | - | - | - | - | - | - | - | - | - | - | - | incomplete | - |\n", SETS[s].label, SETS[s].ndraw);
+      fprintf(f, "| %s | %d | - | - | - | - | - | - | - | - | - | - | - | incomplete | - |\n",
+              SETS[s].label, SETS[s].ndraw);
       continue;
     }
     static const char *QN[] = {"M", "eps", "P"};
-    fprintf(f, "| %s | %d | %.1f | %.2f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %d | %.2f | %s %s | %s | %d of %d |\n",
-            SETS[s].label, SETS[s].ndraw, c->ecost, p->ref_ecost / c->ecost, c->bias[0], c->bias[1], c->bias[2],
-            c->espread[0], c->espread[1], c->espread[2], c->ecls_bad, c->erel, ENCS[c->worst_e].name,
-            QN[c->worst_q], inside_ens(c) ? "yes" : "no", c->single_in, SETS[s].ndraw);
+    fprintf(f,
+            "| %s | %d | %.1f | %.2f | %.4f | %.4f | %.4f | %.4f | %.4f | %.4f | %d | %.2f | %s %s "
+            "| %s | %d of %d |\n",
+            SETS[s].label, SETS[s].ndraw, c->ecost, p->ref_ecost / c->ecost, c->bias[0], c->bias[1],
+            c->bias[2], c->espread[0], c->espread[1], c->espread[2], c->ecls_bad, c->erel,
+            ENCS[c->worst_e].name, QN[c->worst_q], inside_ens(c) ? "yes" : "no", c->single_in,
+            SETS[s].ndraw);
   }
 }
 
@@ -800,7 +873,9 @@ static int write_verdict(FILE **outs, const report *p)
   if (pick < 0) {
     printf("\nno complete candidate\n");
     for (int o = 0; o < 2; o++)
-      if (outs[o]) fprintf(outs[o], "bench accuracy speedup=0 max_err_mlr=nan max_err_eps=nan max_err_p=nan within_tolerance=no\n");
+      if (outs[o])
+        fprintf(outs[o], "bench accuracy speedup=0 max_err_mlr=nan max_err_eps=nan max_err_p=nan "
+                         "within_tolerance=no\n");
     return -1;
   }
   const score *c = &p->sc[pick];
@@ -808,9 +883,13 @@ static int write_verdict(FILE **outs, const report *p)
   double speedup = by_ens ? p->ref_ecost / c->ecost : p->ref_cost / c->cost;
   for (int o = 0; o < 2; o++) {
     if (!outs[o]) continue;
-    fprintf(outs[o], "\nchosen: %s (%s; %s)\n%s", SETS[pick].label, in ? "cheapest inside the tolerance" : "closest; none inside",
-            by_ens ? "judged by its ensemble mean, errors are biases" : "judged by one run", o ? "\n" : "");
-    fprintf(outs[o], "bench accuracy speedup=%.3g max_err_mlr=%.4g max_err_eps=%.4g max_err_p=%.4g within_tolerance=%s\n",
+    fprintf(outs[o], "\nchosen: %s (%s; %s)\n%s", SETS[pick].label,
+            in ? "cheapest inside the tolerance" : "closest; none inside",
+            by_ens ? "judged by its ensemble mean, errors are biases" : "judged by one run",
+            o ? "\n" : "");
+    fprintf(outs[o],
+            "bench accuracy speedup=%.3g max_err_mlr=%.4g max_err_eps=%.4g max_err_p=%.4g "
+            "within_tolerance=%s\n",
             speedup, err[0], err[1], err[2], in ? "yes" : "no");
   }
   return pick;
@@ -820,12 +899,13 @@ static void write_csv(const char *path, const report *p)
 {
   FILE *csv = fopen(path, "w");
   if (!csv) return;
-  fprintf(csv, "encounter,run,ok,m_lr_over_m0,eps_lr,p_lr_over_p0,outcome_class,cpu_s,wall_s,error\n");
+  fprintf(csv,
+          "encounter,run,ok,m_lr_over_m0,eps_lr,p_lr_over_p0,outcome_class,cpu_s,wall_s,error\n");
   for (int e = 0; e < p->nenc; e++)
     for (int s = 0; s < NSETS; s++) {
       const res *r = &p->R[e * NSETS + s];
-      fprintf(csv, "%s,%s,%d,%.6g,%.6g,%.6g,%s,%.3f,%.3f,\"%s\"\n", ENCS[e].name, SETS[s].label, r->ok, r->m,
-              r->eps, r->p, r->cls, r->cpu, r->wall, r->err);
+      fprintf(csv, "%s,%s,%d,%.6g,%.6g,%.6g,%s,%.3f,%.3f,\"%s\"\n", ENCS[e].name, SETS[s].label,
+              r->ok, r->m, r->eps, r->p, r->cls, r->cpu, r->wall, r->err);
     }
   fclose(csv);
 }
@@ -846,7 +926,8 @@ static int warm_piles(int nenc, double radius, const char *runs)
       snprintf(job, sizeof job, "%.1800s/warm_%s_%d.job.json", runs, ENCS[e].packing, sd);
       snprintf(out, sizeof out, "%.1800s/warm_%s_%d.out", runs, ENCS[e].packing, sd);
       if (asprintf(&text,
-                   "{\"id\":\"warm_%s_%d_%g\",\"planet\":{\"name\":\"earth\"},\"encounter\":{\"q\":1.6,\"v_inf\":6},"
+                   "{\"id\":\"warm_%s_%d_%g\",\"planet\":{\"name\":\"earth\"},\"encounter\":{\"q\":"
+                   "1.6,\"v_inf\":6},"
                    "\"body\":{\"packing\":\"%s\",\"particle_radius\":%g,\"seed\":%d},"
                    "\"material\":{\"preset\":\"phi18\"},\"run\":{\"end_after_periapse\":0.1,"
                    "\"snapshot_every\":0,\"max_wall\":1},\"output\":{\"dir\":\"%s\"}}\n",
@@ -855,7 +936,8 @@ static int warm_piles(int nenc, double radius, const char *runs)
       int bad = spit(job, text);
       free(text);
       if (bad) continue;
-      snprintf(cmd, sizeof cmd, "'%s' run '%s' --packings '%s' > '%s' 2>&1", WORKER, job, PACKINGS, out);
+      snprintf(cmd, sizeof cmd, "'%s' run '%s' --packings '%s' > '%s' 2>&1", WORKER, job, PACKINGS,
+               out);
       fprintf(stderr, "accuracy: pile %s seed %d\n", ENCS[e].packing, sd);
       if (system(cmd) == -1) fprintf(stderr, "accuracy: cannot run %s\n", WORKER);
     }
@@ -883,9 +965,11 @@ static task *make_tasks(int nenc, double radius, double end_h, const char *runs,
         task *t = &tasks[k++];
         t->e = e;
         t->s = s;
-        snprintf(t->job, sizeof t->job, "%.1800s/%s_%s.job.json", runs, ENCS[e].name, SETS[s].label);
+        snprintf(t->job, sizeof t->job, "%.1800s/%s_%s.job.json", runs, ENCS[e].name,
+                 SETS[s].label);
         snprintf(t->out, sizeof t->out, "%.1800s/%s_%s.out", runs, ENCS[e].name, SETS[s].label);
-        snprintf(t->cache, sizeof t->cache, "%.1800s/%s_%s.result.json", runs, ENCS[e].name, SETS[s].label);
+        snprintf(t->cache, sizeof t->cache, "%.1800s/%s_%s.result.json", runs, ENCS[e].name,
+                 SETS[s].label);
         t->text = job_text(&ENCS[e], &SETS[s], radius, end_h, runs);
       }
   return tasks;
@@ -898,8 +982,7 @@ static score *score_all(int nenc, const res *R, double tol[][3], int ref_ok)
   for (int s = 0; s < NSETS; s++) {
     if (SETS[s].ndraw < 2 || !ref_ok) continue;
     score_ensemble(s, nenc, R, tol, &sc[s]);
-    for (int v = 0; v < NSETS; v++)
-      sc[s].single_in += run_of(v, s) && inside1(&sc[v]);
+    for (int v = 0; v < NSETS; v++) sc[s].single_in += run_of(v, s) && inside1(&sc[v]);
   }
   return sc;
 }
@@ -907,7 +990,9 @@ static score *score_all(int nenc, const res *R, double tol[][3], int ref_ok)
 int main(int argc, char **argv)
 {
   if (argc < 2) {
-    fprintf(stderr, "usage: accuracy_driver WORKER [--quick|--full|--large|--smoke] [--out DIR] [-j N] [--radius M] [--end H] [--packings DIR] [--only ENCOUNTER] [--runs N]\n");
+    fprintf(stderr,
+            "usage: accuracy_driver WORKER [--quick|--full|--large|--smoke] [--out DIR] [-j N] "
+            "[--radius M] [--end H] [--packings DIR] [--only ENCOUNTER] [--runs N]\n");
     return 2;
   }
   WORKER = argv[1];
@@ -916,17 +1001,28 @@ int main(int argc, char **argv)
   double radius = -1, end_h = -1;
   PACKINGS = NULL;
   for (int i = 2; i < argc; i++) {
-    if (!strcmp(argv[i], "--quick")) mode = 1;
-    else if (!strcmp(argv[i], "--full")) mode = 2;
-    else if (!strcmp(argv[i], "--smoke")) mode = 0;
-    else if (!strcmp(argv[i], "--large")) mode = 3;
-    else if (!strcmp(argv[i], "--out") && i + 1 < argc) outdir = argv[++i];
-    else if (!strcmp(argv[i], "-j") && i + 1 < argc) jobs = atoi(argv[++i]);
-    else if (!strcmp(argv[i], "--radius") && i + 1 < argc) radius = atof(argv[++i]);
-    else if (!strcmp(argv[i], "--end") && i + 1 < argc) end_h = atof(argv[++i]);
-    else if (!strcmp(argv[i], "--packings") && i + 1 < argc) PACKINGS = argv[++i];
-    else if (!strcmp(argv[i], "--only") && i + 1 < argc) ONLY = argv[++i];
-    else if (!strcmp(argv[i], "--runs") && i + 1 < argc) NDRAW = atoi(argv[++i]) - 1;
+    if (!strcmp(argv[i], "--quick"))
+      mode = 1;
+    else if (!strcmp(argv[i], "--full"))
+      mode = 2;
+    else if (!strcmp(argv[i], "--smoke"))
+      mode = 0;
+    else if (!strcmp(argv[i], "--large"))
+      mode = 3;
+    else if (!strcmp(argv[i], "--out") && i + 1 < argc)
+      outdir = argv[++i];
+    else if (!strcmp(argv[i], "-j") && i + 1 < argc)
+      jobs = atoi(argv[++i]);
+    else if (!strcmp(argv[i], "--radius") && i + 1 < argc)
+      radius = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--end") && i + 1 < argc)
+      end_h = atof(argv[++i]);
+    else if (!strcmp(argv[i], "--packings") && i + 1 < argc)
+      PACKINGS = argv[++i];
+    else if (!strcmp(argv[i], "--only") && i + 1 < argc)
+      ONLY = argv[++i];
+    else if (!strcmp(argv[i], "--runs") && i + 1 < argc)
+      NDRAW = atoi(argv[++i]) - 1;
     else {
       fprintf(stderr, "accuracy_driver: unknown argument %s\n", argv[i]);
       return 2;
@@ -937,7 +1033,8 @@ int main(int argc, char **argv)
    * past five runs */
   int maxdraw = mode == 3 ? (int)(sizeof PERTS / sizeof PERTS[0]) : 4;
   if (NDRAW < 1 || NDRAW > maxdraw) {
-    fprintf(stderr, "accuracy_driver: --runs: must be 2 .. %d in this mode, got %d\n", maxdraw + 1, NDRAW + 1);
+    fprintf(stderr, "accuracy_driver: --runs: must be 2 .. %d in this mode, got %d\n", maxdraw + 1,
+            NDRAW + 1);
     return 2;
   }
   /* reduced N: particle radius 170 m (N ~ 130) quick, 140 m (N ~ 230) full, 250 m smoke;

@@ -31,7 +31,10 @@ int main(int argc, char **argv)
   eng_pile_default(&pp, ENG_PACK_HCP);
   eng_particles p;
   char err[512];
-  if (eng_pack_hcp(&pp, &p, err, sizeof err)) { fprintf(stderr, "%s\n", err); return 1; }
+  if (eng_pack_hcp(&pp, &p, err, sizeof err)) {
+    fprintf(stderr, "%s\n", err);
+    return 1;
+  }
   double w = 2 * M_PI / (4.3 * 3600);
   for (size_t i = 0; i < p.n; i++) {
     p.vx[i] = -w * p.y[i];
@@ -45,7 +48,10 @@ int main(int argc, char **argv)
   c.grav_every = K;
   c.h = eng_contact_time(&c.mat, &p) / spc;
   eng_sim *s;
-  if (eng_sim_new(&s, &c, &p, err, sizeof err)) { fprintf(stderr, "%s\n", err); return 1; }
+  if (eng_sim_new(&s, &c, &p, err, sizeof err)) {
+    fprintf(stderr, "%s\n", err);
+    return 1;
+  }
   eng_sim_run(s, 50, NULL, 0, NULL, err, sizeof err); /* settle the lists */
   double nb0, ct0, in0, nb, ct, in;
   eng_sim_timers(s, &nb0, &ct0, &in0);
@@ -57,7 +63,8 @@ int main(int argc, char **argv)
   printf("N=%zu K=%d theta=%.1f h=t_c/%d: %.4g s CPU/step, %.3g s/particle-step (%s); "
          "neighbours %.0f%%, contacts %.0f%%, gravity+integration %.0f%%\n",
          p.n, K, th, spc, (t1 - t0) / (double)n, (t1 - t0) / (double)n / (double)p.n,
-         eng_status_name(st), 100 * (nb - nb0) / tot, 100 * (ct - ct0) / tot, 100 * (in - in0) / tot);
+         eng_status_name(st), 100 * (nb - nb0) / tot, 100 * (ct - ct0) / tot,
+         100 * (in - in0) / tot);
   eng_sim_free(s);
   eng_particles_free(&p);
   return st == ENG_OK ? 0 : 1;

@@ -59,7 +59,9 @@ static void place(eng_particles *p, size_t n, double r, double phi)
         ok = dx * dx + dy * dy + dz * dz >= 4 * r * r;
       }
       if (!ok) continue;
-      p->x[i] = x; p->y[i] = y; p->z[i] = z;
+      p->x[i] = x;
+      p->y[i] = y;
+      p->z[i] = z;
       break;
     }
   }
@@ -79,9 +81,15 @@ static eng_sim *stage(const eng_config *cfg, const eng_particles *p, long steps)
 static void copy_state(eng_particles *dst, const eng_particles *src)
 {
   size_t b = src->n * sizeof(double);
-  memcpy(dst->x, src->x, b); memcpy(dst->y, src->y, b); memcpy(dst->z, src->z, b);
-  memcpy(dst->vx, src->vx, b); memcpy(dst->vy, src->vy, b); memcpy(dst->vz, src->vz, b);
-  memcpy(dst->wx, src->wx, b); memcpy(dst->wy, src->wy, b); memcpy(dst->wz, src->wz, b);
+  memcpy(dst->x, src->x, b);
+  memcpy(dst->y, src->y, b);
+  memcpy(dst->z, src->z, b);
+  memcpy(dst->vx, src->vx, b);
+  memcpy(dst->vy, src->vy, b);
+  memcpy(dst->vz, src->vz, b);
+  memcpy(dst->wx, src->wx, b);
+  memcpy(dst->wy, src->wy, b);
+  memcpy(dst->wz, src->wz, b);
   memcpy(dst->id, src->id, src->n * sizeof *src->id);
 }
 
@@ -96,7 +104,10 @@ int main(int argc, char **argv)
   char err[512];
   eng_status st = eng_particles_alloc(&p, n, err, sizeof err);
   if (st) die("alloc", st, err);
-  for (size_t i = 0; i < n; i++) { p.s[i] = r; p.m[i] = m; }
+  for (size_t i = 0; i < n; i++) {
+    p.s[i] = r;
+    p.m[i] = m;
+  }
   double t0 = now();
   place(&p, n, r, 0.3);
 
@@ -120,7 +131,8 @@ int main(int argc, char **argv)
   eng_sim_energy(sim, &e);
   const eng_particles *q = eng_sim_particles(sim);
   double rmax = 0;
-  for (size_t i = 0; i < n; i++) rmax = fmax(rmax, sqrt(q->x[i] * q->x[i] + q->y[i] * q->y[i] + q->z[i] * q->z[i]));
+  for (size_t i = 0; i < n; i++)
+    rmax = fmax(rmax, sqrt(q->x[i] * q->x[i] + q->y[i] * q->y[i] + q->z[i] * q->z[i]));
   double rin = 0.7 * rmax;
   size_t nin = 0;
   for (size_t i = 0; i < n; i++)
@@ -148,21 +160,26 @@ int main(int argc, char **argv)
   eng_sim_energy(sim, &e);
 
   printf("bench_contacts: %zu spheres r = %.0f m, k_N = %.2g N/m, h = %.3g s, full model, "
-         "skin %.2f r\n", n, r, cfg.mat.k_n, cfg.h, skin_r);
+         "skin %.2f r\n",
+         n, r, cfg.mat.k_n, cfg.h, skin_r);
   printf("  preparation (untimed)        %8.1f s\n", t_prep);
   printf("  packing fraction (r < 0.7 R) %8.3f\n", phi);
   printf("  kinetic energy / particle    %8.3g J before, %.3g J after (settled)\n", ke_before,
          (e.kin_trans + e.kin_rot) / (double)n);
   printf("  max overlap / radius         %8.4f\n", eng_sim_max_overlap(sim));
-  printf("  timed steps                  %8ld (%ld list rebuilds)\n", timed, eng_sim_rebuilds(sim) - rb0);
+  printf("  timed steps                  %8ld (%ld list rebuilds)\n", timed,
+         eng_sim_rebuilds(sim) - rb0);
   printf("  wall, CPU                    %8.3f s, %.3f s\n", wall, cpu);
-  printf("  particle-steps / s           %8.3g   (target >= 8e6; %.3g by wall time)\n", pss, pss_wall);
+  printf("  particle-steps / s           %8.3g   (target >= 8e6; %.3g by wall time)\n", pss,
+         pss_wall);
   printf("  contact pairs / particle     %8.3f   (coordination %.3f)\n", pairs / (double)n, cpp);
-  printf("  ns / contact / step          %8.1f   (target <= 45; %.1f by wall time)\n", nspc, nspc_wall);
+  printf("  ns / contact / step          %8.1f   (target <= 45; %.1f by wall time)\n", nspc,
+         nspc_wall);
   printf("  time split: neighbours %.1f %%, contacts %.1f %%, integration %.1f %%\n",
          100 * (nb1 - nb0) / wall, 100 * (ct1 - ct0) / wall, 100 * (in1 - in0) / wall);
-  printf("bench contacts particle_steps_per_s=%.4g ns_per_contact=%.2f contacts_per_particle=%.3f\n",
-         pss, nspc, cpp);
+  printf(
+      "bench contacts particle_steps_per_s=%.4g ns_per_contact=%.2f contacts_per_particle=%.3f\n",
+      pss, nspc, cpp);
   eng_sim_free(sim);
   eng_particles_free(&p);
   return 0;

@@ -51,15 +51,21 @@ static double urand(uint64_t *st)
 static void alloc(eng_particles *p, size_t n)
 {
   memset(p, 0, sizeof *p);
-  p->x = calloc(n, sizeof(double)); p->y = calloc(n, sizeof(double));
-  p->z = calloc(n, sizeof(double)); p->m = calloc(n, sizeof(double));
+  p->x = calloc(n, sizeof(double));
+  p->y = calloc(n, sizeof(double));
+  p->z = calloc(n, sizeof(double));
+  p->m = calloc(n, sizeof(double));
   p->s = calloc(n, sizeof(double));
   p->n = p->cap = n;
 }
 
 static void release(eng_particles *p)
 {
-  free(p->x); free(p->y); free(p->z); free(p->m); free(p->s);
+  free(p->x);
+  free(p->y);
+  free(p->z);
+  free(p->m);
+  free(p->s);
 }
 
 static void uniform(eng_particles *p, size_t n, double R, uint64_t seed)
@@ -69,9 +75,13 @@ static void uniform(eng_particles *p, size_t n, double R, uint64_t seed)
   for (size_t i = 0; i < n; i++) {
     double x, y, z;
     do {
-      x = 2 * urand(&seed) - 1; y = 2 * urand(&seed) - 1; z = 2 * urand(&seed) - 1;
+      x = 2 * urand(&seed) - 1;
+      y = 2 * urand(&seed) - 1;
+      z = 2 * urand(&seed) - 1;
     } while (x * x + y * y + z * z > 1);
-    p->x[i] = R * x; p->y[i] = R * y; p->z[i] = R * z;
+    p->x[i] = R * x;
+    p->y[i] = R * y;
+    p->z[i] = R * z;
     p->m[i] = 3340.0 * 4.0 / 3.0 * M_PI * s * s * s;
     p->s[i] = s;
   }
@@ -93,7 +103,9 @@ static void hcp(eng_particles *p, double R, double r)
         double x = i * dx + (((j + k) % 2 + 2) % 2) * dx / 2 + ox;
         double y = j * dy + ((k % 2 + 2) % 2) * dy / 3 + oy, z = k * dz + oz;
         if (sqrt(x * x + y * y + z * z) + r > R) continue;
-        p->x[n] = x; p->y[n] = y; p->z[n] = z;
+        p->x[n] = x;
+        p->y[n] = y;
+        p->z[n] = z;
         p->m[n] = 3340.0 * 4.0 / 3.0 * M_PI * r * r * r;
         p->s[n] = r;
         n++;
@@ -102,9 +114,9 @@ static void hcp(eng_particles *p, double R, double r)
 }
 
 typedef struct ref {
-  size_t k;              /* reference particles */
+  size_t k; /* reference particles */
   size_t *idx;
-  double *ax, *ay, *az;  /* exact accelerations of those */
+  double *ax, *ay, *az; /* exact accelerations of those */
 } ref;
 
 /* Exact softened sums for a subset (all of them when k == n). */
@@ -113,7 +125,8 @@ static void make_ref(ref *r, const eng_particles *p, size_t k, double *t_direct)
   size_t n = p->n;
   r->k = k;
   r->idx = malloc(k * sizeof *r->idx);
-  r->ax = malloc(k * sizeof(double)); r->ay = malloc(k * sizeof(double));
+  r->ax = malloc(k * sizeof(double));
+  r->ay = malloc(k * sizeof(double));
   r->az = malloc(k * sizeof(double));
   if (k == n) {
     double *ax = malloc(n * sizeof(double)), *ay = malloc(n * sizeof(double)),
@@ -122,9 +135,14 @@ static void make_ref(ref *r, const eng_particles *p, size_t k, double *t_direct)
     eng_gravity_direct(p, ENG_G, ax, ay, az, NULL, NULL, 0);
     if (t_direct) *t_direct = now() - t0;
     for (size_t i = 0; i < n; i++) {
-      r->idx[i] = i; r->ax[i] = ax[i]; r->ay[i] = ay[i]; r->az[i] = az[i];
+      r->idx[i] = i;
+      r->ax[i] = ax[i];
+      r->ay[i] = ay[i];
+      r->az[i] = az[i];
     }
-    free(ax); free(ay); free(az);
+    free(ax);
+    free(ay);
+    free(az);
     return;
   }
   uint64_t st = 7;
@@ -136,10 +154,14 @@ static void make_ref(ref *r, const eng_particles *p, size_t k, double *t_direct)
       double dx = p->x[j] - p->x[i], dy = p->y[j] - p->y[i], dz = p->z[j] - p->z[i];
       double fac, pot;
       eng_gravity_kernel(dx * dx + dy * dy + dz * dz, p->s[i] + p->s[j], &fac, &pot);
-      sx += p->m[j] * fac * dx; sy += p->m[j] * fac * dy; sz += p->m[j] * fac * dz;
+      sx += p->m[j] * fac * dx;
+      sy += p->m[j] * fac * dy;
+      sz += p->m[j] * fac * dz;
     }
     r->idx[q] = i;
-    r->ax[q] = ENG_G * sx; r->ay[q] = ENG_G * sy; r->az[q] = ENG_G * sz;
+    r->ax[q] = ENG_G * sx;
+    r->ay[q] = ENG_G * sy;
+    r->az[q] = ENG_G * sz;
   }
 }
 
@@ -155,12 +177,20 @@ static double rms_err(const ref *r, const double *ax, const double *ay, const do
   return sqrt(s / (double)r->k);
 }
 
-static void free_ref(ref *r) { free(r->idx); free(r->ax); free(r->ay); free(r->az); }
+static void free_ref(ref *r)
+{
+  free(r->idx);
+  free(r->ax);
+  free(r->ay);
+  free(r->az);
+}
 
-typedef struct row { double walk_ms, err, p2p, m2p; } row;
+typedef struct row {
+  double walk_ms, err, p2p, m2p;
+} row;
 
-static row measure(eng_tree *t, const eng_particles *p, const ref *r, double theta,
-                   int reps, double *ax, double *ay, double *az)
+static row measure(eng_tree *t, const eng_particles *p, const ref *r, double theta, int reps,
+                   double *ax, double *ay, double *az)
 {
   double tw[32];
   for (int k = 0; k < reps; k++) {
@@ -183,16 +213,17 @@ static double time_build(eng_tree *t, const eng_particles *p, int reps, int refi
   double tb[32];
   for (int k = 0; k < reps; k++) {
     double t0 = now();
-    if (refit) eng_tree_refit(t, p, NULL, 0);
-    else eng_tree_build(t, p, NULL, 0);
+    if (refit)
+      eng_tree_refit(t, p, NULL, 0);
+    else
+      eng_tree_build(t, p, NULL, 0);
     tb[k] = now() - t0;
   }
   return 1e3 * median(tb, reps);
 }
 
 /* Returns walk ms at theta 0.5 (for the summary line through *err05). */
-static double bench_body(const char *name, eng_particles *p, int exact, int reps,
-                         double *err05)
+static double bench_body(const char *name, eng_particles *p, int exact, int reps, double *err05)
 {
   size_t n = p->n;
   double *ax = malloc(n * sizeof(double)), *ay = malloc(n * sizeof(double)),
@@ -207,23 +238,28 @@ static double bench_body(const char *name, eng_particles *p, int exact, int reps
   eng_tree_stats ts;
   eng_tree_get_stats(t, &ts);
   printf("\n%s: N = %zu, s = %.1f m, %zu cells, %zu leaves, %zu groups; build %.2f ms, "
-         "refit %.2f ms; error vs %s\n", name, n, p->s[0], ts.cells, ts.leaves, ts.groups,
-         tb, tr, exact ? "direct summation over all particles" :
-         "exact sums for 2000 random particles");
-  printf("%-6s %10s %10s %10s %12s %12s\n", "theta", "walk_ms", "total_ms", "p2p/part",
-         "m2p/part", "rms_rel_err");
+         "refit %.2f ms; error vs %s\n",
+         name, n, p->s[0], ts.cells, ts.leaves, ts.groups, tb, tr,
+         exact ? "direct summation over all particles" : "exact sums for 2000 random particles");
+  printf("%-6s %10s %10s %10s %12s %12s\n", "theta", "walk_ms", "total_ms", "p2p/part", "m2p/part",
+         "rms_rel_err");
   const double thetas[] = {0.3, 0.5, 0.7, 0.9};
   double w05 = 0;
   for (int k = 0; k < 4; k++) {
     row o = measure(t, p, &r, thetas[k], reps, ax, ay, az);
-    printf("%-6.1f %10.2f %10.2f %10.0f %12.0f %12.3e\n", thetas[k], o.walk_ms,
-           o.walk_ms + tb, o.p2p, o.m2p, o.err);
-    if (k == 1) { w05 = o.walk_ms + tb; *err05 = o.err; }
+    printf("%-6.1f %10.2f %10.2f %10.0f %12.0f %12.3e\n", thetas[k], o.walk_ms, o.walk_ms + tb,
+           o.p2p, o.m2p, o.err);
+    if (k == 1) {
+      w05 = o.walk_ms + tb;
+      *err05 = o.err;
+    }
   }
   if (exact) printf("direct summation: %.1f ms (one evaluation)\n", 1e3 * t_direct);
   eng_tree_free(t);
   free_ref(&r);
-  free(ax); free(ay); free(az);
+  free(ax);
+  free(ay);
+  free(az);
   return w05;
 }
 
@@ -238,18 +274,21 @@ static void bench_refit(eng_particles *p, int reps)
   eng_tree_new(&tnew, NULL, 0);
   eng_tree_build(tref, p, NULL, 0);
   printf("\nrefit versus rebuild (uniform N = %zu, theta 0.5): particles displaced by "
-         "d (random, per axis uniform in [-d, d]) after the build\n", n);
-  printf("%-8s %12s %12s %12s %12s %12s %12s\n", "d/s", "refit_ms", "walk_ms(rf)",
-         "err(rf)", "build_ms", "walk_ms(rb)", "err(rb)");
+         "d (random, per axis uniform in [-d, d]) after the build\n",
+         n);
+  printf("%-8s %12s %12s %12s %12s %12s %12s\n", "d/s", "refit_ms", "walk_ms(rf)", "err(rf)",
+         "build_ms", "walk_ms(rb)", "err(rb)");
   const double frac[] = {0.01, 0.1, 0.5, 1.0, 3.0};
   double *x0 = malloc(n * sizeof(double)), *y0 = malloc(n * sizeof(double)),
          *z0 = malloc(n * sizeof(double));
-  memcpy(x0, p->x, n * sizeof(double)); memcpy(y0, p->y, n * sizeof(double));
+  memcpy(x0, p->x, n * sizeof(double));
+  memcpy(y0, p->y, n * sizeof(double));
   memcpy(z0, p->z, n * sizeof(double));
   for (int f = 0; f < 5; f++) {
-    memcpy(p->x, x0, n * sizeof(double)); memcpy(p->y, y0, n * sizeof(double));
+    memcpy(p->x, x0, n * sizeof(double));
+    memcpy(p->y, y0, n * sizeof(double));
     memcpy(p->z, z0, n * sizeof(double));
-    eng_tree_build(tref, p, NULL, 0);  /* topology of the undisplaced state */
+    eng_tree_build(tref, p, NULL, 0); /* topology of the undisplaced state */
     uint64_t st = 11;
     double d = frac[f] * p->s[0];
     for (size_t i = 0; i < n; i++) {
@@ -263,15 +302,21 @@ static void bench_refit(eng_particles *p, int reps)
     row a = measure(tref, p, &r, 0.5, reps, ax, ay, az);
     double tbd = time_build(tnew, p, reps, 0);
     row b = measure(tnew, p, &r, 0.5, reps, ax, ay, az);
-    printf("%-8.2f %12.2f %12.2f %12.3e %12.2f %12.2f %12.3e\n", frac[f], trf, a.walk_ms,
-           a.err, tbd, b.walk_ms, b.err);
+    printf("%-8.2f %12.2f %12.2f %12.3e %12.2f %12.2f %12.3e\n", frac[f], trf, a.walk_ms, a.err,
+           tbd, b.walk_ms, b.err);
     free_ref(&r);
   }
-  memcpy(p->x, x0, n * sizeof(double)); memcpy(p->y, y0, n * sizeof(double));
+  memcpy(p->x, x0, n * sizeof(double));
+  memcpy(p->y, y0, n * sizeof(double));
   memcpy(p->z, z0, n * sizeof(double));
-  free(x0); free(y0); free(z0);
-  eng_tree_free(tref); eng_tree_free(tnew);
-  free(ax); free(ay); free(az);
+  free(x0);
+  free(y0);
+  free(z0);
+  eng_tree_free(tref);
+  eng_tree_free(tnew);
+  free(ax);
+  free(ay);
+  free(az);
 }
 
 int main(int argc, char **argv)
@@ -290,11 +335,14 @@ int main(int argc, char **argv)
     bench_body("uniform sphere", &u5, 0, 3, &err);
     hcp(&h5, 1000.0, 40.0 * cbrt(11577.0 / 100000.0));
     bench_body("HCP sphere (settled-pile stand-in)", &h5, 0, 3, &err);
-    release(&u5); release(&h5);
+    release(&u5);
+    release(&h5);
   }
   printf("\nN = 1e4, theta 0.5, build + walk: uniform %.2f ms (rms err %.2e), HCP %.2f ms "
-         "(rms err %.2e)\n", ms_u4, err_u4, ms_h4, err_h4);
+         "(rms err %.2e)\n",
+         ms_u4, err_u4, ms_h4, err_h4);
   printf("bench gravity ms_per_eval_1e4=%.2f rms_err=%.2e theta=0.5\n", ms_u4, err_u4);
-  release(&u4); release(&h4);
+  release(&u4);
+  release(&h4);
   return 0;
 }

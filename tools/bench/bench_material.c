@@ -153,7 +153,8 @@ static result measure(double r, int set, double start, double step, double hold)
     st = analyse(eng_sim_particles(sim), rep.mass, wscale);
     if (k == 0) ref = st;
     printf("  r %2.0f m set %d  Omega_hat %.3f (now %.3f)  M_lr/M0 %.4f  eps %.4f  1-c/a %.4f"
-           "  lost %ld\n", r, set, level, st.omega, st.m_lr, st.eps, st.obl, st.lost);
+           "  lost %ld\n",
+           r, set, level, st.omega, st.m_lr, st.eps, st.obl, st.lost);
     fflush(stdout);
     if (st.lost > 0) {
       res.how = "mass loss";
@@ -202,11 +203,16 @@ int main(int argc, char **argv)
   int nr = 1, ns = 3;
   for (int a = 1; a < argc; a++) {
     const char *v = a + 1 < argc ? argv[a + 1] : NULL;
-    if (!strcmp(argv[a], "--radius") && v) nr = parse_list(argv[++a], radii, 4);
-    else if (!strcmp(argv[a], "--sets") && v) ns = parse_list(argv[++a], setsd, 3);
-    else if (!strcmp(argv[a], "--step") && v) step = atof(argv[++a]);
-    else if (!strcmp(argv[a], "--hold") && v) hold = atof(argv[++a]);
-    else if (!strcmp(argv[a], "--start") && v) start = atof(argv[++a]);
+    if (!strcmp(argv[a], "--radius") && v)
+      nr = parse_list(argv[++a], radii, 4);
+    else if (!strcmp(argv[a], "--sets") && v)
+      ns = parse_list(argv[++a], setsd, 3);
+    else if (!strcmp(argv[a], "--step") && v)
+      step = atof(argv[++a]);
+    else if (!strcmp(argv[a], "--hold") && v)
+      hold = atof(argv[++a]);
+    else if (!strcmp(argv[a], "--start") && v)
+      start = atof(argv[++a]);
     else {
       fprintf(stderr, "usage: bench_material [--radius 80,60,40] [--sets 0,1,2] [--step 0.02] "
                       "[--hold 2] [--start 0.6]\n");
@@ -217,12 +223,13 @@ int main(int argc, char **argv)
     fprintf(stderr, "bench_material: bad option value\n");
     return 2;
   }
-  printf("# spin-up to failure: step %.3f in Omega_hat, hold %.1f t_dyn, start %.2f\n", step,
-         hold, start);
+  printf("# spin-up to failure: step %.3f in Omega_hat, hold %.1f t_dyn, start %.2f\n", step, hold,
+         start);
   result res[4][3];
   for (int i = 0; i < nr; i++)
     for (int j = 0; j < ns; j++) res[i][j] = measure(radii[i], (int)setsd[j], start, step, hold);
-  printf("\n| r (m) | N | (mu_S, beta) | paper phi | held | failed | by | phi (deg) | build CPU s | spin-up CPU s |\n");
+  printf("\n| r (m) | N | (mu_S, beta) | paper phi | held | failed | by | phi (deg) | build CPU s "
+         "| spin-up CPU s |\n");
   printf("|---|---|---|---|---|---|---|---|---|---|\n");
   char line[4096];
   size_t len = (size_t)snprintf(line, sizeof line, "bench material");
@@ -234,9 +241,9 @@ int main(int argc, char **argv)
       printf("| %.0f | %zu | (%.1f, %.1f) | %.0f | %.2f | %.2f | %s | %.1f-%.1f | %.0f | %.0f |\n",
              radii[i], r->n, SETS[s][0], SETS[s][1], SETS[s][2], r->held, r->failed, r->how,
              r->phi_lo, r->phi_hi, r->cpu_build, r->cpu_spin);
-      len += (size_t)snprintf(line + len, sizeof line - len, " r%.0f_s%d_phi=%.1f r%.0f_s%d_omega=%.2f",
-                              radii[i], s, 0.5 * (r->phi_lo + r->phi_hi), radii[i], s,
-                              0.5 * (r->held + r->failed));
+      len += (size_t)snprintf(
+          line + len, sizeof line - len, " r%.0f_s%d_phi=%.1f r%.0f_s%d_omega=%.2f", radii[i], s,
+          0.5 * (r->phi_lo + r->phi_hi), radii[i], s, 0.5 * (r->held + r->failed));
       total += r->cpu_build + r->cpu_spin;
     }
   printf("%s cpu_s=%.0f\n", line, total);

@@ -50,7 +50,8 @@ static double build(eng_packing packing, eng_particles *p, eng_pile_report *rep)
   eng_status st = eng_pile_build(&pp, p, rep, progress, NULL, err, sizeof err);
   double dt = now() - t_start, dc = cpu() - c0;
   if (st != ENG_OK) {
-    fprintf(stderr, "bench_piles: %s build failed: %s\n", packing == ENG_PACK_RCP ? "RCP" : "HCP", err);
+    fprintf(stderr, "bench_piles: %s build failed: %s\n", packing == ENG_PACK_RCP ? "RCP" : "HCP",
+            err);
     exit(1);
   }
   printf("%-4s N = %6zu  packing %.4f  particle %.3f bulk %.3f g/cm^3  collapse %6.0f s  "
@@ -111,9 +112,12 @@ static void scattered(size_t n, eng_particles *p)
   }
   for (size_t i = 0; i < p->n; i++) {
     if (p->x[i] < 0.3 * pp.body_radius) continue;
-    int k = (int)((p->y[i] / pp.body_radius + 1) * 10) * 10 + (int)((p->z[i] / pp.body_radius + 1) * 5);
+    int k =
+        (int)((p->y[i] / pp.body_radius + 1) * 10) * 10 + (int)((p->z[i] / pp.body_radius + 1) * 5);
     k = k < 0 ? 0 : k > 199 ? 199 : k;
-    p->x[i] += off[k][0]; p->y[i] += off[k][1]; p->z[i] += off[k][2];
+    p->x[i] += off[k][0];
+    p->y[i] += off[k][1];
+    p->z[i] += off[k][2];
   }
 }
 
@@ -139,8 +143,9 @@ int main(int argc, char **argv)
     size_t cr;
     printf("  RCP progenitor N = %zu: %.2f ms\n", rcp.n, analysis_ms(&rcp, &cr));
   }
-  printf("bench piles rcp_build_s=%.1f hcp_build_s=%.1f analysis_ms_1e4=%.2f analysis_ms_1e5=%.2f\n",
-         rcp_s, hcp_s, a4, a5);
+  printf(
+      "bench piles rcp_build_s=%.1f hcp_build_s=%.1f analysis_ms_1e4=%.2f analysis_ms_1e5=%.2f\n",
+      rcp_s, hcp_s, a4, a5);
   eng_particles_free(&p4);
   eng_particles_free(&p5);
   if (builds) {

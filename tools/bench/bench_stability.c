@@ -31,7 +31,9 @@ static size_t build(int pile, eng_particles *p)
   double xs[2000], ys[2000], zs[2000];
   size_t n = 0;
   if (!pile) {
-    xs[0] = -s; xs[1] = s; ys[0] = ys[1] = zs[0] = zs[1] = 0;
+    xs[0] = -s;
+    xs[1] = s;
+    ys[0] = ys[1] = zs[0] = zs[1] = 0;
     n = 2;
   } else {
     const double dx = 2 * s, dy = sqrt(3.0) * s, dz = 2.0 / 3.0 * sqrt(6.0) * s;
@@ -42,7 +44,9 @@ static size_t build(int pile, eng_particles *p)
           double y = j * dy + ((k % 2 + 2) % 2) * dy / 3;
           double z = k * dz;
           if (x * x + y * y + z * z <= (2.6 * s) * (2.6 * s) && n < 2000) {
-            xs[n] = x; ys[n] = y; zs[n] = z;
+            xs[n] = x;
+            ys[n] = y;
+            zs[n] = z;
             n++;
           }
         }
@@ -51,7 +55,11 @@ static size_t build(int pile, eng_particles *p)
   if (eng_particles_alloc(p, n, err, sizeof err) != ENG_OK) exit(1);
   p->n = n;
   double c[3] = {0, 0, 0};
-  for (size_t i = 0; i < n; i++) { c[0] += xs[i]; c[1] += ys[i]; c[2] += zs[i]; }
+  for (size_t i = 0; i < n; i++) {
+    c[0] += xs[i];
+    c[1] += ys[i];
+    c[2] += zs[i];
+  }
   for (size_t i = 0; i < n; i++) {
     p->x[i] = xs[i] - c[0] / (double)n;
     p->y[i] = ys[i] - c[1] / (double)n;
@@ -82,7 +90,10 @@ static int trial(int pile, double k_n, double x, char *why, size_t wl)
   cfg.central_pull = c;
   cfg.v_max = 100 * sqrt(c * R);
   cfg.h = x * tc;
-  if (!pile) { p.vx[0] = 1e-3 * sqrt(c * R); p.vx[1] = -p.vx[0]; }
+  if (!pile) {
+    p.vx[0] = 1e-3 * sqrt(c * R);
+    p.vx[1] = -p.vx[0];
+  }
   double scale = x > 0.099 ? pow(x / 0.099, 2) : 1.0; /* t_c grows as sqrt(m) */
   for (size_t i = 0; i < p.n; i++) p.m[i] *= scale;
   char err[512];
@@ -133,7 +144,10 @@ int main(void)
         char why[400];
         int b = trial(pile, kn[a], x, why, sizeof why);
         printf("| %s | %.2g | %.2f | %s | %s |\n", pile ? "pile" : "pair", kn[a], x,
-               b > 0 ? "BLOWN" : b == 0 ? "stable" : "error", why);
+               b > 0    ? "BLOWN"
+               : b == 0 ? "stable"
+                        : "error",
+               why);
         if (b > 0) {
           boundary[pile][a] = x;
           break;
