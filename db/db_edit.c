@@ -8,22 +8,6 @@
 
 #include "db_int.h"
 
-static int add_event(db *d, const char *id, const char *kind, const char *msg, char *err,
-                     size_t errlen)
-{
-  sqlite3_stmt *st;
-  int rc = db_prep(d, "INSERT INTO events (job_id, at, kind, message) VALUES (?1, ?2, ?3, ?4)", &st,
-                   err, errlen);
-  if (rc) return rc;
-  sqlite3_bind_text(st, 1, id, -1, SQLITE_STATIC);
-  sqlite3_bind_double(st, 2, db_now());
-  sqlite3_bind_text(st, 3, kind, -1, SQLITE_STATIC);
-  sqlite3_bind_text(st, 4, msg, -1, SQLITE_STATIC);
-  rc = sqlite3_step(st) == SQLITE_DONE ? DB_OK : db_sql_err(d, err, errlen, "event");
-  sqlite3_finalize(st);
-  return rc;
-}
-
 /* The one job whose id starts with prefix: its id and state. */
 static int resolve(db *d, const char *prefix, char id[128], char state[16], char *err,
                    size_t errlen)
@@ -67,8 +51,8 @@ static int retry_one(db *d, const char *id, char *err, size_t errlen)
                 "WHERE id = ?1 AND state = 'failed'",
                 id, "job retry", err, errlen);
   return rc ? rc
-            : add_event(d, id, "retry", "failed job reset to pending by `rubble retry`", err,
-                        errlen);
+            : db_event_add(d, id, "retry", "failed job reset to pending by `rubble retry`", err,
+                           errlen);
 }
 
 typedef struct idlist {
@@ -170,7 +154,7 @@ static int delete_job(db *d, const char *id, const char *why, char *err, size_t 
       "DELETE FROM campaign_jobs WHERE job_id = ?1", "DELETE FROM jobs WHERE id = ?1"};
   int rc = DB_OK;
   for (size_t i = 0; i < 4 && !rc; i++) rc = run1(d, sql[i], id, "job remove", err, errlen);
-  return rc ? rc : add_event(d, id, "removed", why, err, errlen);
+  return rc ? rc : db_event_add(d, id, "removed", why, err, errlen);
 }
 
 int db_jobs_remove(db *d, const char *const *ids, size_t n, size_t *n_removed, char *err,
@@ -234,7 +218,7 @@ int db_campaign_remove(db *d, const char *name, size_t *n_removed, size_t *n_kep
            "campaigns",
            name);
   for (size_t i = 0; !rc && i < shared.n; i++)
-    rc = add_event(d, shared.v[i], "unlinked", why, err, errlen);
+    rc = db_event_add(d, shared.v[i], "unlinked", why, err, errlen);
   if (!rc)
     rc = run1(d,
               "DELETE FROM campaign_jobs WHERE campaign_id = (SELECT id FROM campaigns "

@@ -32,6 +32,9 @@ int db_prep(db *d, const char *sql, sqlite3_stmt **st, char *err, size_t errlen)
  * text. Hand it back with db_release (reset, bindings cleared), never finalize it. */
 int db_stmt(db *d, const char *sql, sqlite3_stmt **st, char *err, size_t errlen);
 void db_release(sqlite3_stmt *st);
+/* One row of events (job, now, kind, message), through the statement cache. */
+int db_event_add(db *d, const char *id, const char *kind, const char *msg, char *err,
+                 size_t errlen);
 void db_stmt_cache_free(db *d);
 /* Steps a prepared statement through all its rows, calling cb with text values. */
 int db_rows(db *d, sqlite3_stmt *st, db_row_cb cb, void *ud, char *err, size_t errlen);

@@ -141,8 +141,7 @@ int db_queue_running(db *d, db_running_cb cb, void *ud, char *err, size_t errlen
   return rc;
 }
 
-static int add_event(db *d, const char *id, const char *kind, const char *msg, char *err,
-                     size_t errlen)
+int db_event_add(db *d, const char *id, const char *kind, const char *msg, char *err, size_t errlen)
 {
   sqlite3_stmt *st;
   int rc = db_stmt(d, "INSERT INTO events (job_id, at, kind, message) VALUES (?1, ?2, ?3, ?4)", &st,
@@ -324,7 +323,7 @@ int db_job_fail(db *d, const char *id, const char *reason, int retries, int perm
     if (s != SQLITE_DONE) rc = db_sql_err(d, err, errlen, "job failure");
     db_release(st);
   }
-  if (!rc) rc = add_event(d, id, "failure", reason, err, errlen);
+  if (!rc) rc = db_event_add(d, id, "failure", reason, err, errlen);
   return db_tx_leave(d, mine, rc, err, errlen);
 }
 
@@ -340,7 +339,7 @@ int db_job_requeue(db *d, const char *id, const char *reason, char *err, size_t 
     if (sqlite3_step(st) != SQLITE_DONE) rc = db_sql_err(d, err, errlen, "job requeue");
     db_release(st);
   }
-  if (!rc) rc = add_event(d, id, "interrupted", reason, err, errlen);
+  if (!rc) rc = db_event_add(d, id, "interrupted", reason, err, errlen);
   return db_tx_leave(d, mine, rc, err, errlen);
 }
 
