@@ -5,7 +5,9 @@
 # tests/fuzz/corpus/NAME. Builds build-fuzz/ with clang (-Dfuzz=true). A crash, leak,
 # sanitizer report or timeout fails the run and leaves the input in build-fuzz/artifacts/.
 # Exit 77 when clang with libFuzzer is missing and cannot be installed (not root).
-# tools/test.sh runs it for a short fixed time (RUBBLE_FUZZ_SECONDS, 15 s each).
+# tools/test.sh runs it for a short fixed time (RUBBLE_FUZZ_SECONDS, 15 s each) with a fixed
+# libFuzzer seed (RUBBLE_FUZZ_SEED=1: the same input sequence on every CI run, so a new
+# finding is a new bug, not a new draw); unset, each run draws its own.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 secs=${1:-300}
@@ -49,7 +51,8 @@ printf '%-14s %8s %8s %6s %s\n' harness seconds runs corpus result
 for n in "${names[@]}"; do
   work=$(mktemp -d)
   log=build-fuzz/$n.log
-  build-fuzz/tests/fuzz/$n -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  build-fuzz/tests/fuzz/$n -max_total_time="$secs" ${RUBBLE_FUZZ_SEED:+-seed=$RUBBLE_FUZZ_SEED} \
+    -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix=build-fuzz/artifacts/"$n"- "$work" tests/fuzz/corpus/"${n#fuzz_}" \
     > "$log" 2>&1
   rc=$?

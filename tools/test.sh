@@ -19,7 +19,7 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print
 # the fuzz suite (tests/fuzz): each libFuzzer harness a short fixed time under ASan +
 # UBSan; 77 (clang with libFuzzer cannot be had) is a skip, not a failure
 fuzz_rc=0
-tools/fuzz.sh "${RUBBLE_FUZZ_SECONDS:-15}" || fuzz_rc=$?
+RUBBLE_FUZZ_SEED=${RUBBLE_FUZZ_SEED:-1} tools/fuzz.sh "${RUBBLE_FUZZ_SECONDS:-15}" || fuzz_rc=$?
 [ "$fuzz_rc" -eq 0 ] || [ "$fuzz_rc" -eq 77 ] || exit "$fuzz_rc"
 if [ "${RUBBLE_ECOSYSTEM:-1}" != 0 ]; then
   rubble_install $RUBBLE_ECOSYSTEM_PACKAGES ||

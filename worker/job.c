@@ -32,6 +32,15 @@ static double num(const cJSON *o, const char *k, double def)
   return cJSON_IsNumber(v) ? v->valuedouble : def;
 }
 
+/* An integer field as a double in [lo, hi), the range of the integer type it goes to, else
+ * def: converting a value outside that range (or NaN) is undefined, and the schema's
+ * validator reports the field's own range anyway. */
+static double inum(const cJSON *o, const char *k, double def, double lo, double hi)
+{
+  double v = num(o, k, def);
+  return v >= lo && v < hi ? v : def;
+}
+
 static const char *str(const cJSON *o, const char *k, const char *def)
 {
   const cJSON *v = member(o, k);
@@ -110,7 +119,7 @@ static void parse_body(const cJSON *j, wrk_job *job, wrk_errlist *e)
   if (member(b, "N")) {
     if (member(b, "particle_radius"))
       wrk_errlist_add(e, "body.N", "give N or particle_radius, not both");
-    body->n = (long)num(b, "N", 2);
+    body->n = (long)inum(b, "N", 2, -0x1p63, 0x1p63);
     body->particle_radius = body->radius * cbrt(phi / (double)(body->n > 0 ? body->n : 1));
   } else {
     body->n = 0;
@@ -155,7 +164,7 @@ static void parse_body(const cJSON *j, wrk_job *job, wrk_errlist *e)
       for (int i = 0; i < 3; i++) body->spin_axis[i] = v[i] / sqrt(n2);
     }
   }
-  body->seed = (uint64_t)num(b, "seed", 1);
+  body->seed = (uint64_t)inum(b, "seed", 1, 0, 0x1p64);
   body->perturb_m = num(b, "perturb_m", 0);
   if (body->particle_radius > 0 && fabs(body->perturb_m) > 0.01 * body->particle_radius)
     wrk_errlist_add(e, "body.perturb_m",
@@ -230,7 +239,8 @@ static void parse_numerics(const cJSON *j, wrk_job *job, wrk_errlist *e)
   nu->theta = num(n, "theta", ref ? WRK_REF_THETA : WRK_DEF_THETA);
   nu->gravity =
       strcmp(str(n, "gravity", "tree"), "direct") == 0 ? ENG_GRAVITY_DIRECT : ENG_GRAVITY_TREE;
-  nu->gravity_every = (int)num(n, "gravity_every", ref ? 1 : WRK_DEF_GRAVITY_EVERY);
+  nu->gravity_every =
+      (int)inum(n, "gravity_every", ref ? 1 : WRK_DEF_GRAVITY_EVERY, -0x1p31, 0x1p31);
   nu->skin = num(n, "skin", 0);
   nu->approach_f = num(n, "approach_f", ref ? 0 : WRK_DEF_APPROACH_F);
   nu->approach_dlimit = num(n, "approach_dlimit", 0);
