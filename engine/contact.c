@@ -15,7 +15,7 @@
  * scatter skips the non-touching ones (their +0 is the identity).
  *
  * The rolling and twisting lever is b = beta R*, R* = s_p s_n/(s_p + s_n) (Zhang et al.
- * 2017, sect. 2.1, as this project has read pkdgrav's SSDEM). A check of the factor: a
+ * 2017, sect. 2, as this project has read pkdgrav's SSDEM). A check of the factor: a
  * disk of radius a under a uniform load slips in twist at (2/3) a mu_S F_N; with Jiang et
  * al.'s (2015) a = beta r for equal spheres, r = 2 R*, that is (4/3) mu_S beta R* F_N, the
  * form M_T,max = mu_T mu_S beta R* F_N with mu_T = 1.3 used by Zhang et al. With a lever
@@ -182,13 +182,13 @@ __attribute__((optimize("fp-contract=off"))) static void kernel(const eng_sim *r
     sx = s2x + utx * h;
     sy = s2y + uty * h;
     sz = s2z + utz * h;
-    /* normal: F_N = (-k_N x + C_N u.n) n (Schwartz et al. 2012, eq. 3). The friction limits
+    /* normal: F_N = (-k_N x + C_N u.n) n (Schwartz et al. 2012, sect. 2). The friction limits
      * use its compressive part F_c = max(0, k_N x - C_N u.n): a contact under net tension
      * (the dashpot pulling harder than the spring pushes) holds no friction or torque. */
     double fnm = -kn * xo + cn * un, mfn = -fnm;
     double fc = mfn > 0 ? mfn : 0.0;
-    /* tangential spring-dashpot-slider (Schwartz et al. 2012, sect. 2.2; Luding 2008,
-     * sect. 2.3): trial F_T = k_S S + C_S u_t; past mu_S F_c it slips, F_T is scaled to
+    /* tangential spring-dashpot-slider (Schwartz et al. 2012, sect. 2; Luding 2008):
+     * trial F_T = k_S S + C_S u_t; past mu_S F_c it slips, F_T is scaled to
      * the limit along itself and the spring truncated to S = (F_T - C_S u_t)/k_S, the
      * length that gives that force with the dashpot (0 where the dashpot alone exceeds it) */
     double cux = cs * utx, cuy = cs * uty, cuz = cs * utz;
@@ -206,7 +206,7 @@ __attribute__((optimize("fp-contract=off"))) static void kernel(const eng_sim *r
     sz = slip ? (ftz - cuz) * sk : sz;
     /* torques of F_T: l_p n x F_T on p, l_n n x F_T on n */
     double mx = ny * ftz - nz * fty, my = nz * ftx - nx * ftz, mz = nx * fty - ny * ftx;
-    /* rolling and twisting, b = beta R* (Zhang et al. 2017, sect. 2.1; stiffnesses
+    /* rolling and twisting, b = beta R* (Zhang et al. 2017, sect. 2; stiffnesses
      * k_R = k_N b^2, k_Tw = 2 k_S b^2, limits mu_R b F_c and mu_T mu_S b F_c) */
     double b = beta * si * sj / ssum, b2 = b * b, ib2 = 1.0 / (b2 > 0 ? b2 : 1.0);
     double dwx = wjx - wix, dwy = wjy - wiy, dwz = wjz - wiz;
