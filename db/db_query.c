@@ -203,14 +203,15 @@ int db_fragments(db *d, const char *campaign, const db_filter *f, size_t nf, db_
   return run_select(d, &b, campaign, &p, cb, ud, err, errlen);
 }
 
-static int show_one(db *d, const char *sql, const char *id, db_row_cb cb, void *ud, char *err,
-                    size_t errlen)
+/* The rows of sql with its one text parameter ?1 (NULL binds NULL) passed to cb. */
+static int text_rows(db *d, const char *sql, const char *v1, db_row_cb cb, void *ud, char *err,
+                     size_t errlen)
 {
   if (!cb) return DB_OK;
   sqlite3_stmt *st;
   int rc = db_prep(d, sql, &st, err, errlen);
   if (rc) return rc;
-  sqlite3_bind_text(st, 1, id, -1, SQLITE_STATIC);
+  sqlite3_bind_text(st, 1, v1, -1, SQLITE_STATIC);
   rc = db_rows(d, st, cb, ud, err, errlen);
   sqlite3_finalize(st);
   return rc;
@@ -235,41 +236,34 @@ int db_job_show(db *d, const char *id_prefix, db_row_cb job_cb, db_row_cb result
   if (n > 1)
     return db_errf(DB_ERR_NOTFOUND, err, errlen,
                    "job %s: prefix matches several jobs; give more digits", id_prefix);
-  rc = show_one(d,
-                "SELECT j.*, (SELECT group_concat(c.name, ',') FROM campaign_jobs cj "
-                "JOIN campaigns c ON c.id = cj.campaign_id WHERE cj.job_id = j.id) AS campaigns "
-                "FROM jobs j WHERE j.id = ?1",
-                id, job_cb, ud, err, errlen);
+  rc = text_rows(d,
+                 "SELECT j.*, (SELECT group_concat(c.name, ',') FROM campaign_jobs cj "
+                 "JOIN campaigns c ON c.id = cj.campaign_id WHERE cj.job_id = j.id) AS campaigns "
+                 "FROM jobs j WHERE j.id = ?1",
+                 id, job_cb, ud, err, errlen);
   if (!rc)
-    rc = show_one(d, "SELECT * FROM results WHERE job_id = ?1", id, result_cb, ud, err, errlen);
+    rc = text_rows(d, "SELECT * FROM results WHERE job_id = ?1", id, result_cb, ud, err, errlen);
   if (!rc)
-    rc = show_one(d, "SELECT * FROM fragments WHERE job_id = ?1 ORDER BY idx", id, fragment_cb, ud,
-                  err, errlen);
+    rc = text_rows(d, "SELECT * FROM fragments WHERE job_id = ?1 ORDER BY idx", id, fragment_cb, ud,
+                   err, errlen);
   if (!rc)
-    rc = show_one(d, "SELECT at, kind, message FROM events WHERE job_id = ?1 ORDER BY id", id,
-                  event_cb, ud, err, errlen);
+    rc = text_rows(d, "SELECT at, kind, message FROM events WHERE job_id = ?1 ORDER BY id", id,
+                   event_cb, ud, err, errlen);
   return rc;
 }
 
 int db_failed(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, size_t errlen)
 {
-  sqlite3_stmt *st;
-  int rc = db_prep(d,
+  return text_rows(d,
                    "SELECT campaign, job, attempts, failures, last_error FROM outcomes "
                    "WHERE state = 'failed' AND (?1 IS NULL OR campaign = ?1) "
                    "ORDER BY campaign, ord",
-                   &st, err, errlen);
-  if (rc) return rc;
-  sqlite3_bind_text(st, 1, campaign, -1, SQLITE_STATIC);
-  rc = db_rows(d, st, cb, ud, err, errlen);
-  sqlite3_finalize(st);
-  return rc;
+                   campaign, cb, ud, err, errlen);
 }
 
 int db_backends(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, size_t errlen)
 {
-  sqlite3_stmt *st;
-  int rc = db_prep(
+  return text_rows(
       d,
       "SELECT c.name AS campaign, CASE WHEN j.worker LIKE 'slurm:%' THEN 'slurm' ELSE 'local' END "
       "AS backend, CASE WHEN j.state = 'running' AND j.worker LIKE 'slurm:%' THEN "
@@ -278,10 +272,5 @@ int db_backends(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, 
       "JOIN campaign_jobs cj ON cj.job_id = j.id JOIN campaigns c ON c.id = cj.campaign_id "
       "WHERE j.state != 'pending' AND (?1 IS NULL OR c.name = ?1) "
       "GROUP BY c.id, 2, 3 ORDER BY c.id, 2, 3",
-      &st, err, errlen);
-  if (rc) return rc;
-  sqlite3_bind_text(st, 1, campaign, -1, SQLITE_STATIC);
-  rc = db_rows(d, st, cb, ud, err, errlen);
-  sqlite3_finalize(st);
-  return rc;
+      campaign, cb, ud, err, errlen);
 }
