@@ -22,7 +22,8 @@
  * Cost: CPU time of the worker processes (user + sys from wait4: the machine is shared).
  * Modes: (none) N ~ 230 (particle radius 140 m), end 24 h after periapse, the three
  * encounters; --n1250 (80 m) and --n2900 (60 m): deformation and shedding, converged,
- * defaults and control only, resumable from the run cache across sessions; --n10000 (40 m):
+ * control, defaults, the defaults without the approach skip and without the departure
+ * skip, in that order, resumable from the run cache across sessions; --n10000 (40 m):
  * the paper's size, to be run through the Slurm backend (--emit-jobs DIR writes the job
  * files, docs/performance.md says how); --smoke: the plumbing at N ~ 50, 3 runs (no
  * verdict).
@@ -262,7 +263,10 @@ int main(int argc, char **argv)
   static const char *const all[] = {"converged",  "control",       "defaults", "dflt_K1",
                                     "dflt_th0.3", "dflt_n50",      "dflt_f0",  "converged_fixed",
                                     "paper",      "defaults_nodep"};
-  static const char *const few[] = {"converged", "control", "defaults_nodep", "defaults"};
+  /* N ~ 230 found the approach skip the largest part of the defaults' bias and the
+   * departure skip none of it: the defaults without the approach skip come before it */
+  static const char *const few[] = {"converged", "control", "defaults", "dflt_f0",
+                                    "defaults_nodep"};
   static const char *const tiny[] = {"converged", "control", "defaults"};
   if (smoke)
     pick_settings(&b, tiny, (int)(sizeof tiny / sizeof tiny[0]));
