@@ -1,12 +1,86 @@
 /* The accuracy benchmark's statistics (tools/bench/accuracy_stats.c) against textbook
  * values: Student's t quantiles (the tables give 4 decimals: checked to 6e-5), the exact
  * t CDF for df = 1 (Cauchy) and df = 2, the Welch-Satterthwaite degrees of freedom worked
- * by hand, Kolmogorov's distribution at its tabled critical values, and the two-sample
- * KS statistic and exact p-value on samples whose answer is countable by hand. */
+ * by hand, the two-sample Anderson-Darling statistic worked by hand (Scholz & Stephens
+ * 1987, eq. 7), its permutation p-values where they can be counted, its calibration under
+ * the null (a binomial band), and Holm's procedure on a worked example. */
 #include "../common/check.h"
 #include "accuracy_stats.h"
 
 static int near(double a, double b, double tol) { return fabs(a - b) <= tol; }
+
+/* A^2_akN by hand for x = {1, 2}, y = {3, 4} (N = 4, no ties: h_j = 1, B_aj = j - 1/2):
+ * the terms of each sample are 1/0.75, 9/2.75, 9/2.75, 1/0.75 (sum 304/33), each sum over
+ * its n_i = 2, times (N - 1)/N = 3/4: A^2 = 228/33. All values tied: A^2 = 0. */
+static void check_anderson_darling(void)
+{
+  double z[] = {1, 2, 3, 4};
+  unsigned char lab[] = {0, 0, 1, 1};
+  CHECK(near(acc_ad2(z, lab, 4), 228.0 / 33, 1e-13), "A2 of {1,2} vs {3,4} = 228/33 (%.6f)",
+        acc_ad2(z, lab, 4));
+  double t[] = {5, 5, 5, 5, 5};
+  unsigned char tl[] = {0, 1, 0, 1, 1};
+  CHECK(acc_ad2(t, tl, 5) == 0, "all values tied: A2 = 0");
+  /* interleaved, with a tie across the samples: the statistic is a function of ranks only */
+  double u[] = {1, 2, 2, 3, 4, 5}, w[] = {10, 20, 20, 30, 40, 50};
+  unsigned char ul[] = {0, 1, 0, 1, 0, 1};
+  CHECK(acc_ad2(u, ul, 6) > 0 && near(acc_ad2(u, ul, 6), acc_ad2(w, ul, 6), 1e-13),
+        "A2 invariant under a monotone map of the values (ties kept)");
+}
+
+/* splitmix64 again (the tests' own draws) and Box-Muller normals */
+static unsigned long long rs = 12345;
+static double uniform(void)
+{
+  unsigned long long z = (rs += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return ((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+}
+static double normal(void) { return sqrt(-2 * log(1 - uniform())) * cos(2 * M_PI * uniform()); }
+
+/* Permutation p-values that can be counted: 5 vs 5 disjoint runs of one value each: 2 of
+ * the C(10, 5) = 252 relabellings (the observed one and its mirror) reach the observed A2,
+ * p = 2/252 (counted: 252 <= 999 + 1); 2 vs 2 runs of three values each, disjoint: 2 of C(4, 2) = 6; 20 vs 20
+ * (C(40, 20) ~ 1.4e11: random relabellings) disjoint: none of 999 draws reaches it,
+ * p = 1/1000. Under the null (6 vs 6 normals, 2000 trials) the share with p <= 0.05 is at
+ * most 0.05 (46 of 924 relabellings: 0.0498), so the count is Binomial(2000, 0.0498):
+ * mean 99.6, sd 9.7, inside [70, 130] (3 sd) unless the test is miscalibrated. */
+static void check_permutation(void)
+{
+  double v[40];
+  int u[40];
+  for (int i = 0; i < 10; i++) v[i] = i, u[i] = i;
+  acc_perm r = acc_perm_ad(v, u, 10, 10, 5, 999, 1);
+  CHECK(r.exact && r.labellings == 252 && near(r.p, 2.0 / 252, 1e-15),
+        "5 vs 5 disjoint: exact over 252, p = 2/252 (%.6f)", r.p);
+  for (int i = 0; i < 12; i++) v[i] = i, u[i] = i / 3;
+  r = acc_perm_ad(v, u, 12, 4, 2, 999, 1);
+  CHECK(r.exact && r.labellings == 6 && near(r.p, 2.0 / 6, 1e-15),
+        "2 vs 2 runs of 3 fragments, disjoint: p = 2/6 (whole runs relabelled, %.4f)", r.p);
+  for (int i = 0; i < 40; i++) v[i] = i, u[i] = i;
+  r = acc_perm_ad(v, u, 40, 40, 20, 999, 7);
+  CHECK(!r.exact && r.labellings == 1000 && near(r.p, 1.0 / 1000, 1e-15),
+        "20 vs 20 disjoint: 999 random relabellings, p = 1/1000 (%.5f)", r.p);
+  acc_perm r2 = acc_perm_ad(v, u, 40, 40, 20, 999, 7);
+  CHECK(r2.p == r.p && r2.stat == r.stat, "seeded: the same p twice");
+  int hits = 0;
+  for (int t = 0; t < 2000; t++) {
+    for (int i = 0; i < 12; i++) v[i] = normal(), u[i] = i;
+    hits += acc_perm_ad(v, u, 12, 12, 6, 999, 0).p <= 0.05;
+  }
+  CHECK(hits >= 70 && hits <= 130, "null calibration: %d of 2000 at p <= 0.05 (band 70-130)", hits);
+}
+
+/* Holm at 0.05 over p = {0.01, 0.04, 0.03, 0.005}: 0.005 <= 0.05/4, 0.01 <= 0.05/3, then
+ * 0.03 > 0.05/2 stops it: the first and last rejected, the others not. */
+static void check_holm(void)
+{
+  double p[] = {0.01, 0.04, 0.03, 0.005};
+  int rej[4];
+  acc_holm(p, 4, 0.05, rej);
+  CHECK(rej[0] && !rej[1] && !rej[2] && rej[3], "Holm rejects 0.005 and 0.01 only");
+}
 
 int main(void)
 {
@@ -30,9 +104,7 @@ int main(void)
           q, T[i].q);
   }
   CHECK(near(acc_t_quantile(0.025, 10), -2.2281, 6e-5), "t quantile p = 0.025, df = 10 (symmetry)");
-  CHECK(near(acc_t_quantile(0.975, 1e7), 1.959964, 1e-5) &&
-            near(acc_norm_quantile(0.975), 1.959964, 1e-6),
-        "df -> infinity: the normal's 1.959964");
+  CHECK(near(acc_t_quantile(0.975, 1e7), 1.959964, 1e-5), "df -> infinity: the normal's 1.959964");
   /* Welch: n = 10 a side, sd 1 and 2: va = 0.1, vb = 0.4, se = sqrt(0.5),
    * df = 0.25 / (0.01/9 + 0.16/9) = 13.2353 */
   acc_welch w = acc_welch_ci(3.0, 1.0, 10, 3.5, 2.0, 10, 0.95);
@@ -55,40 +127,9 @@ int main(void)
   double pc[] = {1, 2, 3}, pd[] = {1, 2, 3};
   pw = acc_paired_ci(pc, pd, 3, 0.95);
   CHECK(pw.diff == 0 && pw.half == 0, "paired: identical runs give diff 0, half 0");
-  /* Kolmogorov's distribution at its tabled critical values: Q(1.2238) = 0.10,
-   * Q(1.3581) = 0.05, Q(1.6276) = 0.01; the median 0.8276 */
-  CHECK(near(acc_kolmogorov_q(1.3581), 0.05, 5e-5), "Q(1.3581) = 0.05");
-  CHECK(near(acc_kolmogorov_q(1.2238), 0.10, 5e-5), "Q(1.2238) = 0.10");
-  CHECK(near(acc_kolmogorov_q(1.6276), 0.01, 5e-5), "Q(1.6276) = 0.01");
-  CHECK(near(acc_kolmogorov_q(0.8276), 0.5, 5e-4), "Q(0.8276) = 0.5");
-  /* KS statistic: disjoint samples D = 1, interleaved 1,3,5,7 | 2,4,6,8 D = 1/4, equal 0 */
-  double a[] = {5, 1, 3, 2, 4}, b[] = {9, 6, 10, 7, 8}, d, p;
-  acc_ks2(a, 5, b, 5, &d, &p);
-  /* exact: only the 2 of C(10, 5) = 252 orders with one sample entirely first give D = 1 */
-  CHECK(d == 1 && near(p, 2.0 / 252, 1e-14), "disjoint 5 vs 5: D = 1, p = 2/252 (%.6f)", p);
-  double c[] = {7, 3, 5, 1}, e[] = {2, 8, 4, 6};
-  acc_ks2(c, 4, e, 4, &d, &p);
-  CHECK(near(d, 0.25, 1e-15) && p == 1, "interleaved: D = 1/4, p = 1 (every path reaches 1/4)");
-  double f[] = {1, 2, 3}, g[] = {3, 2, 1};
-  acc_ks2(f, 3, g, 3, &d, &p);
-  CHECK(d == 0 && p == 1, "equal samples (ties): D = 0, p = 1");
-  /* exact null for n = m: P(D >= k/n) = 2 sum_j (-1)^(j+1) C(2n, n - j k) / C(2n, n);
-   * n = 10: P(D >= 0.6) = 2 C(20, 4)/C(20, 10) = 9690/184756, P(D >= 0.7) = 2280/184756 */
-  double x[10], y[10];
-  for (int i = 0; i < 10; i++) x[i] = i, y[i] = i + 5.5; /* D = 6/10 */
-  acc_ks2(x, 10, y, 10, &d, &p);
-  CHECK(near(d, 0.6, 1e-15) && near(p, 9690.0 / 184756, 1e-12),
-        "10 vs 10, D = 0.6: p = %.5f (0.05245)", p);
-  for (int i = 0; i < 10; i++) x[i] = i, y[i] = i + 6.5; /* D = 7/10 */
-  acc_ks2(x, 10, y, 10, &d, &p);
-  CHECK(near(d, 0.7, 1e-15) && near(p, 2280.0 / 184756, 1e-12),
-        "10 vs 10, D = 0.7: p = %.5f (0.01234)", p);
-  double dc = acc_ks_dcrit(0.05, 10, 10);
-  CHECK(dc >= 0.6 - 1e-9 && dc < 0.7, "10 vs 10: rejects above %.4f, i.e. from D = 0.7 on", dc);
-  /* large samples: the limiting distribution, D_crit ~ 1.358 sqrt((n + m)/(n m)) */
-  dc = acc_ks_dcrit(0.05, 600, 600);
-  CHECK(near(dc, 1.3581 * sqrt(2.0 / 600), 0.002), "600 vs 600: D_crit %.4f ~ 1.358 sqrt(2/600)",
-        dc);
+  check_anderson_darling();
+  check_permutation();
+  check_holm();
   double mean, sd, v[] = {2, 4, 4, 4, 5, 5, 7, 9};
   acc_mean_sd(v, 8, &mean, &sd);
   CHECK(mean == 5 && near(sd, sqrt(32.0 / 7), 1e-14), "mean 5, sd sqrt(32/7)");

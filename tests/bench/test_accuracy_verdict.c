@@ -7,8 +7,8 @@
  *   0.0175: half-width ~ 2.2 sqrt(0.0175^2 + 0.0044^2)/sqrt(10) ~ 0.0126, so 0.012 + 0.0126 >
  *   0.02: outside (a bias below the tolerance is not enough: the interval must be inside);
  * - the control, 0.1 off: outside, so control_detected=yes; chosen: the first candidate.
- * - the disruption's KS: a candidate whose LR masses are shifted by 3 sd is rejected
- *   (D = 1 for 10 vs 10 disjoint samples: p = 2/C(20,10) ~ 1e-5 < 0.05/7).
+ * - the disruption: a candidate whose LR masses are shifted by 3 sd is rejected
+ *   (Anderson-Darling, 10 vs 10 disjoint runs: p = 2/C(20,10) ~ 1e-5 < 0.05/7).
  * Then the control made exact: control_detected=no, within_tolerance=no. */
 #include "../common/check.h"
 #include <unistd.h>
@@ -129,7 +129,8 @@ int main(void)
   }
   if (f) fclose(f);
   CHECK(wide_out, "'wide' (bias 0.012 < tol, interval not inside) is outside");
-  CHECK(shifted_out, "'shifted' (the disruption's LR masses 3 sd off) is outside by KS");
+  CHECK(shifted_out,
+        "'shifted' (the disruption's LR masses 3 sd off) is outside by Anderson-Darling");
   /* the control made exact: the verdict cannot detect it, so it is void */
   fill(&b, 0, 1, 0.95, 0.6, 1.7, sd, 1);
   fill(&b, 1, 1, 0.3, 0.6, 1.7, sd, 1);

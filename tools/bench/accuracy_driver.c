@@ -31,10 +31,13 @@
  *   bench accuracy speedup=... worst_ci_over_tol=... control_detected=yes|no within_tolerance=yes|no
  * usage: accuracy_driver WORKER [--smoke|--n1250|--n2900|--n10000] [--out DIR] [-j N]
  *        [--runs N] [--radius M] [--end H] [--packings DIR] [--only ENCOUNTER]
- *        [--emit-jobs DIR] [--import RUNS_DIR] [--report]
+ *        [--emit-jobs DIR] [--import RUNS_DIR] [--report] [--encounters N|NAMES]
+ *        [--settings NAMES]
  * --report: the tables of what the run cache holds, running nothing (a partial verdict
  * while a benchmark still runs, or after a session cut it short); --encounters N: only the
- * mode's first N encounters (deformation, shedding, disruption in that order).
+ * mode's first N encounters (deformation, shedding, disruption in that order), or those
+ * named (comma-separated); --settings NAMES: only those of the mode's settings (each with
+ * the setting it is judged against), e.g. more runs of a few on one encounter.
  * --import RUNS_DIR: the results of the --emit-jobs campaign, run elsewhere (the database
  * directory's runs/), into the run cache first (matched by content; their CPU time is
  * the result's wall_s). */
@@ -92,6 +95,32 @@ static void pick_settings(acc_bench *b, const char *const *labels, int n)
     for (int i = 0; i < NSETTINGS; i++)
       if (!strcmp(SETTINGS[i].label, b->set[s].label))
         b->set[s].vs = SETTINGS[i].vs >= 0 ? map[SETTINGS[i].vs] : -1;
+}
+
+/* NAME is one of the comma-separated names of LIST. */
+static int listed(const char *list, const char *name)
+{
+  size_t n = strlen(name);
+  for (const char *p = list; *p;) {
+    size_t k = strcspn(p, ",");
+    if (k == n && !strncmp(p, name, n)) return 1;
+    p += k + (p[k] == ',');
+  }
+  return 0;
+}
+
+static int count_names(const char *list)
+{
+  int n = *list != 0;
+  for (const char *p = list; *p; p++) n += *p == ',';
+  return n;
+}
+
+static int has_fixed(const acc_bench *b)
+{
+  for (int s = 0; s < b->nset; s++)
+    if (b->set[s].role == ACC_FIXED) return 1;
+  return 0;
 }
 
 /* One case of the campaign spec: the fields run k of setting s at encounter e varies. */
@@ -193,7 +222,8 @@ int main(int argc, char **argv)
   if (argc < 2) {
     fprintf(stderr, "usage: accuracy_driver WORKER [--smoke|--n1250|--n2900|--n10000] [--out DIR] "
                     "[-j N] [--runs N] [--radius M] [--end H] [--packings DIR] [--only ENCOUNTER] "
-                    "[--emit-jobs DIR] [--import RUNS_DIR] [--report] [--encounters N]\n");
+                    "[--emit-jobs DIR] [--import RUNS_DIR] [--report] [--encounters N|NAMES] "
+                    "[--settings NAMES]\n");
     return 2;
   }
   acc_bench b;
@@ -206,6 +236,7 @@ int main(int argc, char **argv)
   double radius = -1, end_h = -1;
   const char *packings = NULL, *emit = NULL, *import = NULL;
   int report_only = 0, max_enc = 0;
+  const char *enc_names = NULL, *set_names = NULL;
   for (int i = 2; i < argc; i++) {
     const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
     if (!strcmp(a, "--smoke") || !strcmp(a, "--n1250") || !strcmp(a, "--n2900") ||
@@ -231,8 +262,12 @@ int main(int argc, char **argv)
       import = argv[++i];
     else if (!strcmp(a, "--report"))
       report_only = 1;
-    else if (!strcmp(a, "--encounters") && v)
+    else if (!strcmp(a, "--encounters") && v && strspn(v, "0123456789") == strlen(v))
       max_enc = atoi(argv[++i]);
+    else if (!strcmp(a, "--encounters") && v)
+      enc_names = argv[++i];
+    else if (!strcmp(a, "--settings") && v)
+      set_names = argv[++i];
     else {
       fprintf(stderr, "accuracy_driver: unknown argument %s\n", a);
       return 2;
@@ -258,6 +293,18 @@ int main(int argc, char **argv)
   b.nenc = smoke ? 1 : hi ? 2 : 3;
   if (smoke) b.enc = &ENCS[1];
   if (max_enc > 0 && max_enc < b.nenc) b.nenc = max_enc; /* the first ones only */
+  static acc_enc chosen[sizeof ENCS / sizeof ENCS[0]];
+  if (enc_names) { /* the mode's encounters named in the list, in the mode's order */
+    int n = 0;
+    for (int e = 0; e < b.nenc; e++)
+      if (listed(enc_names, b.enc[e].name)) chosen[n++] = b.enc[e];
+    if (!n || n != count_names(enc_names)) {
+      fprintf(stderr, "accuracy_driver: --encounters: '%s' names an encounter not in mode %s\n",
+              enc_names, b.mode);
+      return 2;
+    }
+    b.enc = chosen, b.nenc = n;
+  }
   /* the run order: what the verdict on the defaults needs first (a session cut short still
    * answers it), then the settled end's own reference, then the other candidates */
   static const char *const all[] = {"converged",  "control",       "defaults", "dflt_K1",
@@ -268,12 +315,27 @@ int main(int argc, char **argv)
   static const char *const few[] = {"converged", "control", "defaults", "dflt_f0",
                                     "defaults_nodep"};
   static const char *const tiny[] = {"converged", "control", "defaults"};
-  if (smoke)
-    pick_settings(&b, tiny, (int)(sizeof tiny / sizeof tiny[0]));
-  else if (hi)
-    pick_settings(&b, few, (int)(sizeof few / sizeof few[0]));
-  else
-    pick_settings(&b, all, (int)(sizeof all / sizeof all[0]));
+  const char *const *mine = smoke ? tiny : hi ? few : all;
+  int nmine = smoke ? (int)(sizeof tiny / sizeof tiny[0])
+              : hi  ? (int)(sizeof few / sizeof few[0])
+                    : (int)(sizeof all / sizeof all[0]);
+  const char *keep[NSETTINGS];
+  int nkeep = 0;
+  for (int i = 0; i < nmine; i++)
+    if (!set_names || listed(set_names, mine[i])) keep[nkeep++] = mine[i];
+  if (set_names && nkeep != count_names(set_names)) {
+    fprintf(stderr, "accuracy_driver: --settings: '%s' names a setting not in mode %s\n",
+            set_names, b.mode);
+    return 2;
+  }
+  pick_settings(&b, keep, nkeep);
+  for (int s = 0; s < b.nset; s++) /* a setting is judged against its reference: both run */
+    if (b.set[s].vs < 0 && b.set[s].role != ACC_FIXED &&
+        !(b.set[s].role == ACC_CONVERGED && !has_fixed(&b))) {
+      fprintf(stderr, "accuracy_driver: --settings: %s is judged against a setting not listed\n",
+              b.set[s].label);
+      return 2;
+    }
   char outdef[256];
   snprintf(outdef, sizeof outdef, "build-bench/accuracy-%s", b.mode);
   if (!b.out) b.out = outdef;

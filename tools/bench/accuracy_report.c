@@ -3,8 +3,9 @@
  * Deformation and shedding: a setting is inside when, for each of M_lr/M0, eps_lr and
  * P_lr/P0, the Welch 95 % interval of the difference of its ensemble mean from the
  * reference's lies inside the tolerance. Disruption (the LR itself chaotic): inside when
- * no two-sample Kolmogorov-Smirnov test rejects at the family level 0.05, Bonferroni over
- * the ACC_NKS tests. A setting is inside when it is inside on every encounter. */
+ * no two-sample Anderson-Darling test, its p-value by relabelling whole runs, rejects at the
+ * family level 0.05 (Holm over the ACC_NDT tests: none rejected exactly when the smallest p
+ * exceeds 0.05 / ACC_NDT). A setting is inside when it is inside on every encounter. */
 #define _GNU_SOURCE
 #include <math.h>
 #include <stdio.h>
@@ -17,11 +18,13 @@ static const double TOL[3] = {0.02, 0.02, 0.05}; /* M_lr/M0, eps_lr, P_lr/P0 */
 #define LEVEL        0.95
 #define FAMILY       0.05
 #define ACC_MIN_RUNS 10 /* runs a side for a verdict */
-enum { KS_M, KS_EPS, KS_P, KS_NFRAG, KS_FMASS, KS_VLR, KS_VNN, ACC_NKS };
-static const char *const KSN[ACC_NKS] = {"M_lr/M0",           "eps_lr",        "P_lr/P0",
+enum { DT_M, DT_EPS, DT_P, DT_NFRAG, DT_FMASS, DT_VLR, DT_VNN, ACC_NDT };
+static const char *const DTN[ACC_NDT] = {"M_lr/M0",           "eps_lr",        "P_lr/P0",
                                          "n_fragments",       "fragment mass", "speed rel. LR",
                                          "speed rel. nearest"};
-#define KS_ALPHA (FAMILY / ACC_NKS)
+#define DT_ALPHA    (FAMILY / ACC_NDT) /* Holm's first (smallest-p) level */
+#define PERM_DRAWS  19999L             /* random relabellings when they are too many to count */
+#define SHIFT_DRAWS 1999L              /* the same, for the detectable shift's bisection */
 
 /* One ensemble (one setting at one encounter): its runs' values. */
 typedef struct ens {
@@ -31,6 +34,7 @@ typedef struct ens {
   double nfrag[64]; /* n_fragments (clumps above 1 % of M0, the LR included) */
   double *frag[3];  /* pooled over the runs, the LR left out: mass/M0, v_rel_lr,
                             v_rel_nearest (m/s) */
+  int *frun;        /* the run (0 .. n - 1) of each pooled fragment */
   int nf;
   double mean[3], sd[3], cpu, t_end_h;
   char classes[64];
@@ -41,11 +45,12 @@ typedef struct cmp {
   int complete, usable; /* both ensembles whole; both with >= 2 runs (shown, not judged) */
   int paired;           /* the paired interval (shared trajectories), else Welch's */
   acc_welch w[3];
-  double ratio[3]; /* (|diff| + half) / tol */
-  double ks_d[ACC_NKS], ks_p[ACC_NKS], ks_dc[ACC_NKS];
+  double ratio[3];      /* (|diff| + half) / tol */
+  acc_perm ad[ACC_NDT]; /* the disruption's tests */
+  int rej[ACC_NDT];     /* rejected by Holm's procedure */
   int inside;
-  int biased;   /* shown outside: a whole interval beyond the tolerance, or a KS rejection */
-  double worst; /* the largest ratio (Welch) or D / D_crit (KS) */
+  int biased;   /* shown outside: a whole interval beyond the tolerance, or a rejection */
+  double worst; /* the largest ratio (Welch), or (0.05 / ACC_NDT) / (the smallest p) */
 } cmp;
 
 static double num(const cJSON *o, const char *k)
@@ -86,7 +91,9 @@ static void collect(const acc_bench *b, int e, int s, ens *E)
       if (E->nf == cap) {
         cap = cap ? 2 * cap : 64;
         for (int j = 0; j < 3; j++) E->frag[j] = realloc(E->frag[j], (size_t)cap * sizeof(double));
+        E->frun = realloc(E->frun, (size_t)cap * sizeof *E->frun);
       }
+      E->frun[E->nf] = E->n;
       E->frag[0][E->nf] = num(f, "mass_frac");
       E->frag[1][E->nf] = num(f, "v_rel_lr_ms");
       E->frag[2][E->nf] = num(f, "v_rel_nearest_ms");
@@ -103,20 +110,23 @@ static void collect(const acc_bench *b, int e, int s, ens *E)
 static void ens_free(ens *E)
 {
   for (int j = 0; j < 3; j++) free(E->frag[j]);
+  free(E->frun);
 }
 
-/* KS of two copies (acc_ks2 sorts in place); D = 0, p = 1 when a side is empty. */
-static void ks(const double *x, int n, const double *y, int m, double *d, double *p, double *dc)
+/* The permutation Anderson-Darling test of ensemble a (na runs) against b (nb runs): value
+ * i of a side belongs to run ua[i] (ub[i]); with ua = ub = NULL, one value per run. */
+static acc_perm perm_test(const double *xa, const int *ua, int ma, int na, const double *xb,
+                          const int *ub, int mb, int nb, long draws, unsigned long long seed)
 {
-  *d = 0, *p = 1, *dc = NAN;
-  if (n < 1 || m < 1) return;
-  double *a = malloc((size_t)n * sizeof *a), *c = malloc((size_t)m * sizeof *c);
-  memcpy(a, x, (size_t)n * sizeof *a);
-  memcpy(c, y, (size_t)m * sizeof *c);
-  acc_ks2(a, n, c, m, d, p);
-  *dc = acc_ks_dcrit(KS_ALPHA, n, m);
-  free(a);
-  free(c);
+  int N = ma + mb;
+  double *v = malloc((size_t)(N ? N : 1) * sizeof *v);
+  int *u = malloc((size_t)(N ? N : 1) * sizeof *u);
+  for (int i = 0; i < ma; i++) v[i] = xa[i], u[i] = ua ? ua[i] : i;
+  for (int i = 0; i < mb; i++) v[ma + i] = xb[i], u[ma + i] = na + (ub ? ub[i] : i);
+  acc_perm r = acc_perm_ad(v, u, N, na + nb, na, draws, seed);
+  free(v);
+  free(u);
+  return r;
 }
 
 /* Two settings whose runs share their trajectories: the same numerics and draws, the end
@@ -147,19 +157,23 @@ static void compare(const ens *ref, const ens *E, int disrupt, int pair, cmp *c)
     }
   }
   if (!disrupt) return;
+  /* one seed per test: the same p-values at every --report */
   for (int q = 0; q < 3; q++)
-    ks(ref->q[q], ref->n, E->q[q], E->n, &c->ks_d[q], &c->ks_p[q], &c->ks_dc[q]);
-  ks(ref->nfrag, ref->n, E->nfrag, E->n, &c->ks_d[KS_NFRAG], &c->ks_p[KS_NFRAG],
-     &c->ks_dc[KS_NFRAG]);
+    c->ad[q] = perm_test(ref->q[q], NULL, ref->n, ref->n, E->q[q], NULL, E->n, E->n, PERM_DRAWS,
+                         0x5eed0000ULL + (unsigned long long)q);
+  c->ad[DT_NFRAG] = perm_test(ref->nfrag, NULL, ref->n, ref->n, E->nfrag, NULL, E->n, E->n,
+                              PERM_DRAWS, 0x5eed0003ULL);
   for (int j = 0; j < 3; j++)
-    ks(ref->frag[j], ref->nf, E->frag[j], E->nf, &c->ks_d[KS_FMASS + j], &c->ks_p[KS_FMASS + j],
-       &c->ks_dc[KS_FMASS + j]);
-  for (int t = 0; t < ACC_NKS; t++) {
-    c->inside &= c->ks_p[t] > KS_ALPHA;
-    c->biased |= c->ks_p[t] <= KS_ALPHA;
-    if (isfinite(c->ks_dc[t]) && c->ks_dc[t] > 0)
-      c->worst = fmax(c->worst, c->ks_d[t] / c->ks_dc[t]);
+    c->ad[DT_FMASS + j] = perm_test(ref->frag[j], ref->frun, ref->nf, ref->n, E->frag[j], E->frun,
+                                    E->nf, E->n, PERM_DRAWS, 0x5eed0004ULL + (unsigned long long)j);
+  double p[ACC_NDT], pmin = 1;
+  for (int t = 0; t < ACC_NDT; t++) p[t] = c->ad[t].p, pmin = fmin(pmin, p[t]);
+  acc_holm(p, ACC_NDT, FAMILY, c->rej);
+  for (int t = 0; t < ACC_NDT; t++) {
+    c->inside &= !c->rej[t];
+    c->biased |= c->rej[t];
   }
+  c->worst = fmax(c->worst, DT_ALPHA / pmin);
 }
 
 /* Everything the tables need, computed once. */
@@ -237,11 +251,32 @@ static void table_ensembles(FILE *f, const acc_bench *b, const verdict *v)
     }
 }
 
+/* The smallest shift delta of the reference's own runs (a candidate = the reference's runs
+ * + delta) that the permutation Anderson-Darling test rejects at 0.05 / ACC_NDT, by
+ * bisection on delta (p falls as the two copies part; 24 halvings of the span). NAN when
+ * even two disjoint copies are not rejected (too few runs). */
+static double detectable_shift(const double *x, int n)
+{
+  double lo = 0, mn = INFINITY, mx = -INFINITY, *y = malloc((size_t)n * sizeof *y);
+  for (int i = 0; i < n; i++) mn = fmin(mn, x[i]), mx = fmax(mx, x[i]);
+  double hi = 1.01 * (mx - mn) + 1e-12; /* disjoint copies: the smallest p there is */
+  for (int it = -1; it < 24; it++) {
+    double d = it < 0 ? hi : 0.5 * (lo + hi);
+    for (int i = 0; i < n; i++) y[i] = x[i] + d;
+    int rej = perm_test(x, NULL, n, n, y, NULL, n, n, SHIFT_DRAWS, 0x5eed0100ULL).p <= DT_ALPHA;
+    if (it < 0 && !rej) {
+      free(y);
+      return NAN;
+    }
+    if (it >= 0) *(rej ? &hi : &lo) = d;
+  }
+  free(y);
+  return hi;
+}
+
 /* The smallest bias each encounter's ensembles can resolve: the Welch half-width for a
  * candidate with the reference's own spread (t_0.975(2n - 2) s sqrt(2/n)); a bias is called
- * inside only when |bias| <= tol - that. For the disruption's KS tests: D_crit, and the
- * shift of a normal distribution of the reference's sd that gives it,
- * 2 sd Phi^-1((1 + D_crit)/2). */
+ * inside only when |bias| <= tol - that. For the disruption: detectable_shift. */
 static void table_resolution(FILE *f, const acc_bench *b, const verdict *v)
 {
   int ref = v->conv >= 0 ? v->conv : 0;
@@ -264,10 +299,11 @@ static void table_resolution(FILE *f, const acc_bench *b, const verdict *v)
       fprintf(f, "| %s | Welch 95 %%%s", b->enc[e].name, part);
       for (int q = 0; q < 3; q++) fprintf(f, " | %.4f", t * E->sd[q] * sqrt(2.0 / n));
     } else {
-      double dc = acc_ks_dcrit(KS_ALPHA, n, n), z = acc_norm_quantile((1 + dc) / 2);
-      fprintf(f, "| %s | KS at %.4f: D_crit %.2f, a normal shift of%s", b->enc[e].name, KS_ALPHA,
-              dc, part);
-      for (int q = 0; q < 3; q++) fprintf(f, " | %.4f", 2 * z * E->sd[q]);
+      fprintf(f,
+              "| %s | Anderson-Darling (runs relabelled) at %.4f: the shift of the "
+              "reference's own runs it rejects%s",
+              b->enc[e].name, DT_ALPHA, part);
+      for (int q = 0; q < 3; q++) fprintf(f, " | %.4f", detectable_shift(E->q[q], E->n));
     }
     fprintf(f, " |\n");
   }
@@ -300,7 +336,7 @@ static void table_welch(FILE *f, const acc_bench *b, const verdict *v)
       }
       fprintf(f, " | %.2f%s | %s%s |\n", worst, c->paired ? " (paired)" : "",
               c->complete ? "" : "partial, not judged: ",
-              b->enc[e].disrupt ? "(KS below)"
+              b->enc[e].disrupt ? "(Anderson-Darling below)"
               : c->inside       ? "yes"
               : c->biased       ? "no: biased"
                                 : "no: undecided");
@@ -308,20 +344,23 @@ static void table_welch(FILE *f, const acc_bench *b, const verdict *v)
   }
 }
 
-static void table_ks(FILE *f, const acc_bench *b, const verdict *v)
+static void table_disrupt(FILE *f, const acc_bench *b, const verdict *v)
 {
   int any = 0;
   for (int e = 0; e < b->nenc; e++) any |= b->enc[e].disrupt;
   if (!any) return;
   fprintf(f,
-          "\nDisruption: two-sample Kolmogorov-Smirnov tests against the reference, D (p); "
-          "rejected (*) when p <= %.4f (family level %.2f over %d tests, Bonferroni). The "
-          "fragments (clumps above 1 %% of M0 other than the LR) are pooled over the runs; "
-          "speeds in m/s:\n\n| setting | encounter",
-          KS_ALPHA, FAMILY, ACC_NKS);
-  for (int t = 0; t < ACC_NKS; t++) fprintf(f, " | %s", KSN[t]);
+          "\nDisruption: two-sample Anderson-Darling tests against the reference (Scholz & "
+          "Stephens' A2_akN), A2 (p); p by relabelling whole runs between the two ensembles "
+          "(%ld seeded random relabellings, or all of them when there are fewer), so "
+          "the fragments of one run count as one draw; rejected (*) by Holm's procedure at the "
+          "family level %.2f over %d tests (the smallest p against %.4f). The fragments (clumps "
+          "above 1 %% of M0 other than the LR) are pooled over the runs; speeds in m/s:\n\n"
+          "| setting | encounter",
+          PERM_DRAWS, FAMILY, ACC_NDT, DT_ALPHA);
+  for (int t = 0; t < ACC_NDT; t++) fprintf(f, " | %s", DTN[t]);
   fprintf(f, " | fragments (ref / this) | inside |\n|---|---");
-  for (int t = 0; t < ACC_NKS + 2; t++) fprintf(f, "|---");
+  for (int t = 0; t < ACC_NDT + 2; t++) fprintf(f, "|---");
   fprintf(f, "|\n");
   for (int s = 0; s < b->nset; s++) {
     if (b->set[s].vs < 0) continue;
@@ -330,12 +369,12 @@ static void table_ks(FILE *f, const acc_bench *b, const verdict *v)
       const cmp *c = &v->C[e * b->nset + s];
       fprintf(f, "| %s | %s", b->set[s].label, b->enc[e].name);
       if (!c->usable) {
-        for (int t = 0; t < ACC_NKS + 1; t++) fprintf(f, " | -");
+        for (int t = 0; t < ACC_NDT + 1; t++) fprintf(f, " | -");
         fprintf(f, " | incomplete |\n");
         continue;
       }
-      for (int t = 0; t < ACC_NKS; t++)
-        fprintf(f, " | %.2f (%.3g)%s", c->ks_d[t], c->ks_p[t], c->ks_p[t] <= KS_ALPHA ? " *" : "");
+      for (int t = 0; t < ACC_NDT; t++)
+        fprintf(f, " | %.2f (%.3g)%s", c->ad[t].stat, c->ad[t].p, c->rej[t] ? " *" : "");
       fprintf(f, " | %d / %d | %s%s |\n", v->E[e * b->nset + b->set[s].vs].nf,
               v->E[e * b->nset + s].nf,
               c->complete ? "" : "partial, not judged: ", c->inside ? "yes" : "no");
@@ -474,7 +513,7 @@ int acc_report(const acc_bench *b)
     table_ensembles(f, b, &v);
     table_resolution(f, b, &v);
     table_welch(f, b, &v);
-    table_ks(f, b, &v);
+    table_disrupt(f, b, &v);
     table_verdict(f, b, &v);
     last_line(f, b, &v);
   }

@@ -2,12 +2,14 @@
  * textbook ones: the incomplete beta function by its continued fraction (evaluated with
  * the modified Lentz method), Student's t CDF from it (t^2 = df x / (1 - x) maps T onto a
  * beta(df/2, 1/2) variable), quantiles by bisection on the monotone CDF, Welch's interval
- * with the Welch-Satterthwaite degrees of freedom, and the Kolmogorov-Smirnov two-sample
- * test: exact (a lattice-path count) up to n + m = 1000, else Kolmogorov's limiting
- * distribution with Stephens' (1970) effective-size correction. */
+ * with the Welch-Satterthwaite degrees of freedom, the Anderson-Darling
+ * two-sample statistic in Scholz & Stephens' (1987) form for ties, its p-value by
+ * relabelling whole runs (exact enumeration, or seeded random relabellings), and Holm's
+ * (1979) step-down procedure. */
 #define _GNU_SOURCE
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 #include "accuracy_stats.h"
 
 void acc_mean_sd(const double *x, int n, double *mean, double *sd)
@@ -85,14 +87,6 @@ static double invert(double (*cdf)(double, double), double arg, double p)
 
 double acc_t_quantile(double p, double df) { return invert(acc_t_cdf, df, p); }
 
-static double norm_cdf(double z, double unused)
-{
-  (void)unused;
-  return 0.5 * erfc(-z / sqrt(2.0));
-}
-
-double acc_norm_quantile(double p) { return invert(norm_cdf, 0, p); }
-
 acc_welch acc_welch_ci(double mean_a, double sd_a, int n_a, double mean_b, double sd_b, int n_b,
                        double level)
 {
@@ -120,82 +114,122 @@ acc_welch acc_paired_ci(const double *a, const double *b, int n, double level)
   return w;
 }
 
-double acc_kolmogorov_q(double lambda)
+double acc_ad2(const double *z, const unsigned char *lab, int N)
 {
-  if (lambda < 1e-3) return 1;
-  double s = 0;
-  for (int k = 1; k <= 200; k++) {
-    double term = exp(-2.0 * k * k * lambda * lambda);
-    s += (k % 2 ? 2 : -2) * term;
-    if (term < 1e-17) break;
-  }
-  return fmin(1, fmax(0, s));
-}
-
-static int dcmp(const void *a, const void *b)
-{
-  double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
-}
-
-static double lambda_of(double d, int n, int m)
-{
-  double ne = (double)n * m / (n + m), s = sqrt(ne);
-  return (s + 0.12 + 0.11 / s) * d;
-}
-
-/* P(D >= d) under the null for sizes n, m, exactly: the share of the C(n + m, n) equally
- * likely orders of the pooled sample whose path (i of x, j of y taken) keeps
- * |i/n - j/m| < d throughout, counted by dynamic programming over the lattice (counts in
- * doubles: exact enough for n + m <= ACC_KS_EXACT_MAX, C(1000, 500) ~ 3e299). */
-#define ACC_KS_EXACT_MAX 1000
-static double ks_exact_p(double d, int n, int m)
-{
-  double lim = d * n * m * (1 - 1e-12), *row = malloc((size_t)(m + 1) * sizeof *row);
-  if (!row) return NAN;
-  for (int i = 0; i <= n; i++)
-    for (int j = 0; j <= m; j++) {
-      double inside = fabs((double)i * m - (double)j * n) < lim;
-      double c = i == 0 && j == 0 ? 1 : (i > 0 ? row[j] : 0) + (j > 0 ? row[j - 1] : 0);
-      row[j] = inside ? c : 0;
+  int n[2] = {0, 0};
+  for (int i = 0; i < N; i++) n[lab[i]]++;
+  if (!n[0] || !n[1]) return 0;
+  double s[2] = {0, 0};
+  int M[2] = {0, 0}, B = 0; /* sample counts and pooled count below the current value */
+  for (int i = 0; i < N;) {
+    int j = i, f[2] = {0, 0};
+    while (j < N && z[j] == z[i]) f[lab[j++]]++;
+    int h = j - i;
+    /* Scholz & Stephens eq. 7: B_aj = B_(j-1) + h_j/2, M_aij = M_i(j-1) + f_ij/2 */
+    double Ba = B + 0.5 * h, den = Ba * (N - Ba) - N * h / 4.0;
+    for (int g = 0; g < 2 && den > 0; g++) {
+      double d = N * (M[g] + 0.5 * f[g]) - n[g] * Ba;
+      s[g] += h * d * d / den;
     }
-  double stay = row[m], total = exp(lgamma(n + m + 1.0) - lgamma(n + 1.0) - lgamma(m + 1.0));
-  free(row);
-  return fmin(1, fmax(0, 1 - stay / total));
-}
-
-static double ks_p(double d, int n, int m)
-{
-  if (d <= 0) return 1;
-  return n + m <= ACC_KS_EXACT_MAX ? ks_exact_p(d, n, m) : acc_kolmogorov_q(lambda_of(d, n, m));
-}
-
-void acc_ks2(double *x, int n, double *y, int m, double *d, double *p)
-{
-  qsort(x, (size_t)n, sizeof *x, dcmp);
-  qsort(y, (size_t)m, sizeof *y, dcmp);
-  int i = 0, j = 0;
-  double dmax = 0;
-  while (i < n && j < m) {
-    double v = fmin(x[i], y[j]);
-    while (i < n && x[i] <= v) i++; /* ties step both CDFs together */
-    while (j < m && y[j] <= v) j++;
-    dmax = fmax(dmax, fabs((double)i / n - (double)j / m));
+    M[0] += f[0], M[1] += f[1], B += h, i = j;
   }
-  *d = dmax;
-  *p = ks_p(dmax, n, m);
+  return (N - 1.0) / N * (s[0] / n[0] + s[1] / n[1]);
 }
 
-double acc_ks_dcrit(double alpha, int n, int m)
+/* splitmix64 (Steele, Lea & Flood 2014): a seeded, platform-independent stream */
+static unsigned long long splitmix(unsigned long long *x)
 {
-  /* P(D >= d) falls with d (a step function on the lattice): the smallest d with p <= alpha */
-  double lo = 0, hi = 1.000001;
-  for (int it = 0; it < 60; it++) {
-    double mid = 0.5 * (lo + hi);
-    if (ks_p(mid, n, m) > alpha)
-      lo = mid;
-    else
-      hi = mid;
+  unsigned long long z = (*x += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+typedef struct perm_data {
+  int N;
+  double *z; /* the pooled values, sorted */
+  int *u;    /* the run of z[i] */
+  unsigned char *lab;
+} perm_data;
+
+/* A^2 with runs in_a[] (1: first ensemble) */
+static double ad_of(perm_data *d, const unsigned char *in_a)
+{
+  for (int i = 0; i < d->N; i++) d->lab[i] = !in_a[d->u[i]];
+  return acc_ad2(d->z, d->lab, d->N);
+}
+
+static int by_value(const void *a, const void *b, void *v)
+{
+  const double *x = v;
+  double p = x[*(const int *)a], q = x[*(const int *)b];
+  return p < q ? -1 : p > q ? 1 : *(const int *)a - *(const int *)b;
+}
+
+static double choose(int n, int k)
+{
+  return floor(exp(lgamma(n + 1.0) - lgamma(k + 1.0) - lgamma(n - k + 1.0)) + 0.5);
+}
+
+acc_perm acc_perm_ad(const double *v, const int *unit, int N, int n_units, int n_a, long draws,
+                     unsigned long long seed)
+{
+  acc_perm r = {0, 1, 1, 1};
+  if (N < 2 || n_a < 1 || n_a >= n_units) return r;
+  perm_data d = {N, malloc((size_t)N * sizeof(double)), malloc((size_t)N * sizeof(int)),
+                 malloc((size_t)N)};
+  int *ord = malloc((size_t)N * sizeof *ord), *c = malloc((size_t)n_units * sizeof *c);
+  unsigned char *in_a = calloc((size_t)n_units, 1);
+  for (int i = 0; i < N; i++) ord[i] = i;
+  qsort_r(ord, (size_t)N, sizeof *ord, by_value, (void *)v);
+  for (int i = 0; i < N; i++) d.z[i] = v[ord[i]], d.u[i] = unit[ord[i]];
+  for (int k = 0; k < n_a; k++) in_a[k] = 1;
+  r.stat = ad_of(&d, in_a);
+  double lim = r.stat * (1 - 1e-12), total = choose(n_units, n_a);
+  long count = 0;
+  if (total <= draws + 1) { /* every choice of n_a runs, lexicographically */
+    r.labellings = 0;
+    for (int k = 0; k < n_a; k++) c[k] = k;
+    for (;;) {
+      memset(in_a, 0, (size_t)n_units);
+      for (int k = 0; k < n_a; k++) in_a[c[k]] = 1;
+      count += ad_of(&d, in_a) >= lim;
+      r.labellings++;
+      int k = n_a - 1;
+      while (k >= 0 && c[k] == n_units - n_a + k) k--;
+      if (k < 0) break;
+      c[k]++;
+      for (int j = k + 1; j < n_a; j++) c[j] = c[j - 1] + 1;
+    }
+    r.p = (double)count / r.labellings;
+  } else { /* random choices: a partial Fisher-Yates shuffle of the runs */
+    r.exact = 0;
+    for (int k = 0; k < n_units; k++) c[k] = k;
+    for (long t = 0; t < draws; t++) {
+      for (int k = 0; k < n_a; k++) {
+        int j = k + (int)(splitmix(&seed) % (unsigned long long)(n_units - k)), x = c[k];
+        c[k] = c[j], c[j] = x;
+      }
+      memset(in_a, 0, (size_t)n_units);
+      for (int k = 0; k < n_a; k++) in_a[c[k]] = 1;
+      count += ad_of(&d, in_a) >= lim;
+    }
+    r.labellings = draws + 1;
+    r.p = (1.0 + count) / (1.0 + draws);
   }
-  return hi;
+  free(d.z), free(d.u), free(d.lab), free(ord), free(c), free(in_a);
+  return r;
+}
+
+void acc_holm(const double *p, int m, double alpha, int *rejected)
+{
+  int *o = malloc((size_t)m * sizeof *o);
+  for (int i = 0; i < m; i++) o[i] = i, rejected[i] = 0;
+  for (int i = 1; i < m; i++) /* insertion sort by p: m is a handful */
+    for (int j = i; j > 0 && p[o[j]] < p[o[j - 1]]; j--) {
+      int x = o[j];
+      o[j] = o[j - 1], o[j - 1] = x;
+    }
+  for (int i = 0; i < m && p[o[i]] <= alpha / (m - i); i++) rejected[o[i]] = 1;
+  free(o);
 }

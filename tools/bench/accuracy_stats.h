@@ -1,6 +1,7 @@
 /* The accuracy benchmark's statistics (tools/bench/accuracy_stats.c): the Welch confidence
- * interval of a difference of ensemble means and the two-sample Kolmogorov-Smirnov test,
- * tested against textbook values in tests/bench/test_accuracy_stats.c. */
+ * interval of a difference of ensemble means and the two-sample Anderson-Darling
+ * statistic with a run-level permutation test and Holm's procedure, tested
+ * against textbook values in tests/bench/test_accuracy_stats.c. */
 #ifndef RUBBLE_ACC_STATS_H
 #define RUBBLE_ACC_STATS_H
 
@@ -13,8 +14,6 @@ double acc_betai(double a, double b, double x);
  * P(T <= t) and its inverse, the p-quantile (0 < p < 1). */
 double acc_t_cdf(double t, double df);
 double acc_t_quantile(double p, double df);
-/* Standard normal p-quantile. */
-double acc_norm_quantile(double p);
 
 /* Welch's interval for mean(b) - mean(a) from the two samples' means, standard deviations
  * and sizes (n >= 2 each): diff, its standard error se, the Welch-Satterthwaite degrees of
@@ -33,16 +32,30 @@ acc_welch acc_welch_ci(double mean_a, double sd_a, int n_a, double mean_b, doubl
  * chaotic spread twice. */
 acc_welch acc_paired_ci(const double *a, const double *b, int n, double level);
 
-/* Kolmogorov's limiting distribution: Q(lambda) = P(sqrt(n) D > lambda) =
- * 2 sum_{k>=1} (-1)^(k-1) exp(-2 k^2 lambda^2). */
-double acc_kolmogorov_q(double lambda);
-/* Two-sample Kolmogorov-Smirnov test of x[0..n-1] against y[0..m-1] (n, m >= 1; the arrays
- * are sorted in place): D = sup |F_x - F_y| and its p-value P(D' >= D) under the null,
- * exact for n + m <= 1000, else Q(lambda) with Stephens' effective-size correction
- * lambda = (sqrt(n_e) + 0.12 + 0.11 / sqrt(n_e)) D, n_e = n m / (n + m). */
-void acc_ks2(double *x, int n, double *y, int m, double *d, double *p);
-/* The D above which acc_ks2's p-value is <= alpha for sizes n, m (D is a lattice value:
- * for n = m = 10 at 5 %, 0.6: D = 0.6 is not rejected, 0.7 is). */
-double acc_ks_dcrit(double alpha, int n, int m);
+/* The two-sample Anderson-Darling statistic A^2_akN of Scholz & Stephens (1987, JASA 82,
+ * 918, eq. 7 with k = 2: the version for samples with ties, a tie's mass split half below
+ * and half above it): z[0..N-1] the pooled sample sorted ascending, lab[i] 0 or 1 the
+ * sample of z[i]. 0 when a sample is empty. */
+double acc_ad2(const double *z, const unsigned char *lab, int N);
+
+/* A run-level permutation test of "the two ensembles' values have one distribution" by
+ * A^2_akN: value v[i] belongs to run unit[i] (0 .. n_units - 1; runs below n_a are the
+ * first ensemble's), and a run keeps all its values when runs are relabelled, so values of
+ * one run (its fragments) need not be independent. p: the share of relabellings (the
+ * choices of n_a runs out of n_units) whose statistic is at least the observed one: over
+ * all of them when they are at most draws + 1 (exact), else over `draws` random ones from
+ * `seed` plus the observed one, (1 + count)/(1 + draws). Deterministic. */
+typedef struct acc_perm {
+  double stat, p;
+  long labellings; /* how many the p-value counts over */
+  int exact;
+} acc_perm;
+acc_perm acc_perm_ad(const double *v, const int *unit, int N, int n_units, int n_a, long draws,
+                     unsigned long long seed);
+
+/* Holm's step-down test of m hypotheses at family level alpha: rejected[i] = 1 for those
+ * rejected (the i-th smallest p is rejected when it and every smaller one are <=
+ * alpha / (m - i)). Controls the family-wise error like Bonferroni, never less powerful. */
+void acc_holm(const double *p, int m, double alpha, int *rejected);
 
 #endif
