@@ -71,6 +71,10 @@ static const acc_setting SETTINGS[] = {
     {"dflt_th0.3", "the defaults with theta 0.3", 30, 20, 0.3, 0.01, 0.01, 1, ACC_CAND, 1},
     {"dflt_n50", "the defaults with h = t_c/50", 50, 20, 0.7, 0.01, 0.01, 1, ACC_CAND, 1},
     {"dflt_f0", "the defaults without the approach skip", 30, 20, 0.7, 0, 0.01, 1, ACC_CAND, 1},
+    /* the rigid approach hands the tide over as a step of chi = f (the pile never felt the
+     * tide's slow rise below it): a ten times smaller step, 2.15x farther out */
+    {"dflt_f0.001", "the defaults with the approach switch at chi = 0.001", 30, 20, 0.7, 0.001,
+     0.01, 1, ACC_CAND, 1},
     {"defaults_nodep", "t_c/30, K 20, theta 0.7, approach f 0.01, no departure skip, settled end",
      30, 20, 0.7, 0.01, 0, 1, ACC_CAND, 1},
     {"paper", "the paper's scheme: t_c/39, K 1, theta 0.3, no skips, settled end", 39, 1, 0.3, 0, 0,
@@ -307,9 +311,9 @@ int main(int argc, char **argv)
   }
   /* the run order: what the verdict on the defaults needs first (a session cut short still
    * answers it), then the settled end's own reference, then the other candidates */
-  static const char *const all[] = {"converged",  "control",       "defaults", "dflt_K1",
-                                    "dflt_th0.3", "dflt_n50",      "dflt_f0",  "converged_fixed",
-                                    "paper",      "defaults_nodep"};
+  static const char *const all[] = {"converged",  "control",        "defaults",   "dflt_K1",
+                                    "dflt_th0.3", "dflt_n50",       "dflt_f0",    "converged_fixed",
+                                    "paper",      "defaults_nodep", "dflt_f0.001"};
   /* N ~ 230 found the approach skip the largest part of the defaults' bias and the
    * departure skip none of it: the defaults without the approach skip come before it */
   static const char *const few[] = {"converged", "control", "defaults", "dflt_f0",
@@ -324,8 +328,8 @@ int main(int argc, char **argv)
   for (int i = 0; i < nmine; i++)
     if (!set_names || listed(set_names, mine[i])) keep[nkeep++] = mine[i];
   if (set_names && nkeep != count_names(set_names)) {
-    fprintf(stderr, "accuracy_driver: --settings: '%s' names a setting not in mode %s\n",
-            set_names, b.mode);
+    fprintf(stderr, "accuracy_driver: --settings: '%s' names a setting not in mode %s\n", set_names,
+            b.mode);
     return 2;
   }
   pick_settings(&b, keep, nkeep);

@@ -18,4 +18,16 @@ for a in "$@"; do
 done
 out="$build/accuracy-$mode" # each mode its own run cache
 for a in "$@"; do [ "$a" = --out ] && out=; done
-exec "$driver" "$worker" ${out:+--out "$out"} "$@"
+# The runs of earlier sessions live in git (a checkout's build directory does not outlive
+# it): seed the run cache from them, so that a mode is finished across sessions. A cached
+# result counts only for the same job text and worker version (accuracy_runs.c).
+kept="tools/bench/accuracy-runs/$mode"
+if [ -n "$out" ] && [ -d "$kept" ]; then
+  mkdir -p "$out/runs"
+  cp -n "$kept"/*.result.json "$out/runs/" 2>/dev/null || true
+fi
+"$driver" "$worker" ${out:+--out "$out"} "$@" && rc=0 || rc=$?
+[ -n "$out" ] && [ -d "$out/runs" ] &&
+  echo "bench accuracy: to keep this mode's runs for a later session:" \
+    "mkdir -p $kept && cp $out/runs/*.result.json $kept/ && git add $kept" >&2
+exit $rc
