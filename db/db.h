@@ -14,11 +14,12 @@
 #include <stddef.h>
 
 #define DB_SCHEMA_VERSION                                                                          \
-  7 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
+  8 /* 2: outcomes gains approach_f, approach_dlimit, run_end, perturb_m;
                              * 3: and departure_f; 4: defaults from results.settings;
                              * 5: and the view scans jobs first (speed);
                              * 6: results' cpu_s, progenitor_*, omega_hat_lr_rho0, table series;
-                             * 7: the outcome_stats view (replicas per point) */
+                             * 7: the outcome_stats view (replicas per point);
+                             * 8: series gains the bound particles' bound_* columns */
 
 enum {
   DB_OK = 0,
@@ -176,7 +177,8 @@ int db_fragments(db *d, const char *campaign, const db_filter *f, size_t nf, db_
 
 /* The series rows (table series) of one campaign's done jobs (NULL: all), in dispatch
  * order then row: job, idx, t_peri_s, eps, alpha1, alpha2, period_h, omega_hat,
- * m_lr_over_m0. */
+ * m_lr_over_m0 (the largest clump at each output), bound_eps, bound_alpha1, bound_alpha2,
+ * bound_period_h, bound_omega_hat (the final LR's particles; NULL before schema 8). */
 int db_series(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, size_t errlen);
 
 /* One job by id or unique id prefix: its row, then its result row (if any). */

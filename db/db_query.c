@@ -299,7 +299,8 @@ int db_series(db *d, const char *campaign, db_row_cb cb, void *ud, char *err, si
 {
   return text_rows(d,
                    "SELECT s.job_id AS job, s.idx, s.t_peri_s, s.eps, s.alpha1, s.alpha2, "
-                   "s.period_h, s.omega_hat, s.m_lr_over_m0 FROM campaign_jobs cj "
+                   "s.period_h, s.omega_hat, s.m_lr_over_m0, s.bound_eps, s.bound_alpha1, "
+                   "s.bound_alpha2, s.bound_period_h, s.bound_omega_hat FROM campaign_jobs cj "
                    "JOIN campaigns c ON c.id = cj.campaign_id JOIN series s ON s.job_id = cj.job_id "
                    "WHERE ?1 IS NULL OR c.name = ?1 ORDER BY cj.ord, s.idx",
                    campaign, cb, ud, err, errlen);

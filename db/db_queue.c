@@ -230,19 +230,25 @@ int db_job_progress(db *d, const char *id, double fraction, double sim_t, double
 }
 
 /* The result line's series rows (schemas/result.schema.json: [t_s, distance_m, eps, alpha1,
- * alpha2, period_h, omega_hat, m_lr_over_m0]); none for a line without one. */
+ * alpha2, period_h, omega_hat, m_lr_over_m0, then the bound particles' eps, alpha1, alpha2,
+ * period_h, omega_hat]: NULL for the 8-column rows of older workers); none for a line
+ * without one. */
 static int insert_series(db *d, const char *id, const char *json, char *err, size_t errlen)
 {
   sqlite3_stmt *st;
   int rc = db_stmt(d,
                    "INSERT INTO series (job_id, idx, t_s, t_peri_s, distance_m, eps, alpha1, "
-                   "alpha2, period_h, omega_hat, m_lr_over_m0) SELECT ?1, CAST(key AS INTEGER), "
+                   "alpha2, period_h, omega_hat, m_lr_over_m0, bound_eps, bound_alpha1, "
+                   "bound_alpha2, bound_period_h, bound_omega_hat) SELECT ?1, CAST(key AS INTEGER), "
                    "json_extract(value, '$[0]'), "
                    "json_extract(value, '$[0]') - json_extract(?2, '$.settings.t_peri_s'), "
                    "json_extract(value, '$[1]'), json_extract(value, '$[2]'), "
                    "json_extract(value, '$[3]'), json_extract(value, '$[4]'), "
                    "json_extract(value, '$[5]'), json_extract(value, '$[6]'), "
-                   "json_extract(value, '$[7]') FROM json_each(?2, '$.series')",
+                   "json_extract(value, '$[7]'), json_extract(value, '$[8]'), "
+                   "json_extract(value, '$[9]'), json_extract(value, '$[10]'), "
+                   "json_extract(value, '$[11]'), json_extract(value, '$[12]') "
+                   "FROM json_each(?2, '$.series')",
                    &st, err, errlen);
   if (rc) return rc;
   sqlite3_bind_text(st, 1, id, -1, SQLITE_STATIC);

@@ -1,6 +1,10 @@
 /* rubble report: the largest remnant's elongation, spin period and Omega_hat against time
  * from periapse (ZM20 Figs. tidalprocess_*, rollingfriction v10/v6) and its path in the
- * (alpha1, Omega_hat) plane (Fig. spin_path), from the database's series table. */
+ * (alpha1, Omega_hat) plane (Fig. spin_path), from the database's series table. Drawn, as
+ * the paper computes them, for the "bound particles" (the particles of the final LR
+ * followed back through the run: the series' bound_* columns, schema 8); the largest
+ * clump at each output (the columns before them) is drawn dashed beside them, and alone
+ * for results of older workers, which the figure's notes then say. */
 #define _GNU_SOURCE
 #include <math.h>
 #include <stdio.h>
@@ -10,12 +14,13 @@
 #include "engine.h"
 #include "sch.h"
 
-enum { C_T, C_EPS, C_A1, C_P, C_W, NCOLV };
+enum { C_T, C_EPS, C_A1, C_P, C_W, C_BEPS, C_BA1, C_BP, C_BW, NCOLV };
 
 typedef struct jser {
   char job[40];
   double *v[NCOLV];
   size_t n;
+  size_t nb; /* rows with the bound particles' values */
 } jser;
 
 typedef struct serset {
@@ -23,13 +28,14 @@ typedef struct serset {
   size_t n;
 } serset;
 
-/* Rows: job, idx, t_peri_s, eps, alpha1, alpha2, period_h, omega_hat, m_lr_over_m0. */
+/* Rows: job, idx, t_peri_s, eps, alpha1, alpha2, period_h, omega_hat, m_lr_over_m0,
+ * bound_eps, bound_alpha1, bound_alpha2, bound_period_h, bound_omega_hat (db_series). */
 static int ser_cb(void *ud, int ncol, const char *const *names, const char *const *vals,
                   const int *types)
 {
   serset *s = ud;
   (void)names;
-  if (ncol < 9 || !vals[0]) return 0;
+  if (ncol < 14 || !vals[0]) return 0;
   if (s->n == 0 || strcmp(s->j[s->n - 1].job, vals[0])) {
     jser *nj = realloc(s->j, (s->n + 1) * sizeof *nj);
     if (!nj) return 1;
@@ -39,7 +45,7 @@ static int ser_cb(void *ud, int ncol, const char *const *names, const char *cons
     s->n++;
   }
   jser *j = &s->j[s->n - 1];
-  static const int col[NCOLV] = {2, 3, 4, 6, 7};
+  static const int col[NCOLV] = {2, 3, 4, 6, 7, 9, 10, 12, 13};
   for (int k = 0; k < NCOLV; k++) {
     double *a = realloc(j->v[k], (j->n + 1) * sizeof *a);
     if (!a) return 1;
@@ -47,6 +53,7 @@ static int ser_cb(void *ud, int ncol, const char *const *names, const char *cons
     a[j->n] = types[col[k]] == DB_NULL ? NAN : strtod(vals[col[k]], NULL);
   }
   j->v[C_T][j->n] /= 3600.0; /* hours from periapse */
+  j->nb += isfinite(j->v[C_BEPS][j->n]);
   j->n++;
   return 0;
 }
@@ -114,7 +121,7 @@ int sch_rep_timeseries(db *d, const sch_runs *rs, int split, const char *dir, sc
     for (int k = 0; k < 3; k++)
       sch_fig_panel(fg, k * ncols + c, k == 0 ? t : "", "time from periapse (h)", yl[k], 0);
   }
-  size_t with = 0;
+  size_t with = 0, bound = 0;
   double epsmax = 0;
   char epsjob[128] = "";
   for (size_t i = 0; i < s.n; i++) {
@@ -124,19 +131,26 @@ int sch_rep_timeseries(db *d, const sch_runs *rs, int split, const char *dir, sc
     if (c < 0) continue;
     char label[128];
     sch_run_label(rs, (size_t)ri, label, sizeof label);
-    static const int yk[3] = {C_EPS, C_P, C_W};
+    static const int yk[3] = {C_EPS, C_P, C_W}, yb[3] = {C_BEPS, C_BP, C_BW};
+    int hb = s.j[i].nb > 0; /* the bound particles, with the largest clump dashed */
     /* the run both series share (beta = mb and mu_S = mm) goes into both columns */
     int also = split == 2 && c == 0 && rs->r[ri].mu_s == mm;
     for (int cc = c; cc <= (also ? 1 : c); cc++)
-      for (int k = 0; k < 3; k++)
+      for (int k = 0; k < 3; k++) {
+        if (hb)
+          sch_fig_add(fg, k * ncols + cc, s.j[i].v[C_T], s.j[i].v[yb[k]], s.j[i].n, (int)ri,
+                      SCH_FIG_LINE, k == 0 ? label : NULL);
         sch_fig_add(fg, k * ncols + cc, s.j[i].v[C_T], s.j[i].v[yk[k]], s.j[i].n, (int)ri,
-                    SCH_FIG_LINE, k == 0 ? label : NULL);
+                    hb ? SCH_FIG_DASHED | SCH_FIG_THIN : SCH_FIG_LINE, k == 0 && !hb ? label : NULL);
+      }
+    int ke = hb ? C_BEPS : C_EPS;
     for (size_t q = 0; q < s.j[i].n; q++)
-      if (s.j[i].v[C_EPS][q] > epsmax) {
-        epsmax = s.j[i].v[C_EPS][q];
+      if (s.j[i].v[ke][q] > epsmax) {
+        epsmax = s.j[i].v[ke][q];
         snprintf(epsjob, sizeof epsjob, "%s", label);
       }
     with++;
+    bound += hb;
   }
   char base[4200];
   snprintf(base, sizeof base, "%s/%s", dir, f->base);
@@ -149,8 +163,12 @@ int sch_rep_timeseries(db *d, const sch_runs *rs, int split, const char *dir, sc
     snprintf(f->missing, sizeof f->missing, "%zu of %zu runs have no series in the database (not "
                                             "done, or run before schema 6)", rs->n - with, rs->n);
   if (with)
-    snprintf(f->notes, sizeof f->notes, "largest elongation along any series: %.3f (%s)", epsmax,
-             epsjob);
+    snprintf(f->notes, sizeof f->notes,
+             "solid: the bound particles (the final LR's particles at each output, as ZM20 3.1 "
+             "computes them) for %zu of %zu runs, dashed: the largest clump at each output%s; "
+             "largest elongation of the bound particles along any series: %.3f (%s)",
+             bound, with, bound < with ? " (alone, solid, for runs of workers before schema 8)" : "",
+             epsmax, epsjob);
   return 0;
 }
 
@@ -194,25 +212,29 @@ int sch_rep_spin_path(db *d, const sch_runs *rs, const char *dir, sch_rep_fig *f
     if (ri < 0 || s.j[i].n == 0) continue;
     char label[128];
     sch_run_label(rs, (size_t)ri, label, sizeof label);
-    sch_fig_add(fg, 0, s.j[i].v[C_A1], s.j[i].v[C_W], s.j[i].n, (int)ri, SCH_FIG_LINE, label);
+    /* the paper's path is the bound particles' (ZM20 4.4); the largest clump's for older results */
+    int hb = s.j[i].nb > 0, ka = hb ? C_BA1 : C_A1, kw = hb ? C_BW : C_W;
+    const double *a1 = s.j[i].v[ka], *w = s.j[i].v[kw];
+    sch_fig_add(fg, 0, a1, w, s.j[i].n, (int)ri, SCH_FIG_LINE, label);
     size_t last = s.j[i].n - 1;
-    sch_fig_add(fg, 0, &s.j[i].v[C_A1][last], &s.j[i].v[C_W][last], 1, 3, SCH_FIG_POINTS | SCH_FIG_BIG,
-                NULL);
+    sch_fig_add(fg, 0, &a1[last], &w[last], 1, 3, SCH_FIG_POINTS | SCH_FIG_BIG, NULL);
     double jmin = 1;
     for (size_t q = 0; q < s.j[i].n; q++)
-      if (isfinite(s.j[i].v[C_A1][q])) jmin = fmin(jmin, s.j[i].v[C_A1][q]);
+      if (isfinite(a1[q])) jmin = fmin(jmin, a1[q]);
     amin = fmin(amin, jmin);
-    o += (size_t)snprintf(f->notes + o, sizeof f->notes - o, "%s%s: alpha1 %.3f -> %.3f (min %.3f), "
-                          "Omega_hat %.3f -> %.3f", with ? "; " : "", label, s.j[i].v[C_A1][0],
-                          s.j[i].v[C_A1][last], jmin, s.j[i].v[C_W][0], s.j[i].v[C_W][last]);
+    o += (size_t)snprintf(f->notes + o, sizeof f->notes - o, "%s%s%s: alpha1 %.3f -> %.3f (min %.3f), "
+                          "Omega_hat %.3f -> %.3f", with ? "; " : "", label,
+                          hb ? "" : " (largest clump: no bound-particle series)", a1[0], a1[last],
+                          jmin, w[0], w[last]);
     if (o >= sizeof f->notes) o = sizeof f->notes - 1;
     with++;
   }
   double a1 = fmax(0.05, floor(amin * 20) / 20);
   limits(fg, a1);
   sch_fig_range(fg, 0, a1, 1, 0, 1.0);
-  sch_fig_caption(fg, "red dots: the final state; grey: Holsapple's prolate spin limits (permitted "
-                      "between the two curves of each phi)");
+  sch_fig_caption(fg, "the bound particles (the final LR's particles); red dots: the final state; "
+                      "grey: Holsapple's prolate spin limits (permitted between the two curves of "
+                      "each phi)");
   char base[4200];
   snprintf(base, sizeof base, "%s/%s", dir, f->base);
   int rc = sch_fig_save(fg, base, &f->width, &f->height, err, errlen);

@@ -103,6 +103,8 @@ CREATE TABLE results (
 
 -- schema 6: the result line's series (the largest clump at each output of series.h5,
 -- thinned to at most 1500 rows), one row per output; what `rubble report` draws.
+-- schema 8: and the bound particles' (the final LR's particles at each output, ZM20 3.1;
+-- NULL for results of older workers and rows without a record: worker/bound.h).
 CREATE TABLE series (
   job_id        TEXT NOT NULL REFERENCES jobs (id),
   idx           INTEGER NOT NULL,
@@ -115,6 +117,11 @@ CREATE TABLE series (
   period_h      REAL,                   -- NULL when not spinning
   omega_hat     REAL,                   -- own bulk density, as results.omega_hat_lr
   m_lr_over_m0  REAL,
+  bound_eps       REAL,
+  bound_alpha1    REAL,
+  bound_alpha2    REAL,
+  bound_period_h  REAL,
+  bound_omega_hat REAL,
   PRIMARY KEY (job_id, idx)
 );
 

@@ -19,7 +19,7 @@ wrk_job_dep = declare_dependency(link_with: libwrkjob,
   include_directories: include_directories('.'))
 
 wrk_src = ['protocol.c', 'h5util.c', 'snapshot.c',
-           'xdmf.c', 'series.c', 'checkpoint.c', 'pilecache.c', 'result.c', 'scene.c',
+           'xdmf.c', 'series.c', 'bound.c', 'checkpoint.c', 'pilecache.c', 'result.c', 'scene.c',
            'pile.c', 'replay.c']
 wrk_deps = [wrk_job_dep, engine_dep, cjson_dep, hdf5_dep, xxhash_dep, m_dep, wrk_canon_dep]
 

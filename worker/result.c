@@ -59,14 +59,19 @@ static cJSON *num_or_null(double v)
   return isfinite(v) ? cJSON_CreateNumber(v) : cJSON_CreateNull();
 }
 
-/* series: [t_s, distance_m, eps, alpha1, alpha2, period_h, omega_hat, m_lr_over_m0] per
+/* series: [t_s, distance_m, eps, alpha1, alpha2, period_h, omega_hat, m_lr_over_m0] of the
+ * largest clump at each output, then [eps, alpha1, alpha2, period_h, omega_hat] of the
+ * bound particles (the final LR's, worker/bound.h; null where the row has no record) per
  * row (schemas/result.schema.json), thinned to WRK_RESULT_SERIES_MAX rows. */
-static void series_row_json(cJSON *a, const wrk_series_row *w, double m0)
+static void series_row_json(cJSON *a, const wrk_series_row *w, const wrk_bound_row *b, double m0)
 {
-  double v[8] = {w->time,   w->distance, w->eps,       w->alpha1,
-                 w->alpha2, w->period / 3600.0, w->omega_hat, m0 > 0 ? w->m_lr / m0 : NAN};
+  int hb = b && b->have;
+  double v[13] = {w->time,   w->distance, w->eps,       w->alpha1,
+                  w->alpha2, w->period / 3600.0, w->omega_hat, m0 > 0 ? w->m_lr / m0 : NAN,
+                  hb ? b->eps : NAN, hb ? b->alpha1 : NAN, hb ? b->alpha2 : NAN,
+                  hb ? b->period / 3600.0 : NAN, hb ? b->omega_hat : NAN};
   cJSON *row = cJSON_CreateArray();
-  for (int k = 0; k < 8; k++) cJSON_AddItemToArray(row, num_or_null(v[k]));
+  for (int k = 0; k < 13; k++) cJSON_AddItemToArray(row, num_or_null(v[k]));
   cJSON_AddItemToArray(a, row);
 }
 
@@ -74,10 +79,15 @@ static void series_json(cJSON *r, const wrk_run_stats *st)
 {
   cJSON *a = cJSON_AddArrayToObject(r, "series");
   long n = st->series ? st->n_series : 0;
-  /* every stride-th row and the last: at most (n - 1)/stride + 2 <= MAX rows */
+  /* every stride-th row and the last: at most (n - 1)/stride + 2 <= MAX rows; a multiple
+   * of bound_every, so that every row kept carries its bound-particle record */
   long stride = n > WRK_RESULT_SERIES_MAX ? (n + WRK_RESULT_SERIES_MAX - 3) / (WRK_RESULT_SERIES_MAX - 2) : 1;
-  for (long i = 0; i < n; i += stride) series_row_json(a, &st->series[i], st->m0);
-  if (n > 0 && (n - 1) % stride != 0) series_row_json(a, &st->series[n - 1], st->m0);
+  long be = st->bound && st->bound_every > 1 ? st->bound_every : 1;
+  stride = (stride + be - 1) / be * be;
+  const wrk_bound_row *b = st->bound;
+  for (long i = 0; i < n; i += stride) series_row_json(a, &st->series[i], b ? &b[i] : NULL, st->m0);
+  if (n > 0 && (n - 1) % stride != 0)
+    series_row_json(a, &st->series[n - 1], b ? &b[n - 1] : NULL, st->m0);
 }
 
 cJSON *wrk_result_build(const char *job_id, const eng_outcome *o, const wrk_run_stats *st,

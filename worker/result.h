@@ -4,6 +4,7 @@
 
 #include <cjson/cJSON.h>
 #include "engine.h"
+#include "bound.h"
 #include "series.h"
 
 typedef struct wrk_run_stats {
@@ -20,10 +21,12 @@ typedef struct wrk_run_stats {
   const eng_shape *progenitor;  /* the settled pile before the encounter; NULL when unknown */
   const wrk_series_row *series; /* series.h5's rows (NULL, 0: none) */
   long n_series;
+  const wrk_bound_row *bound; /* n_series rows of the bound particles (NULL: none) */
+  long bound_every;           /* rows with a bound record: every bound_every-th and the last */
 } wrk_run_stats;
 
 /* Rows of the series in a result line at most: a longer series.h5 is thinned evenly (its
- * last row kept), so that the line stays far below the protocol's 1 MiB (~170 bytes a row). */
+ * last row kept), so that the line stays far below the protocol's 1 MiB (~280 bytes a row). */
 #define WRK_RESULT_SERIES_MAX 1500
 
 /* {"type":"result","job":..., the flat scalars, "fragments":[...]}; settings is added

@@ -10,6 +10,7 @@
 #include "checkpoint.h"
 #include "h5util.h"
 #include "pile.h"
+#include "bound.h"
 #include "replay.h"
 #include "result.h"
 #include "scene.h"
@@ -48,6 +49,7 @@ typedef struct run {
   int64_t next_snap;             /* index */
   int64_t next_snap_step, next_series_step;
   int64_t series_rows;
+  long bound_every; /* series rows between bound-particle records (worker/bound.h) */
   double max_overlap;
   double wall0, wall_before; /* this attempt's start; wall spent in earlier attempts */
   double cpu0, cpu_before;   /* the same for the process's CPU time */
@@ -295,6 +297,8 @@ static void start_over(run *r)
   char path[4200];
   snprintf(path, sizeof path, "%s/series.h5", r->dir);
   remove(path);
+  snprintf(path, sizeof path, "%s/bound.rows", r->dir);
+  remove(path);
   for (int k = 0;; k++) {
     snprintf(path, sizeof path, "%s/snap_%04d.h5", r->dir, k);
     if (remove(path) != 0) break;
@@ -360,6 +364,9 @@ static void try_resume(run *r)
   snprintf(path, sizeof path, "%s/series.h5", r->dir);
   if (wrk_series_truncate(path, (long)r->series_rows, err, sizeof err) != 0)
     fprintf(stderr, "rubble-worker: job %s: %s\n", r->job->id, err);
+  snprintf(path, sizeof path, "%s/bound.rows", r->dir);
+  if (wrk_bound_truncate(path, (long)r->series_rows, err, sizeof err) != 0)
+    fprintf(stderr, "rubble-worker: job %s: %s\n", r->job->id, err);
 }
 
 /* Clump label per particle (0 = largest remnant), or NULL when the analysis failed. */
@@ -417,7 +424,20 @@ static int departure_due(run *r, const eng_particles *p, const eng_clumps *cl, d
   return 0;
 }
 
-static int series_row(run *r, char *err, size_t errlen)
+/* The bound-particle record of the row just appended: every bound_every-th and the last
+ * (the final state's, `last`), about the largest clump's centre of mass. */
+static int bound_record(run *r, const eng_particles *p, const eng_shape *sh, int last, char *err,
+                        size_t errlen)
+{
+  int64_t row = r->series_rows - 1;
+  if (!last && row % r->bound_every != 0) return 0;
+  double ref[6] = {sh->com[0], sh->com[1], sh->com[2], sh->vel[0], sh->vel[1], sh->vel[2]};
+  char path[4200];
+  snprintf(path, sizeof path, "%s/bound.rows", r->dir);
+  return wrk_bound_append(path, p, ref, row, err, errlen);
+}
+
+static int series_row(run *r, int last, char *err, size_t errlen)
 {
   const eng_particles *p = eng_sim_particles(r->sim);
   eng_analysis_params ap;
@@ -452,6 +472,7 @@ static int series_row(run *r, char *err, size_t errlen)
   snprintf(path, sizeof path, "%s/series.h5", r->dir);
   int rc = wrk_series_append(path, &row, err, errlen);
   if (rc == 0) r->series_rows++;
+  if (rc == 0) rc = bound_record(r, p, &sh, last, err, errlen);
   if (rc == 0 && (r->settle_on || r->depart_on) && !r->settled && !r->depart.done) {
     /* P_lr/P0, or P_lr in hours for a progenitor that did not spin; 0 when not spinning */
     double p0 = r->job->body.period > 0 ? r->job->body.period : 3600.0;
@@ -542,6 +563,39 @@ static int write_text(const char *path, const char *text)
   return 0;
 }
 
+/* The bound particles' series (worker/bound.h) for the rows of series.h5, their columns
+ * added to it; NULL when there is none. A failure costs only these columns (the result's
+ * bound entries are then null), never the run. */
+static wrk_bound_row *bound_series(run *r, const eng_particles *p, const eng_clumps *cl,
+                                   const wrk_series_row *rows, long nrows)
+{
+  char path[4200], err[512];
+  if (nrows <= 0 || !rows) return NULL;
+  wrk_bound_row *b = calloc((size_t)nrows, sizeof *b);
+  eng_analysis_params ap;
+  eng_analysis_default(&ap);
+  snprintf(path, sizeof path, "%s/bound.rows", r->dir);
+  long got = b ? wrk_bound_series(path, p, cl, &ap, b, nrows, err, sizeof err) : -1;
+  if (got > 0) {
+    for (long i = 0; i < nrows; i++) {
+      if (!b[i].have) continue;
+      double R[3];
+      eng_orbit_state(&r->enc.orbit, rows[i].time, R, NULL);
+      b[i].distance = sqrt(pow(R[0] + b[i].com[0], 2) + pow(R[1] + b[i].com[1], 2) +
+                           pow(R[2] + b[i].com[2], 2));
+    }
+    snprintf(path, sizeof path, "%s/series.h5", r->dir);
+    if (wrk_series_write_bound(path, b, nrows, err, sizeof err) != 0) got = -1;
+  }
+  if (got <= 0) {
+    if (got < 0)
+      fprintf(stderr, "rubble-worker: job %s: the bound-particle series: %s\n", r->job->id, err);
+    free(b);
+    return NULL;
+  }
+  return b;
+}
+
 /* Analysis, final snapshot and the result line. */
 static wrk_job_rc finish(run *r)
 {
@@ -565,7 +619,7 @@ static wrk_job_rc finish(run *r)
   int64_t *lab = clump_labels(p, &o.clumps);
   int rc = snapshot(r, lab, err, sizeof err);
   free(lab);
-  if (rc == 0 && r->series_every > 0) rc = series_row(r, err, sizeof err);
+  if (rc == 0 && r->series_every > 0) rc = series_row(r, 1, err, sizeof err);
   if (rc != 0) {
     eng_outcome_free(&o);
     wrk_proto_error(r->job->id, WRK_ERR_IO, err, NULL);
@@ -577,6 +631,7 @@ static wrk_job_rc finish(run *r)
   if (nrows < 0)
     fprintf(stderr, "rubble-worker: job %s: %s unreadable: the result carries no series\n",
             r->job->id, path);
+  wrk_bound_row *brows = bound_series(r, p, &o.clumps, rows, nrows);
   wrk_run_stats st = {.t_end = eng_sim_time(r->sim),
                       .steps = eng_sim_step_count(r->sim),
                       .wall = wall_used(r),
@@ -584,6 +639,8 @@ static wrk_job_rc finish(run *r)
                       .progenitor = r->prog_ok ? &r->prog : NULL,
                       .series = rows,
                       .n_series = nrows > 0 ? nrows : 0,
+                      .bound = brows,
+                      .bound_every = r->bound_every,
                       .energy_err = r->pile.energy_err,
                       .angmom_err = r->pile.angmom_err,
                       .max_overlap_frac = fmax(r->max_overlap, eng_sim_max_overlap(r->sim)),
@@ -593,6 +650,7 @@ static wrk_job_rc finish(run *r)
   cJSON *res = wrk_result_build(r->job->id, &o, &st, settings_json(r));
   eng_outcome_free(&o);
   free(rows);
+  free(brows);
   snprintf(path, sizeof path, "%s/result.json", r->dir);
   char *text = cJSON_PrintUnformatted(res);
   if (!text || write_text(path, text) != 0)
@@ -600,7 +658,9 @@ static wrk_job_rc finish(run *r)
   free(text);
   wrk_proto_emit(res);
   cJSON_Delete(res);
-  /* the job is done: its checkpoints are no longer needed */
+  /* the job is done: its checkpoints and bound-particle records are no longer needed */
+  snprintf(path, sizeof path, "%s/bound.rows", r->dir);
+  remove(path);
   snprintf(path, sizeof path, "%s/checkpoint.h5", r->dir);
   remove(path);
   strcat(path, ".prev");
@@ -816,7 +876,7 @@ static wrk_job_rc advance(run *r)
       r->next_snap_step += r->snap_every;
     }
     if (r->series_every > 0 && step == r->next_series_step && step < r->total_steps) {
-      if (series_row(r, err, sizeof err) != 0) {
+      if (series_row(r, 0, err, sizeof err) != 0) {
         wrk_proto_error(r->job->id, WRK_ERR_IO, err, NULL);
         return WRK_JOB_IO;
       }
@@ -997,6 +1057,10 @@ static int setup_sim(run *r, eng_particles *pile, char *err, size_t errlen, wrk_
       job->run.snapshot_every > 0 ? (long)fmax(1, round(job->run.snapshot_every / cfg.h)) : 0;
   double se = job->run.series_every > 0 ? job->run.series_every : job->run.snapshot_every;
   r->series_every = se > 0 ? (long)fmax(1, round(se / cfg.h)) : 0;
+  /* at most WRK_BOUND_MAX_RECORDS records over the rows the whole run could write (fewer
+   * when a skip or the settled end cuts it): fixed by the job, so a resume keeps it */
+  double rows_max = r->series_every > 0 ? floor((double)r->total_steps / (double)r->series_every) + 1 : 1;
+  r->bound_every = (long)fmax(1, ceil(rows_max / WRK_BOUND_MAX_RECORDS));
   if (r->snap_every == 0) r->snap_every = r->total_steps + 1; /* initial (step 0) only */
   double mb, rb;
   eng_body_size(pile, &mb, &rb);
@@ -1084,6 +1148,9 @@ wrk_job_rc wrk_scene_run(const wrk_job *job, wrk_ctx *ctx)
         char sp[4200];
         snprintf(sp, sizeof sp, "%s/series.h5", r.dir);
         if (wrk_series_truncate(sp, 0, err, sizeof err) != 0)
+          fprintf(stderr, "rubble-worker: job %s: %s\n", job->id, err);
+        snprintf(sp, sizeof sp, "%s/bound.rows", r.dir);
+        if (wrk_bound_truncate(sp, 0, err, sizeof err) != 0)
           fprintf(stderr, "rubble-worker: job %s: %s\n", job->id, err);
       }
       r.step0 = eng_sim_step_count(r.sim);

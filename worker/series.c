@@ -5,6 +5,7 @@
  * row count): the series is as recoverable as the checkpoint. */
 #define _GNU_SOURCE
 #include <errno.h>
+#include <math.h>
 #include <fcntl.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -67,7 +68,9 @@ static hid_t create(const char *path)
     }
   }
   wrk_h5_attr_str(f, "Description",
-                  "time series of the bound particles (the largest remnant at each output)");
+                  "time series of the largest clump at each output (Eps ... KineticEnergy) and, "
+                  "written at the run's end, of the bound particles, the particles of the final "
+                  "largest remnant (Bound*; NaN at rows without their record)");
   return f;
 }
 
@@ -267,4 +270,35 @@ long wrk_series_read(const char *path, wrk_series_row **rows)
   }
   *rows = out;
   return n;
+}
+
+/* The Bound* datasets (worker/bound.h), replaced when an earlier attempt's end wrote them. */
+int wrk_series_write_bound(const char *path, const wrk_bound_row *b, long n, char *err, size_t errlen)
+{
+  static const struct {
+    const char *name, *units;
+    size_t off;
+  } bc[] = {{"BoundEps", "1", offsetof(wrk_bound_row, eps)},
+            {"BoundAlpha1", "1", offsetof(wrk_bound_row, alpha1)},
+            {"BoundAlpha2", "1", offsetof(wrk_bound_row, alpha2)},
+            {"BoundPeriod", "s", offsetof(wrk_bound_row, period)},
+            {"BoundOmegaHat", "1", offsetof(wrk_bound_row, omega_hat)},
+            {"BoundDistance", "m", offsetof(wrk_bound_row, distance)}};
+  wrk_h5_quiet();
+  hid_t fa = fapl_nolock();
+  hid_t f = H5Fopen(path, H5F_ACC_RDWR, fa);
+  H5Pclose(fa);
+  double *col = malloc(((size_t)n + 1) * sizeof *col);
+  int r = f < 0 || !col ? -1 : 0;
+  for (size_t c = 0; r == 0 && c < sizeof bc / sizeof bc[0]; c++) {
+    for (long i = 0; i < n; i++)
+      col[i] = b[i].have ? *(const double *)((const char *)&b[i] + bc[c].off) : NAN;
+    if (H5Lexists(f, bc[c].name, H5P_DEFAULT) > 0 && H5Ldelete(f, bc[c].name, H5P_DEFAULT) < 0) r = -1;
+    if (r == 0 && wrk_h5_write(f, bc[c].name, H5T_NATIVE_DOUBLE, col, (size_t)n, 1, 0, bc[c].units))
+      r = -1;
+  }
+  if (f >= 0 && H5Fclose(f) < 0) r = -1;
+  free(col);
+  if (r) snprintf(err, errlen, "%s: cannot write the bound-particle columns", path);
+  return r;
 }

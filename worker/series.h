@@ -1,23 +1,26 @@
-/* series.h5: one row per output of the bound particles' shape and spin. Each append
+/* series.h5: one row per output of the largest clump's shape and spin (at that output:
+ * not the paper's bound particles, which series.h5 gains at the run's end as the Bound*
+ * columns, worker/bound.h). Each append
  * opens, extends and closes the file, so readers can open it between appends while the
  * run goes on (the "close after each append" alternative to SWMR). */
 #ifndef RUBBLE_WRK_SERIES_H
 #define RUBBLE_WRK_SERIES_H
 
 #include <stdint.h>
+#include "bound.h"
 
 typedef struct wrk_series_row {
   double time;      /* simulation time, s */
   int64_t step;     /* engine step count */
-  double distance;  /* distance of the bound particles' centre of mass to the planet, m */
+  double distance;  /* distance of the largest clump's centre of mass to the planet, m */
   double eps;       /* elongation 1 - (alpha1 + alpha2)/2 */
   double alpha1;    /* c/a */
   double alpha2;    /* b/a */
   double period;    /* spin period, s (inf when not spinning) */
   double omega_hat; /* |w| / sqrt(4 pi rho G / 3) */
-  double m_lr;      /* mass of the bound particles (the largest remnant), kg */
+  double m_lr;      /* mass of the largest clump at this output, kg */
   int64_t n_lr;     /* their number */
-  double kinetic;   /* their kinetic energy about their centre of mass (incl. spins), J */
+  double kinetic;   /* its kinetic energy about its centre of mass (incl. spins), J */
 } wrk_series_row;
 
 #define WRK_SERIES_COLUMNS 11
@@ -34,5 +37,9 @@ long wrk_series_rows(const char *path);
  * half-written by a full disk or a kill) is rebuilt from the journal. rows = 0 removes
  * both (a fresh start). */
 int wrk_series_truncate(const char *path, long rows, char *err, size_t errlen);
+
+/* Writes the bound-particle columns Bound* (n rows, NaN where b[i].have = 0) into the
+ * series file at the run's end, replacing earlier ones. 0, or -1 with err. */
+int wrk_series_write_bound(const char *path, const wrk_bound_row *b, long n, char *err, size_t errlen);
 
 #endif

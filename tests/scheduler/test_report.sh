@@ -32,6 +32,7 @@ for f in a b c d e f g; do "$RUBBLE" init $f.json --db r.db > /dev/null; done
 "$RUBBLE" run --db r.db --workers 2 --worker "$REAL_WORKER" > /dev/null 2>&1
 eq "every job done" "$(q1 r.db "select count(*) from jobs where state != 'done'")" 0
 check "series rows stored for every done job" test "$(q1 r.db "select count(distinct job_id) from series")" -eq "$(q1 r.db "select count(*) from jobs")"
+eq "the bound particles' series (schema 8) for every done job" "$(q1 r.db "select count(distinct job_id) from series where bound_eps is not null")" "$(q1 r.db "select count(*) from jobs")"
 eq "progenitor and CPU time recorded" "$(q1 r.db "select count(*) from results where progenitor_eps is null or cpu_s is null")" 0
 check "n_particles filled from the result for a spec with a particle radius" test "$(q1 r.db "select count(*) from outcomes where campaign = 'frictioneffect-t' and n_particles = 19")" -eq 4
 "$RUBBLE" map --db r.db --campaign scattered-t -o s.png --json > s.json
@@ -57,6 +58,7 @@ lr_distribution 1280 364
 LIST
 eq "report.md lists every figure" "$(grep -c '^## Figure' out/report.md)" 9
 eq "every figure says its runs and numerics" "$(grep -c '^- numerics: h = ' out/report.md)" 8
+check "the time series are drawn for the bound particles of every run" grep -q 'solid: the bound particles .* for 2 of 2 runs' out/report.md
 check "the map states each row's d_limit" grep -q 'row 1: d_limit = ' out/report.md
 "$RUBBLE" report --db r.db --campaign pd_speed-t -o one > /dev/null
 eq "--campaign: that campaign's figure only" "$(ls one/*.png | wc -l)" 1

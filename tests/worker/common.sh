@@ -30,12 +30,13 @@ wait_for() {
   return 1
 }
 
-# same_result A B: the result lines of two runs agree in every physical quantity and in
+# same_result A B: the result lines of two runs agree in every physical quantity (the series,
+# the bound particles' columns included) and in
 # the final state (bit for bit, final_state_hash); wall time and run bookkeeping may differ.
 same_result() {
   local k a b
   for k in final_state_hash m_lr_over_m0 m_bound_over_m0 eps_lr alpha1 alpha2 a_m b_m c_m p_lr_h \
-           omega_hat_lr rot_index_lr n_fragments n_clumps t_end_s steps max_overlap_frac fragments; do
+           omega_hat_lr rot_index_lr n_fragments n_clumps t_end_s steps max_overlap_frac fragments series; do
     a=$("$J" get "$1" result "$k"); b=$("$J" get "$2" result "$k")
     if [ "$a" != "$b" ]; then echo "  $k differs: $a vs $b"; return 1; fi
   done

@@ -10,6 +10,9 @@ test('worker_input', test_worker_input, suite: 'unit', protocol: 'tap')
 test_worker_files = executable('test_worker_files', 'test_worker_files.c',
   dependencies: [wrk_dep])
 test('worker_files', test_worker_files, suite: 'unit', protocol: 'tap')
+test_worker_bound = executable('test_worker_bound', 'test_worker_bound.c',
+  dependencies: [wrk_dep])
+test('worker_bound', test_worker_bound, suite: 'unit', protocol: 'tap')
 
 # Process-level tests: bash drives the real rubble-worker.
 wrk_jtool = executable('jtool', 'jtool.c', dependencies: [wrk_dep])

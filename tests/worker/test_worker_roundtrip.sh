@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A tiny job through the protocol gives progress lines and one result
-# line that validates against schemas/result.schema.json; stdout holds nothing but
+# line that validates against schemas/result.schema.json (its series with the bound
+# particles' columns); stdout holds nothing but
 # protocol lines; `rubble-worker run job.json` prints the same result; a second job on
 # the same pile is a cache hit; the worker exits 0 at EOF.
 . "$(dirname "$0")/common.sh"
@@ -15,6 +16,23 @@ check "result lines validate against result.schema.json" "$J" validate "$SRC/sch
 check "second job: pile cache hit" [ "$("$J" get "$T/out" result settings.pile_cache)" = hit ]
 check "M_lr/M0 = 1 for a gentle flyby of a 60-particle lattice" [ "$("$J" get "$T/out" result m_lr_over_m0)" = 1 ]
 check "result.json written" [ -s "$T/runs/rt1/result.json" ]
+# the bound particles (worker/bound.h): in this flyby no particle leaves, so they are the
+# largest clump at every output. Their spin period, from L and I (well conditioned), agrees
+# to the records' float32 rounding (1e-6, test_worker_bound). Their eps need not: the
+# settled 57-sphere lattice has near-equal moments, so its principal axes, and the extents
+# along them, move far more than the 1e-7 rounding (2.4e-4 in eps at the first row, with
+# the period equal to 1e-7); eps is checked against an analytic shape in test_worker_bound.
+check "series rows: 8 of the largest clump + 5 of the bound particles; P equal when nothing leaves" \
+  python3 -c "
+import json, sys
+r = json.load(open(sys.argv[1]))
+s = r['series']
+assert len(s) > 2 and all(len(x) == 13 for x in s), [len(x) for x in s]
+w = max(abs(x[5] - x[11]) / x[5] for x in s)
+assert w < 1e-6, w
+" "$T/runs/rt1/result.json"
+check "bound.rows removed at the end" [ ! -e "$T/runs/rt1/bound.rows" ]
+check "series.h5 has the Bound* columns" bash -c "h5ls '$T/runs/rt1/series.h5' | grep -q BoundEps"
 # by hand: the same job file gives the same result line (same final state)
 tiny_job rt3 > "$T/job.json"
 "$W" run "$T/job.json" > "$T/out3" 2>> "$T/err"
