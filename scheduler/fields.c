@@ -39,6 +39,7 @@ static const sch_field fields[] = {
     {"encounter.start_factor", SCH_NUM, "", NULL, 1, "start_factor"},
     {"encounter.start_distance", SCH_NUM, "R_p", u_rp, 1, "start_distance"},
     {"body.packing", SCH_ENUM, "", NULL, 1, "packing"},
+    {"body.carve", SCH_ENUM, "", NULL, 1, "carve"},
     {"body.N", SCH_INT, "", NULL, 1, "n_particles"},
     {"body.particle_radius", SCH_NUM, "m", u_m, 1, "particle_radius"},
     {"body.radius", SCH_NUM, "m", u_m, 1, "body_radius"},

@@ -12,9 +12,11 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PRESETS = os.path.join(HERE, "..", "examples", "paper")
-# paper particle radius (m) -> reduced one: RCP 40 -> 150 (N ~ 190), HCP 38.4 -> 100
-# (N = 527), HCP 59.3 -> 150 (N = 135)
-RADIUS = {40: 150, 38.4: 100, 59.3: 150}
+# (packing, paper particle radius in m) -> reduced one: RCP 40 -> 150 (N ~ 190), HCP 40 ->
+# 100 (N = 527), HCP 59.3 -> 150 (N = 135). The reduced HCP bodies are both carved by the
+# default rule, wholly inside (body.carve dropped): 527 / 135 = 3.9 keeps the paper's ratio of
+# its two HCP bodies (11,577 / 2,953 = 3.9), and these are the jobs docs/validation/ ran.
+RADIUS = {("rcp", 40): 150, ("hcp", 40): 100, ("hcp", 59.3): 150}
 SL9_N = 300
 # thinned map axes (every other q, six V_inf)
 THIN = {
@@ -29,26 +31,31 @@ ORDER = ["spin_path", "rollingfrictionv10", "rollingfrictionv6", "rollingfrictio
          "velocityevolution", "sl9", "frictioneffect", "resolutioneffect"]
 
 
-def coarsen(obj):
-    """Replaces every particle radius (base or case) by its reduced value."""
+def coarsen(obj, packing):
+    """Replaces every particle radius (base or case) by its reduced value and drops
+    body.carve; packing: the base's, unless the dict sets its own."""
     if isinstance(obj, dict):
+        packing = obj.get("packing", obj.get("body.packing", packing))
+        for k in ("carve", "body.carve"):
+            obj.pop(k, None)
         for k, v in obj.items():
             if k in ("particle_radius", "body.particle_radius") and not isinstance(v, list):
-                obj[k] = RADIUS[v]
+                obj[k] = RADIUS[(packing, v)]
             elif k == "field" and v == "body.particle_radius":
-                obj["values"] = [RADIUS[x] for x in obj["values"]]
+                obj["values"] = [RADIUS[(packing, x)] for x in obj["values"]]
             else:
-                coarsen(v)
+                coarsen(v, packing)
     elif isinstance(obj, list):
         for v in obj:
-            coarsen(v)
+            coarsen(v, packing)
 
 
 def reduce(name):
     with open(os.path.join(PRESETS, name + ".json")) as f:
         spec = json.load(f)
-    coarsen(spec["base"])
-    coarsen(spec["axes"])
+    packing = spec["base"]["body"].get("packing", "rcp")
+    coarsen(spec["base"], packing)
+    coarsen(spec["axes"], packing)
     if "N" in spec["base"]["body"]:
         spec["base"]["body"]["N"] = SL9_N
     for ax in spec["axes"]:

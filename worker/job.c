@@ -167,6 +167,13 @@ static void parse_body(const cJSON *j, wrk_job *job, wrk_errlist *e)
   body->seed = (uint64_t)inum(b, "seed", 1, 0, 0x1p64);
   body->perturb_m = num(b, "perturb_m", 0);
   body->perturb_tide = strcmp(str(b, "perturb_at", "start"), "tide") == 0;
+  /* the default is the packing's own rule (eng_pile_default); RCP has no other */
+  const char *carve = str(b, "carve", body->packing == WRK_PACK_HCP ? "inside" : "centre");
+  body->carve_centre = strcmp(carve, "centre") == 0;
+  if (!body->carve_centre && body->packing != WRK_PACK_HCP)
+    wrk_errlist_add(e, "body.carve",
+                    "\"inside\" is for body.packing \"hcp\" only: the RCP body keeps the spheres "
+                    "whose centre is inside its radius (engine/pack_rcp.c), \"centre\"");
   if (body->particle_radius > 0 && fabs(body->perturb_m) > 0.01 * body->particle_radius)
     wrk_errlist_add(e, "body.perturb_m",
                     "must be at most 1 %% of the particle radius (%g m) in size: it stands for "
@@ -455,6 +462,7 @@ cJSON *wrk_job_resolved_json(const wrk_job *job)
   cJSON_AddNumberToObject(b, "seed", (double)job->body.seed);
   cJSON_AddNumberToObject(b, "perturb_m", job->body.perturb_m);
   cJSON_AddStringToObject(b, "perturb_at", job->body.perturb_tide ? "tide" : "start");
+  cJSON_AddStringToObject(b, "carve", job->body.carve_centre ? "centre" : "inside");
   cJSON *m = cJSON_AddObjectToObject(r, "material");
   if (job->preset[0]) cJSON_AddStringToObject(m, "preset", job->preset);
   cJSON_AddNumberToObject(m, "k_n", job->mat.k_n);

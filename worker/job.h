@@ -25,6 +25,9 @@ typedef struct wrk_body {
                             * spread of a chaotic run (docs/performance.md) */
   int perturb_tide;        /* perturb_at = "tide": perturb_m applied when the tide starts
                             * to act (worker/scene.c), not at the start */
+  int carve_centre;        /* carve = "centre": keep every sphere whose centre is inside the
+                            * body radius (RCP always; HCP on request), not only those wholly
+                            * inside (HCP's default, "inside") */
 } wrk_body;
 
 /* Defaults of the numerics and skips (chosen by the accuracy benchmark,

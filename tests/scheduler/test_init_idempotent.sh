@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `rubble init` twice adds nothing, an extended spec adds only the new
 # points (done jobs stay done and are not rerun), and numbers that are equal (1.3, 1.30,
-# "1.3 R_p"; 3 km/s and 3000 m/s) give the same job ids.
+# "1.3 R_p"; 3 km/s and 3000 m/s) give the same job ids; body.carve at its packing's own
+# rule (HCP "inside", RCP "centre") is the job without it, the other rule a new job.
 . "$(dirname "$0")/lib.sh"
 export FAKE_LOG=$T/computed.log
 spec idem "1.3, 1.7" "1, 3" > a.json
@@ -16,6 +17,15 @@ eq "campaign links" "$(q1 i.db "select count(*) from campaign_jobs")" 4
 spec idem '1.30, "1.7 R_p"' '"1000 m/s", "3 km/s"' | sed 's/, "unit": "km\/s"//' > same.json
 "$RUBBLE" init same.json --db i.db --json > same_out.json
 eq "1.30 / \"1.7 R_p\" / \"1000 m/s\": same ids, nothing new" "$(grep -o '"new_jobs":[^,]*' same_out.json | tr -d ' \t')" '"new_jobs":0'
+ids() { "$RUBBLE" init "$1" --db i.db --dry-run 2>/dev/null | awk '{print $1}' | sort | tr '\n' ' '; }
+spec idem "1.3, 1.7" "1, 3" | sed 's/"seed": 1}/"seed": 1, "carve": "inside"}/' > cin.json
+spec idem "1.3, 1.7" "1, 3" | sed 's/"seed": 1}/"seed": 1, "carve": "centre"}/' > cce.json
+spec idem "1.3, 1.7" "1, 3" | sed 's/"hcp"/"rcp"/' > rcp.json
+sed 's/"seed": 1}/"seed": 1, "carve": "centre"}/' rcp.json > rce.json
+eq "dry runs list the 4 jobs of each spec" "$(ids a.json | wc -w) $(ids rcp.json | wc -w)" "4 4"
+eq "HCP carve \"inside\" (the default): the same ids" "$(ids cin.json)" "$(ids a.json)"
+check "HCP carve \"centre\": other ids" [ "$(ids cce.json)" != "$(ids a.json)" ]
+eq "RCP carve \"centre\" (its only rule): the same ids" "$(ids rce.json)" "$(ids rcp.json)"
 "$RUBBLE" run --db i.db --workers 2 --worker "$FAKE_WORKER" > /dev/null 2>&1
 eq "first run computes 4" "$(wc -l < computed.log)" 4
 spec idem "1.3, 1.7, 2.1" "1, 3" > b.json

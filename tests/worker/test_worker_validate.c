@@ -6,13 +6,18 @@
  *   "default" of every field in schemas/job.schema.json;
  * - units are converted once (planet radii, km/s, hours, g/cm^3 -> SI);
  * - the job id is the content hash of the canonical JSON: independent of key order,
- *   different for a different value. */
+ *   different for a different value;
+ * - body.carve reaches the HCP builder: N for a 1 km body at r = 40 and 60 m under each rule
+ *   is the lattice count that tests/piles/test_piles_hcp.c checks against an independent
+ *   enumeration (10,269 and 11,517; 2,859 and 3,383), the default is "inside" for HCP and
+ *   "centre" for RCP (which has no other rule), and the pile key follows the rule. */
 #define _GNU_SOURCE
 #include <fenv.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "job.h"
+#include "pile.h"
 #include "../common/check.h"
 
 #define MIN_ENC "\"encounter\":{\"q\":1.6,\"v_inf\":6}"
@@ -300,6 +305,59 @@ int main(int argc, char **argv)
   wrk_job_free(&job);
   free(m);
   expect_one("{" MIN_ENC ",\"body\":{\"perturb_at\":\"periapse\"}}", "body.perturb_at");
+  /* body.carve: the HCP lattice's N by rule, and the defaults */
+  {
+    static const struct {
+      double r;
+      const char *carve; /* NULL: not given */
+      size_t n;
+    } cases[] = {{40, NULL, 10269}, {40, "inside", 10269}, {40, "centre", 11517},
+                 {60, NULL, 2859},  {60, "inside", 2859},  {60, "centre", 3383}};
+    char key_default[4][1024];
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+      char text[512], carve[64] = "", err[256];
+      if (cases[c].carve) snprintf(carve, sizeof carve, ",\"carve\":\"%s\"", cases[c].carve);
+      snprintf(text, sizeof text,
+               "{" MIN_ENC ",\"body\":{\"packing\":\"hcp\",\"radius\":1000,\"particle_radius\":%g%s}}",
+               cases[c].r, carve);
+      m = errors_of(text, &n, &job);
+      eng_pile_params pp;
+      wrk_pile_engine_params(&job, &pp);
+      eng_particles p = {0};
+      size_t got = n == 0 && eng_pack_hcp(&pp, &p, err, sizeof err) == ENG_OK ? p.n : 0;
+      CHECK(got == cases[c].n, "HCP r = %g m, carve %s: N = %zu (want %zu)", cases[c].r,
+            cases[c].carve ? cases[c].carve : "not given", got, cases[c].n);
+      char key[1024];
+      eng_pile_key(&pp, key, sizeof key);
+      if (c % 3 == 0) snprintf(key_default[c / 3], sizeof key_default[0], "%s", key);
+      if (c % 3 == 1)
+        CHECK(!strcmp(key, key_default[c / 3]), "r = %g m: carve \"inside\" is the default's pile",
+              cases[c].r);
+      if (c % 3 == 2)
+        CHECK(strcmp(key, key_default[c / 3]) != 0, "r = %g m: carve \"centre\" is another pile",
+              cases[c].r);
+      eng_particles_free(&p);
+      wrk_job_free(&job);
+      free(m);
+    }
+    static const char *const res_want[2][2] = {{"rcp", "centre"}, {"hcp", "inside"}};
+    for (int k = 0; k < 2; k++) {
+      char text[256];
+      snprintf(text, sizeof text, "{" MIN_ENC ",\"body\":{\"packing\":\"%s\"}}", res_want[k][0]);
+      m = errors_of(text, &n, &job);
+      cJSON *rj = wrk_job_resolved_json(&job);
+      const cJSON *cv = cJSON_GetObjectItem(cJSON_GetObjectItem(rj, "body"), "carve");
+      CHECK(n == 0 && cJSON_IsString(cv) && !strcmp(cv->valuestring, res_want[k][1]),
+            "%s: resolved body.carve = %s", res_want[k][0], res_want[k][1]);
+      cJSON_Delete(rj);
+      wrk_job_free(&job);
+      free(m);
+    }
+    expect_one("{" MIN_ENC ",\"body\":{\"carve\":\"inside\"}}",
+               "body.carve: \"inside\" is for body.packing \"hcp\" only");
+    expect_one("{" MIN_ENC ",\"body\":{\"packing\":\"hcp\",\"carve\":\"middle\"}}",
+               "body.carve: must be one of \"inside\", \"centre\"");
+  }
   m = errors_of("{" MIN_ENC ",\"body\":{\"N\":1000,\"radius\":500}}", &n, &job);
   /* N = phi (R/r)^3 with phi = 0.641: r = R (phi/N)^(1/3) = 500 * 0.0862... */
   CHECK(n == 0 && fabs(job.body.particle_radius - 500 * cbrt(0.641 / 1000)) < 1e-9,
