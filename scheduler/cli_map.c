@@ -102,6 +102,9 @@ int sch_cli_map(int argc, char **argv)
     cJSON_AddNumberToObject(j, "points", info.points);
     cJSON_AddNumberToObject(j, "missing", info.missing);
     cJSON_AddNumberToObject(j, "mixed", info.mixed);
+    cJSON *ps = cJSON_AddArrayToObject(j, "p_scale"); /* the P_lr/P0 colour scale drawn */
+    cJSON_AddItemToArray(ps, cJSON_CreateNumber(info.p_lo));
+    cJSON_AddItemToArray(ps, cJSON_CreateNumber(info.p_hi));
     cJSON *dl = cJSON_AddArrayToObject(j, "d_limit"); /* per row, planet radii; null: none */
     for (int g = 0; g < info.rows && g < 64; g++)
       cJSON_AddItemToArray(dl, isfinite(info.d_limit[g]) ? cJSON_CreateNumber(info.d_limit[g])

@@ -502,10 +502,8 @@ static int draw(const mapdata *m, const sch_map_opts *o, const char *campaign, s
   if (!(hi[1] > lo[1])) hi[1] = lo[1] + 1;
   hi[1] = fmax(hi[1], 0.05); /* a round top for a map of near-spheres */
   if (!isfinite(lo[2])) lo[2] = 0.5, hi[2] = 1.5;
-  /* a nearly non-spinning LR (P_lr/P0 ~ 60) would leave every other cell one colour:
-   * the scale stops at 4, higher values take the top colour (the bar says so) */
-  int p_clipped = hi[2] > 4 && lo[2] < 4;
-  if (p_clipped) hi[2] = 4;
+  int p_clipped = hi[2] > SCH_MAP_P_CAP && lo[2] < SCH_MAP_P_CAP;
+  if (p_clipped) hi[2] = SCH_MAP_P_CAP;
   if (!(hi[2] > lo[2])) lo[2] -= 0.5, hi[2] += 0.5;
   for (int k = 0; k < NQ; k++)
     sch_map_text(cr, 20 + k * CW + ML + PW / 2.0, TOP - 12, 13, 0.5, q_titles[k]);
@@ -531,10 +529,12 @@ static int draw(const mapdata *m, const sch_map_opts *o, const char *campaign, s
     for (int k = 0; k < NQ; k++)
       panel(cr, m, (size_t)g, k, lo[k], hi[k], 20 + k * CW + ML, y0 + RL, dl);
   }
+  char ptitle[96];
+  snprintf(ptitle, sizeof ptitle, SCH_MAP_P_CAP_TITLE, SCH_MAP_P_CAP);
   for (int k = 0; k < NV; k++)
     sch_map_colour_bar(cr, 20 + k * CW + ML, TOP + rows * RH + 8, lo[k], hi[k],
-                       k == 2 && p_clipped ? "P_lr / P0 (4 and above: the top colour)"
-                                           : q_titles[k]);
+                       k == 2 && p_clipped ? ptitle : q_titles[k]);
+  info->p_lo = lo[2], info->p_hi = hi[2];
   class_key(cr, 20 + NV * CW + ML, TOP + rows * RH + 8);
   if (sch_map_finish(cr, s, svg, o->out, err, errlen)) return -1;
   info->width = W;

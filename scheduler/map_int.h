@@ -26,6 +26,11 @@ enum {
 void sch_map_text(cairo_t *cr, double x, double y, double size, double align, const char *s);
 /* A colour bar of width PW at (x0, y0) with round ticks and its title (map.c). */
 void sch_map_colour_bar(cairo_t *cr, double x0, double y0, double lo, double hi, const char *title);
+/* The top of the P_lr/P0 colour scale when the data reach beyond it (both maps): a nearly
+ * non-spinning LR (P_lr/P0 ~ 60) would leave every other cell one colour, so higher values
+ * take the top colour and the bar says so (SCH_MAP_P_CAP_TITLE). */
+#define SCH_MAP_P_CAP       4.0
+#define SCH_MAP_P_CAP_TITLE "P_lr / P0 (%g and above: the top colour)"
 /* Ends a drawing: the PNG written (SVG: the surface's own file), cairo and fontconfig
  * caches dropped; -1 with the reason in err (map.c). */
 int sch_map_finish(cairo_t *cr, cairo_surface_t *s, int svg, const char *out, char *err,

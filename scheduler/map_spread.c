@@ -360,8 +360,9 @@ static void class_legend(cairo_t *cr, double x0, double y0)
   sch_map_text(cr, x0, y0 + 32, 10, 0, "hatched / ringed: the replicas disagree");
 }
 
-/* Data ranges: M_lr/M0 on [0, 1] as the paper draws it (means), the rest on the data. */
-static void ranges(const spread *s, int sd, double *lo, double *hi)
+/* Data ranges: M_lr/M0 on [0, 1] as the paper draws it (means), the rest on the data, the
+ * means' P_lr/P0 up to SCH_MAP_P_CAP (returns 1 when it cut the range there). */
+static int ranges(const spread *s, int sd, double *lo, double *hi)
 {
   for (int k = 0; k < NQ; k++) {
     lo[k] = INFINITY;
@@ -375,6 +376,9 @@ static void ranges(const spread *s, int sd, double *lo, double *hi)
     if (!sd && k == 0) lo[k] = 0, hi[k] = 1;
     if (!(hi[k] > lo[k])) hi[k] = lo[k] + (sd ? 1e-3 : 1);
   }
+  int clipped = !sd && hi[2] > SCH_MAP_P_CAP && lo[2] < SCH_MAP_P_CAP;
+  if (clipped) hi[2] = SCH_MAP_P_CAP;
+  return clipped;
 }
 
 /* The axes' extent: the points' range and half the outermost spacing beyond it. */
@@ -419,7 +423,7 @@ static int draw(const spread *s, const sch_map_opts *o, const char *campaign, sc
            campaign, info->points, info->points - info->missing, info->mixed);
   sch_map_text(cr, 20, 24, 14, 0, title);
   double lo[NQ], hi[NQ];
-  ranges(s, o->sd, lo, hi);
+  int p_clipped = ranges(s, o->sd, lo, hi);
   frame f;
   extent(s, 0, &f.vlo, &f.vhi);
   extent(s, 1, &f.qlo, &f.qhi);
@@ -443,8 +447,12 @@ static int draw(const spread *s, const sch_map_opts *o, const char *campaign, sc
       axes(cr, &f, s->dl[g]);
     }
   }
+  char ptitle[96];
+  snprintf(ptitle, sizeof ptitle, SCH_MAP_P_CAP_TITLE " (mean)", SCH_MAP_P_CAP);
   for (int k = 0; k < NQ; k++)
-    sch_map_colour_bar(cr, 20 + k * CW + ML, TOP + rows * RH + 8, lo[k], hi[k], titles[o->sd][k]);
+    sch_map_colour_bar(cr, 20 + k * CW + ML, TOP + rows * RH + 8, lo[k], hi[k],
+                       k == 2 && p_clipped ? ptitle : titles[o->sd][k]);
+  info->p_lo = lo[2], info->p_hi = hi[2];
   class_legend(cr, 20 + NQ * CW + ML, TOP + rows * RH + 8);
   if (sch_map_finish(cr, sf, svg, o->out, err, errlen)) return -1;
   info->width = W;

@@ -216,6 +216,7 @@ typedef struct sch_map_info {
   int panels, rows, cols, width, height, points, missing;
   int mixed; /* points whose replicas disagree on the outcome class (tiles only) */
   double d_limit[64]; /* per row as drawn or stated, planet radii; NAN: none */
+  double p_lo, p_hi;  /* the P_lr/P0 colour scale as drawn (capped at SCH_MAP_P_CAP) */
 } sch_map_info;
 int sch_map_draw(db *d, const sch_map_opts *o, sch_map_info *info, char *err, size_t errlen);
 /* Layout: pixel size of the picture for rows x cols panels (tests check it). */

@@ -41,6 +41,14 @@ eq "map --sd: tiles" "$(grep -o '"panels":[0-9]*' sd.json)" '"panels":4'
 "$RUBBLE" map --db r.db -o g.png --cells grid --json > g.json
 eq "map --cells grid: the averaged cells of map.c (three quantities and the class panel)" "$(grep -o '"panels":[0-9]*' g.json)" '"panels":4'
 eq "tiles and cells draw the same d_limit per row" "$(grep -o '"d_limit":[^]]*]' m.json)" "$(grep -o '"d_limit":[^]]*]' g.json)"
+# a nearly non-spinning LR (P_lr/P0 = 60 at one point): both maps stop the P scale at 4
+eq "the P scale below the cap as the data give it (tiles)" "$(grep -o '"p_scale":[^]]*]' m.json | grep -c ',4\]')" 0
+cp r.db pcap.db
+sqlite3 pcap.db "UPDATE results SET p_lr_over_p0 = 60 WHERE job_id IN (SELECT job FROM outcomes WHERE q = 2 AND v_inf = 1)"
+"$RUBBLE" map --db pcap.db -o pt.png --json > pt.json
+"$RUBBLE" map --db pcap.db -o pg.png --cells grid --json > pg.json
+check "tiles: P_lr/P0 = 60 takes the top colour of a scale capped at 4" grep -q '"p_scale":\[[0-9.e-]*,4\]' pt.json
+check "cells: the same cap" grep -q '"p_scale":\[[0-9.e-]*,4\]' pg.json
 "$RUBBLE" map --db r.db -o m2.png --d-limit 1.7 --json > m2.json
 eq "tiles: a given --d-limit in every row" "$(grep -o '"d_limit":[^]]*]' m2.json)" '"d_limit":[1.7]'
 check "--cells bad is refused" bash -c "! '$RUBBLE' map --db r.db --cells hex 2> e.txt && grep -q 'auto, grid or voronoi' e.txt"
