@@ -242,7 +242,13 @@ static int figures_of(db *d, const sch_runs *rs, const char *rundir, report *r, 
   if ((p && (!strcmp(p, "frictioneffect") || !strcmp(p, "resolutioneffect"))) || (!p && is_grid(rs)))
     return sch_rep_map(d, rs, r->dir, f, err, errlen);
   int split = p && !strncmp(p, "rollingfriction", 15) ? 2 : 1;
-  return sch_rep_timeseries(d, rs, split, r->dir, f, err, errlen);
+  if (sch_rep_timeseries(d, rs, split, r->dir, f, err, errlen)) return -1;
+  /* the particle figures of the snapshot presets, beside their series */
+  int snaps = p && !strcmp(p, "snapshot"), vel = p && !strcmp(p, "velocityevolution");
+  sch_rep_fig *g = snaps || vel ? next_fig(r, c) : NULL;
+  if (!g) return 0;
+  return snaps ? sch_rep_snapshots(d, rs, rundir, r->dir, g, err, errlen)
+               : sch_rep_velocity(d, rs, rundir, r->dir, g, err, errlen);
 }
 
 static void md_figure(FILE *o, const sch_rep_fig *f, int k, db *d, const sch_runs *rs)

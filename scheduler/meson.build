@@ -11,7 +11,7 @@ sch_src = ['fields.c', 'jobcheck.c', 'canon.c', 'spec.c', 'reference.c', 'grid.c
            'serve.c', 'serve_http.c', 'serve_api.c', 'serve_series.c', 'ticks.c', 'phi.c', 'cli_report.c']
 if cairo_dep.found()
   sch_src += ['map.c', 'map_spread.c', 'plot.c', 'report_maps.c', 'report_series.c', 'report_frag.c',
-              'report_sl9.c']
+              'report_sl9.c', 'report_snap.c']
   sch_deps += cairo_dep
   # cairo's toy fonts come from fontconfig; FcFini at the end keeps leak checkers quiet
   sch_fc_dep = dependency('fontconfig', required: false)

@@ -49,6 +49,20 @@ int sch_rep_frag(db *d, const sch_runs *rs, int which, const char *dir, sch_rep_
   return none(rs, which == 0 ? "fragment_mass" : which == 1 ? "pd_speed" : "rel_speed", f);
 }
 
+int sch_rep_snapshots(db *d, const sch_runs *rs, const char *rundir, const char *dir,
+                      sch_rep_fig *f, char *err, size_t errlen)
+{
+  (void)d, (void)rundir, (void)dir, (void)err, (void)errlen;
+  return none(rs, "snapshots", f);
+}
+
+int sch_rep_velocity(db *d, const sch_runs *rs, const char *rundir, const char *dir,
+                     sch_rep_fig *f, char *err, size_t errlen)
+{
+  (void)d, (void)rundir, (void)dir, (void)err, (void)errlen;
+  return none(rs, "velocity", f);
+}
+
 int sch_rep_sl9(db *d, const sch_runs *rs, const char *rundir, const char *dir, sch_rep_fig f[2],
                 char *err, size_t errlen)
 {

@@ -300,6 +300,13 @@ int sch_rep_frag(db *d, const sch_runs *rs, int which, const char *dir, sch_rep_
  * the orbit plane, from runs/<job>/snap_*.h5 beside the database (rundir). */
 int sch_rep_sl9(db *d, const sch_runs *rs, const char *rundir, const char *dir, sch_rep_fig f[2],
                 char *err, size_t errlen);
+/* ZM20 Figs. snapshot and velocityevolution from runs/<job>/snap_*.h5 beside the database
+ * (report_snap.c): each run's particles on the orbit plane at five moments; the velocities
+ * of the cross-section through the centre of mass at four stages. */
+int sch_rep_snapshots(db *d, const sch_runs *rs, const char *rundir, const char *dir,
+                      sch_rep_fig *f, char *err, size_t errlen);
+int sch_rep_velocity(db *d, const sch_runs *rs, const char *rundir, const char *dir,
+                     sch_rep_fig *f, char *err, size_t errlen);
 
 /* ---- table.c: row output (a db_row_cb) ---- */
 #include <stdio.h>

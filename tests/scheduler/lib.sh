@@ -4,7 +4,7 @@ set -u
 . "$(dirname "${BASH_SOURCE[0]}")/../common/tap.sh" # check, eq, ok, not_ok, note, tap_done
 : "${RUBBLE:?}" "${FAKE_WORKER:?}"
 T=$(mktemp -d "${TMPDIR:-/tmp}/rubble-test.XXXXXX")
-trap 'rm -rf "$T"' EXIT
+[ -n "${KEEP_T:-}" ] || trap 'rm -rf "$T"' EXIT
 cd "$T"
 finish() { tap_done; }
 q1() { sqlite3 "$1" "$2"; }
