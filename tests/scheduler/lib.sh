@@ -1,5 +1,6 @@
 # Shared by the scheduler tests: a scratch directory, the spec writer, assertions.
-# RUBBLE, FAKE_WORKER, PNG_CHECK come from tests/scheduler/meson.build.
+# RUBBLE, FAKE_WORKER, PNG_CHECK come from tests/scheduler/meson.build. KEEP_T=1 keeps the
+# scratch directory (/tmp/rubble-test.*) for a look at what a test wrote.
 set -u
 . "$(dirname "${BASH_SOURCE[0]}")/../common/tap.sh" # check, eq, ok, not_ok, note, tap_done
 : "${RUBBLE:?}" "${FAKE_WORKER:?}"
