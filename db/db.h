@@ -19,7 +19,8 @@
                              * 5: and the view scans jobs first (speed);
                              * 6: results' cpu_s, progenitor_*, omega_hat_lr_rho0, table series;
                              * 7: the outcome_stats view (replicas per point);
-                             * 8: series gains the bound particles' bound_* columns */
+                             * 8: series gains the bound particles' bound_* columns,
+                             * results progenitor_rot_index and progenitor_tumbling */
 
 enum {
   DB_OK = 0,

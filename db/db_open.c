@@ -14,8 +14,8 @@
  * (recreate_views), so a change of the outcomes view alone needs no statement here.
  * 1 -> 2 up to 4 -> 5: the outcomes view only. 5 -> 6: results' CPU time, progenitor and
  * omega_hat_lr_rho0 columns and the series table (NULL / empty for older results).
- * 6 -> 7: the outcome_stats view only. 7 -> 8: the series' bound-particle columns (NULL
- * for the rows of older results). */
+ * 6 -> 7: the outcome_stats view only. 7 -> 8: the series' bound-particle columns and the
+ * results' progenitor_rot_index, progenitor_tumbling (NULL for older results). */
 static const char *const migrations[] = {
     NULL, NULL, NULL, NULL,
     "ALTER TABLE results ADD COLUMN cpu_s REAL;"
@@ -34,7 +34,9 @@ static const char *const migrations[] = {
     "ALTER TABLE series ADD COLUMN bound_alpha1 REAL;"
     "ALTER TABLE series ADD COLUMN bound_alpha2 REAL;"
     "ALTER TABLE series ADD COLUMN bound_period_h REAL;"
-    "ALTER TABLE series ADD COLUMN bound_omega_hat REAL;"};
+    "ALTER TABLE series ADD COLUMN bound_omega_hat REAL;"
+    "ALTER TABLE results ADD COLUMN progenitor_rot_index REAL;"
+    "ALTER TABLE results ADD COLUMN progenitor_tumbling INTEGER;"};
 
 /* DROP and CREATE again every view, taking their text from the embedded schema (a view
  * is "CREATE VIEW name AS ... ;" ending at a line's end). Dropped first, all of them: a

@@ -46,7 +46,9 @@ static const char *const result_cols[] = {"m_lr_over_m0",
                                           "progenitor_alpha2",
                                           "progenitor_p_h",
                                           "progenitor_omega_hat",
-                                          "progenitor_bulk_density"};
+                                          "progenitor_bulk_density",
+                                          "progenitor_rot_index",
+                                          "progenitor_tumbling"};
 #define N_RESULT_COLS (sizeof result_cols / sizeof result_cols[0])
 
 /* held == NULL: the pending jobs; else the running ones whose worker starts with held. */

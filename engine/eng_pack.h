@@ -43,6 +43,11 @@ typedef struct eng_pile_params {
   double period;       /* P0, s (4.3 h; 0 = not spinning) */
   double spin_axis[3]; /* rotation axis, normalised on use ((0, 0, 1): prograde,
                             * the orbit normal of eng_kepler.h) */
+  int spin_principal;  /* 1: before the spin-up the pile at rest is turned about its centre
+                            * of mass so that its axis of largest moment of inertia lies
+                            * along spin_axis, and spins about a principal axis (no free
+                            * precession); 0 (default): spun about spin_axis whatever its
+                            * principal axes (a coarse pile then tumbles from the start) */
   double settle_frac;  /* settled when the kinetic energy in the co-rotating frame is
                             * below settle_frac G M^2 / R (1e-6: rms speed relative to the
                             * rigid rotation ~ sqrt(2e-6 G M/R) ~ 1.6e-3 m/s for the paper's
@@ -76,7 +81,8 @@ typedef struct eng_pile_params {
 void eng_pile_default(eng_pile_params *pp, eng_packing packing);
 eng_status eng_pile_check(const eng_pile_params *pp, char *err, size_t errlen);
 /* The canonical key text: "pile v<ENG_PILE_VERSION> phys v<ENG_PHYSICS_VERSION> field=value
- * ..." with every field of pp in a fixed order, doubles as %.17g. Returns the length
+ * ..." with every field of pp in a fixed order, doubles as %.17g (spin_principal only when
+ * set, so that the keys of piles from before it stay). Returns the length
  * needed (like snprintf); a buffer of 2048 bytes always suffices. */
 int eng_pile_key(const eng_pile_params *pp, char *buf, size_t len);
 

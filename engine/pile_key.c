@@ -60,6 +60,8 @@ eng_status eng_pile_check(const eng_pile_params *pp, char *err, size_t errlen)
     return bad(err, errlen, "carve", "0 (wholly inside) or 1 (centre inside)", (double)pp->carve);
   if (!(pp->period >= 0.0) || !isfinite(pp->period))
     return bad(err, errlen, "period", ">= 0 s", pp->period);
+  if (pp->spin_principal != 0 && pp->spin_principal != 1)
+    return bad(err, errlen, "spin_principal", "0 or 1", (double)pp->spin_principal);
   double ax = sqrt(pp->spin_axis[0] * pp->spin_axis[0] + pp->spin_axis[1] * pp->spin_axis[1] +
                    pp->spin_axis[2] * pp->spin_axis[2]);
   if (!(ax > 0.0) || !isfinite(ax)) return bad(err, errlen, "spin_axis", "a non-zero vector", ax);
@@ -98,14 +100,15 @@ int eng_pile_key(const eng_pile_params *pp, char *buf, size_t len)
       "settle_min=%.17g settle_max=%.17g settle_drag=%.17g rcp_cloud=%.17g rcp_margin=%.17g "
       "rcp_k_scale=%.17g rcp_k_step=%.17g rcp_eps_n=%.17g rcp_drag_time=%.17g grav_every=%d "
       "theta=%.17g "
-      "tree_eps=%.17g",
+      "tree_eps=%.17g%s",
       ENG_PILE_VERSION, ENG_PHYSICS_VERSION, pp->packing == ENG_PACK_HCP ? "hcp" : "rcp",
       pp->body_radius, pp->particle_radius, pp->particle_density, pp->bulk_density, (int)pp->carve,
       (unsigned long long)pp->seed, m->k_n, m->k_s, m->eps_n, m->eps_s, m->mu_s, m->mu_r, m->mu_t,
       m->beta, pp->period, pp->spin_axis[0], pp->spin_axis[1], pp->spin_axis[2], pp->settle_frac,
       pp->settle_min, pp->settle_max, pp->settle_drag, pp->rcp_cloud, pp->rcp_margin,
       pp->rcp_k_scale, pp->rcp_k_step, pp->rcp_eps_n, pp->rcp_drag_time, pp->grav_every, pp->theta,
-      eng_tree_kernel_eps()); /* the build's tree kernels settle the pile to other bits */
+      eng_tree_kernel_eps(), /* the build's tree kernels settle the pile to other bits */
+      pp->spin_principal ? " spin_principal=1" : "");
 }
 
 double eng_pile_packing(const eng_pile_params *pp, size_t n)

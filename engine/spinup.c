@@ -10,6 +10,49 @@
 #include "engine.h"
 #include "pile_internal.h"
 
+/* v = R v for a rotation by angle (cos c, sin s) about the unit axis k (Rodrigues). */
+static void rotate(double *x, double *y, double *z, const double k[3], double c, double s)
+{
+  double v[3] = {*x, *y, *z}, kv = k[0] * v[0] + k[1] * v[1] + k[2] * v[2];
+  double kx[3] = {k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]};
+  *x = v[0] * c + kx[0] * s + k[0] * kv * (1 - c);
+  *y = v[1] * c + kx[1] * s + k[1] * kv * (1 - c);
+  *z = v[2] * c + kx[2] * s + k[2] * kv * (1 - c);
+}
+
+/* spin_principal: turns the pile about its centre of mass so that its axis of largest
+ * moment (of the sign nearer to the spin axis) lies along the spin axis. A rigid rotation
+ * about it then has L = I w parallel to w: no free precession (a sphere's every axis is
+ * principal, so this is ZM20's "spherical progenitor with a prograde rotation" for a pile
+ * whose inertia is not quite a sphere's). */
+static eng_status turn_principal(const eng_pile_params *pp, eng_particles *p, char *err,
+                                 size_t errlen)
+{
+  eng_analysis_params ap;
+  eng_analysis_default(&ap);
+  eng_shape sh;
+  eng_status st = eng_shape_compute(p, NULL, p->n, &ap, &sh, err, errlen);
+  if (st != ENG_OK) return st;
+  double n = sqrt(pp->spin_axis[0] * pp->spin_axis[0] + pp->spin_axis[1] * pp->spin_axis[1] +
+                  pp->spin_axis[2] * pp->spin_axis[2]);
+  double a[3] = {pp->spin_axis[0] / n, pp->spin_axis[1] / n, pp->spin_axis[2] / n};
+  const double *e = sh.axis[2];
+  double c = e[0] * a[0] + e[1] * a[1] + e[2] * a[2], sg = c < 0 ? -1 : 1;
+  /* k = (sg e) x a: the turn from sg e to a, by the angle whose cosine is |c| */
+  double k[3] = {sg * (e[1] * a[2] - e[2] * a[1]), sg * (e[2] * a[0] - e[0] * a[2]),
+                 sg * (e[0] * a[1] - e[1] * a[0])};
+  double s = sqrt(k[0] * k[0] + k[1] * k[1] + k[2] * k[2]);
+  if (!(s > 0)) return ENG_OK; /* already along it */
+  for (int i = 0; i < 3; i++) k[i] /= s;
+  c = fabs(c);
+  for (size_t i = 0; i < p->n; i++) {
+    rotate(&p->x[i], &p->y[i], &p->z[i], k, c, s);
+    rotate(&p->vx[i], &p->vy[i], &p->vz[i], k, c, s);
+    rotate(&p->wx[i], &p->wy[i], &p->wz[i], k, c, s);
+  }
+  return ENG_OK;
+}
+
 static void set_rotation(const eng_pile_params *pp, eng_particles *p)
 {
   eng_pile_recentre(p);
@@ -32,6 +75,8 @@ eng_status eng_pile_spinup(const eng_pile_params *pp, eng_particles *p, eng_pile
 {
   eng_status st = eng_pile_check(pp, err, errlen);
   if (st != ENG_OK) return st;
+  eng_pile_recentre(p);
+  if (pp->spin_principal && (st = turn_principal(pp, p, err, errlen)) != ENG_OK) return st;
   set_rotation(pp, p);
   eng_config cfg;
   eng_config_default(&cfg);

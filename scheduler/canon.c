@@ -18,24 +18,27 @@ char *sch_canon_json(const cJSON *v)
   return s;
 }
 
-/* body.carve at its packing's own rule (inside for hcp, centre for rcp: worker/job.c) is the
- * job without it: the field came after jobs that carved by that rule, whose ids stay. */
-static void drop_default_carve(cJSON *j)
+/* body.carve at its packing's own rule (inside for hcp, centre for rcp: worker/job.c) and
+ * body.spin_about = "axis" are the job without them: the fields came after jobs that ran
+ * by those rules, whose ids stay. */
+static void drop_default_body(cJSON *j)
 {
   cJSON *b = cJSON_GetObjectItemCaseSensitive(j, "body");
   const cJSON *c = cJSON_GetObjectItemCaseSensitive(b, "carve");
   const cJSON *p = cJSON_GetObjectItemCaseSensitive(b, "packing");
-  if (!cJSON_IsString(c)) return;
+  const cJSON *s = cJSON_GetObjectItemCaseSensitive(b, "spin_about");
   int hcp = cJSON_IsString(p) && !strcmp(p->valuestring, "hcp");
-  if (!strcmp(c->valuestring, hcp ? "inside" : "centre"))
+  if (cJSON_IsString(c) && !strcmp(c->valuestring, hcp ? "inside" : "centre"))
     cJSON_DeleteItemFromObjectCaseSensitive(b, "carve");
+  if (cJSON_IsString(s) && !strcmp(s->valuestring, "axis"))
+    cJSON_DeleteItemFromObjectCaseSensitive(b, "spin_about");
 }
 
 cJSON *sch_job_identity(const cJSON *job)
 {
   cJSON *j = cJSON_Duplicate(job, 1);
   if (!j) return NULL;
-  drop_default_carve(j);
+  drop_default_body(j);
   cJSON_DeleteItemFromObjectCaseSensitive(j, "id");
   cJSON_DeleteItemFromObjectCaseSensitive(j, "type");
   for (cJSON *g = j->child, *gn; g; g = gn) {

@@ -47,6 +47,7 @@ static const sch_field fields[] = {
     {"body.bulk_density", SCH_NUM, "g/cm^3", u_gcc, 1, "bulk_density"},
     {"body.period", SCH_NUM, "h", u_h, 1, "period"},
     {"body.spin_axis", SCH_SPIN, "", NULL, 1, NULL},
+    {"body.spin_about", SCH_ENUM, "", NULL, 1, "spin_about"},
     {"body.seed", SCH_INT, "", NULL, 1, "seed"},
     {"body.perturb_m", SCH_NUM, "m", u_m, 1, "perturb_m"},
     {"body.perturb_at", SCH_ENUM, "", NULL, 1, NULL},

@@ -98,7 +98,9 @@ CREATE TABLE results (
   progenitor_alpha2 REAL,
   progenitor_p_h   REAL,
   progenitor_omega_hat REAL,
-  progenitor_bulk_density REAL
+  progenitor_bulk_density REAL,
+  progenitor_rot_index REAL,            -- schema 8: the settled progenitor's rotation index
+  progenitor_tumbling INTEGER           -- and tumbling flag (as rot_index_lr, tumbling_lr)
 );
 
 -- schema 6: the result line's series (the largest clump at each output of series.h5,
@@ -175,6 +177,7 @@ SELECT
   COALESCE(json_extract(j.params, '$.encounter.start_distance'), json_extract(r.settings, '$.resolved.encounter.start_distance')) AS start_distance,
   COALESCE(json_extract(j.params, '$.body.packing'), json_extract(r.settings, '$.resolved.body.packing')) AS packing,
   COALESCE(json_extract(j.params, '$.body.carve'), json_extract(r.settings, '$.resolved.body.carve')) AS carve,
+  COALESCE(json_extract(j.params, '$.body.spin_about'), json_extract(r.settings, '$.resolved.body.spin_about')) AS spin_about,
   COALESCE(json_extract(j.params, '$.body.N'), r.n_particles) AS n_particles,
   COALESCE(json_extract(j.params, '$.body.particle_radius'), json_extract(r.settings, '$.resolved.body.particle_radius')) AS particle_radius,
   COALESCE(json_extract(j.params, '$.body.radius'), json_extract(r.settings, '$.resolved.body.radius')) AS body_radius,
@@ -212,6 +215,7 @@ SELECT
   r.angmom_err, r.max_overlap_frac, r.engine_version, r.build_id, r.final_state_hash,
   r.cpu_s, r.omega_hat_lr_rho0, r.progenitor_eps, r.progenitor_alpha1, r.progenitor_alpha2,
   r.progenitor_p_h, r.progenitor_omega_hat, r.progenitor_bulk_density,
+  r.progenitor_rot_index, r.progenitor_tumbling,
   j.attempts, j.failures, j.last_error
 FROM jobs j
 CROSS JOIN campaign_jobs cj ON cj.job_id = j.id -- jobs in file order, links by index: 3x faster at 1e5
@@ -238,7 +242,7 @@ WITH p AS (SELECT * FROM outcome_points), m AS (
   SELECT p.campaign AS campaign, p.point AS point, min(p.ord) AS ord,
   min(p.planet) AS planet, min(p.planet_mass) AS planet_mass, min(p.planet_radius) AS planet_radius, min(p.q) AS q,
   min(p.v_inf) AS v_inf, min(p.e) AS e, min(p.d_limit) AS d_limit, min(p.start_factor) AS start_factor,
-  min(p.start_distance) AS start_distance, min(p.packing) AS packing, min(p.carve) AS carve, min(p.n_particles) AS n_particles, min(p.particle_radius) AS particle_radius,
+  min(p.start_distance) AS start_distance, min(p.packing) AS packing, min(p.carve) AS carve, min(p.spin_about) AS spin_about, min(p.n_particles) AS n_particles, min(p.particle_radius) AS particle_radius,
   min(p.body_radius) AS body_radius, min(p.particle_density) AS particle_density, min(p.bulk_density) AS bulk_density, min(p.period) AS period,
   min(p.preset) AS preset, min(p.k_n) AS k_n, min(p.k_s) AS k_s, min(p.eps_n) AS eps_n,
   min(p.eps_s) AS eps_s, min(p.mu_s) AS mu_s, min(p.mu_r) AS mu_r, min(p.mu_t) AS mu_t,

@@ -167,6 +167,7 @@ static void parse_body(const cJSON *j, wrk_job *job, wrk_errlist *e)
   body->seed = (uint64_t)inum(b, "seed", 1, 0, 0x1p64);
   body->perturb_m = num(b, "perturb_m", 0);
   body->perturb_tide = strcmp(str(b, "perturb_at", "start"), "tide") == 0;
+  body->spin_principal = strcmp(str(b, "spin_about", "axis"), "principal") == 0;
   /* the default is the packing's own rule (eng_pile_default); RCP has no other */
   const char *carve = str(b, "carve", body->packing == WRK_PACK_HCP ? "inside" : "centre");
   body->carve_centre = strcmp(carve, "centre") == 0;
@@ -463,6 +464,7 @@ cJSON *wrk_job_resolved_json(const wrk_job *job)
   cJSON_AddNumberToObject(b, "perturb_m", job->body.perturb_m);
   cJSON_AddStringToObject(b, "perturb_at", job->body.perturb_tide ? "tide" : "start");
   cJSON_AddStringToObject(b, "carve", job->body.carve_centre ? "centre" : "inside");
+  cJSON_AddStringToObject(b, "spin_about", job->body.spin_principal ? "principal" : "axis");
   cJSON *m = cJSON_AddObjectToObject(r, "material");
   if (job->preset[0]) cJSON_AddStringToObject(m, "preset", job->preset);
   cJSON_AddNumberToObject(m, "k_n", job->mat.k_n);

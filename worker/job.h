@@ -25,6 +25,8 @@ typedef struct wrk_body {
                             * spread of a chaotic run (docs/performance.md) */
   int perturb_tide;        /* perturb_at = "tide": perturb_m applied when the tide starts
                             * to act (worker/scene.c), not at the start */
+  int spin_principal;      /* spin_about = "principal": the pile is turned so that its axis
+                            * of largest moment lies along spin_axis before it is spun */
   int carve_centre;        /* carve = "centre": keep every sphere whose centre is inside the
                             * body radius (RCP always; HCP on request), not only those wholly
                             * inside (HCP's default, "inside") */

@@ -21,6 +21,7 @@ void wrk_pile_engine_params(const wrk_job *job, eng_pile_params *pp)
   pp->mat = job->mat;
   pp->period = b->period;
   memcpy(pp->spin_axis, b->spin_axis, sizeof pp->spin_axis);
+  pp->spin_principal = b->spin_principal;
   pp->carve = b->carve_centre ? ENG_CARVE_CENTRE : ENG_CARVE_WHOLLY; /* RCP: always centre */
 }
 

@@ -43,6 +43,11 @@ static void progenitor_json(cJSON *r, const eng_shape *s)
   add_num(r, "progenitor_p_h", s ? s->period / 3600.0 : NAN);
   add_num(r, "progenitor_omega_hat", s ? s->omega_hat : NAN);
   add_num(r, "progenitor_bulk_density", s ? s->bulk_density / 1e3 : NAN);
+  add_num(r, "progenitor_rot_index", s ? s->rot_index : NAN);
+  if (s)
+    cJSON_AddBoolToObject(r, "progenitor_tumbling", s->tumbling != 0);
+  else
+    cJSON_AddNullToObject(r, "progenitor_tumbling");
 }
 
 /* |w| / sqrt(4 pi rho G/3) of the LR with rho the progenitor's bulk density instead of

@@ -87,9 +87,58 @@ static void too_fast(void)
   if (st == ENG_OK) eng_particles_free(&p);
 }
 
+/* spin_principal: the pile at rest is turned so that its axis of largest moment lies along
+ * the spin axis (+z) before the rigid spin-up. A rigid rotation about a principal axis has
+ * L = I w parallel to w, and about the largest moment it is a short-axis rotation: rotation
+ * index +1 (docs/design.md 7). Settling below KE_rel = 1e-6 G M^2/R moves the spheres by far
+ * less than their size, so the settled pile keeps both: index +1 and w within tumble_angle
+ * (1 deg) of L. Without the turn the same pile (RCP r = 150 m, seed 2) is spun about +z
+ * whatever its axes; seed 2's +z lies in the plane of its two smaller moments (index -1,
+ * a long-axis rotation, stable only without dissipation), which is what the check of the
+ * turned pile must differ from. The key says spin_principal=1 only when set. */
+static void principal(void)
+{
+  double idx[2] = {0, 0};
+  char keys[2][2048];
+  for (int turn = 0; turn < 2; turn++) {
+    eng_pile_params pp;
+    eng_pile_default(&pp, ENG_PACK_RCP);
+    pp.particle_radius = 150;
+    pp.seed = 2;
+    pp.spin_principal = turn;
+    eng_pile_key(&pp, keys[turn], sizeof keys[turn]);
+    eng_particles p;
+    eng_pile_report rep;
+    char err[256];
+    eng_status st = eng_pile_build(&pp, &p, &rep, NULL, NULL, err, sizeof err);
+    CHECK(st == ENG_OK, "spin_principal %d: built %s", turn, st == ENG_OK ? "" : err);
+    if (st != ENG_OK) continue;
+    idx[turn] = rep.shape.rot_index;
+    double cz = fabs(rep.shape.axis[2][2]);
+    check_note("spin_principal %d: N = %zu, rotation index %.4f, w-L angle %.3g deg, largest "
+               "moment's axis %.3g deg from +z, moments %.6g %.6g %.6g",
+               turn, rep.n, rep.shape.rot_index, rep.shape.spin_angle * 180 / M_PI,
+               acos(fmin(1, cz)) * 180 / M_PI, rep.shape.moments[0], rep.shape.moments[1],
+               rep.shape.moments[2]);
+    if (turn) {
+      eng_analysis_params ap;
+      eng_analysis_default(&ap);
+      CHECK(rep.shape.rot_index > 1 - ap.tumble_tol && rep.shape.spin_angle < ap.tumble_angle &&
+                !rep.shape.tumbling,
+            "turned: a short-axis principal rotation (index %.4f, w %.3g deg from L)",
+            rep.shape.rot_index, rep.shape.spin_angle * 180 / M_PI);
+    }
+    eng_particles_free(&p);
+  }
+  CHECK(idx[0] < 0, "not turned, the same pile: spun about another axis (index %.4f)", idx[0]);
+  CHECK(!strstr(keys[0], "spin_principal") && strstr(keys[1], " spin_principal=1"),
+        "the pile key names spin_principal only when set");
+}
+
 int main(void)
 {
   check_traps();
+  principal();
   too_fast();
   hold(ENG_PACK_HCP, 150, "HCP r = 150 m");
   hold(ENG_PACK_RCP, 150, "RCP r = 150 m");

@@ -2,7 +2,8 @@
 # `rubble init` twice adds nothing, an extended spec adds only the new
 # points (done jobs stay done and are not rerun), and numbers that are equal (1.3, 1.30,
 # "1.3 R_p"; 3 km/s and 3000 m/s) give the same job ids; body.carve at its packing's own
-# rule (HCP "inside", RCP "centre") is the job without it, the other rule a new job.
+# rule (HCP "inside", RCP "centre") is the job without it, the other rule a new job; the
+# same for body.spin_about "axis" and "principal".
 . "$(dirname "$0")/lib.sh"
 export FAKE_LOG=$T/computed.log
 spec idem "1.3, 1.7" "1, 3" > a.json
@@ -26,6 +27,10 @@ eq "dry runs list the 4 jobs of each spec" "$(ids a.json | wc -w) $(ids rcp.json
 eq "HCP carve \"inside\" (the default): the same ids" "$(ids cin.json)" "$(ids a.json)"
 check "HCP carve \"centre\": other ids" [ "$(ids cce.json)" != "$(ids a.json)" ]
 eq "RCP carve \"centre\" (its only rule): the same ids" "$(ids rce.json)" "$(ids rcp.json)"
+sed 's/"seed": 1}/"seed": 1, "spin_about": "axis"}/' a.json > sax.json
+sed 's/"seed": 1}/"seed": 1, "spin_about": "principal"}/' a.json > spr.json
+eq "spin_about \"axis\" (the default): the same ids" "$(ids sax.json)" "$(ids a.json)"
+check "spin_about \"principal\": other ids" [ "$(ids spr.json)" != "$(ids a.json)" ]
 "$RUBBLE" run --db i.db --workers 2 --worker "$FAKE_WORKER" > /dev/null 2>&1
 eq "first run computes 4" "$(wc -l < computed.log)" 4
 spec idem "1.3, 1.7, 2.1" "1, 3" > b.json

@@ -353,6 +353,29 @@ int main(int argc, char **argv)
       wrk_job_free(&job);
       free(m);
     }
+    /* body.spin_about: default "axis" (resolved), "principal" reaches the pile (its key) */
+    {
+      m = errors_of("{" MIN_ENC "}", &n, &job);
+      cJSON *rj = wrk_job_resolved_json(&job);
+      const cJSON *sa = cJSON_GetObjectItem(cJSON_GetObjectItem(rj, "body"), "spin_about");
+      eng_pile_params pp;
+      wrk_pile_engine_params(&job, &pp);
+      CHECK(n == 0 && cJSON_IsString(sa) && !strcmp(sa->valuestring, "axis") && !pp.spin_principal,
+            "spin_about: default \"axis\", the pile not turned");
+      cJSON_Delete(rj);
+      wrk_job_free(&job);
+      free(m);
+      m = errors_of("{" MIN_ENC ",\"body\":{\"spin_about\":\"principal\"}}", &n, &job);
+      wrk_pile_engine_params(&job, &pp);
+      char key[2048];
+      eng_pile_key(&pp, key, sizeof key);
+      CHECK(n == 0 && pp.spin_principal == 1 && strstr(key, " spin_principal=1"),
+            "spin_about \"principal\": the pile is turned (its key says so)");
+      wrk_job_free(&job);
+      free(m);
+      expect_one("{" MIN_ENC ",\"body\":{\"spin_about\":\"major\"}}",
+                 "body.spin_about: must be one of \"axis\", \"principal\"");
+    }
     expect_one("{" MIN_ENC ",\"body\":{\"carve\":\"inside\"}}",
                "body.carve: \"inside\" is for body.packing \"hcp\" only");
     expect_one("{" MIN_ENC ",\"body\":{\"packing\":\"hcp\",\"carve\":\"middle\"}}",
