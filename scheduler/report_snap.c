@@ -138,6 +138,40 @@ static void com_of(const snap *s, double c[3], double u[3])
   for (int a = 0; a < 3; a++) c[a] /= M, u[a] /= M;
 }
 
+static int cmp_d(const void *a, const void *b)
+{
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* The pile's centre for the cross-sections: the centre of mass and velocity of the
+ * particles within 2.5 R of the particles' median position (the median lies in the pile
+ * while it holds most of the mass, so particles shed far away do not shift it); all of
+ * them when none is that close. */
+static void pile_centre(const snap *s, double R, double c[3], double u[3])
+{
+  double *t = malloc((size_t)s->n * sizeof *t), med[3] = {0, 0, 0};
+  for (int a = 0; t && a < 3; a++) {
+    for (long i = 0; i < s->n; i++) t[i] = s->x[3 * i + a];
+    qsort(t, (size_t)s->n, sizeof *t, cmp_d);
+    med[a] = t[s->n / 2];
+  }
+  free(t);
+  double M = 0, cc[3] = {0, 0, 0}, uu[3] = {0, 0, 0};
+  for (long i = 0; i < s->n; i++) {
+    double d2 = 0;
+    for (int a = 0; a < 3; a++) d2 += pow(s->x[3 * i + a] - med[a], 2);
+    if (d2 > 6.25 * R * R) continue;
+    M += s->m[i];
+    for (int a = 0; a < 3; a++) cc[a] += s->m[i] * s->x[3 * i + a], uu[a] += s->m[i] * s->v[3 * i + a];
+  }
+  if (!(M > 0)) {
+    com_of(s, c, u);
+    return;
+  }
+  for (int a = 0; a < 3; a++) c[a] = cc[a] / M, u[a] = uu[a] / M;
+}
+
 /* What a run's figures need from its job: periapse time, planet and body radii. */
 typedef struct runinfo {
   int nk, k[4096];
@@ -360,9 +394,8 @@ static void vel_panel(sch_fig *fg, int panel, const snap *s, const runinfo *ri, 
                       const char *title)
 {
   static const int colour[VEL_BINS] = {0, 9, 2, 8, 3}; /* slow blue ... fast red */
-  double c[3], u[3];
-  com_of(s, c, u);
-  double R = ri->r_body > 0 ? ri->r_body : 1000, len = 0.6 * R; /* the fastest: 0.6 R long */
+  double c[3], u[3], R = ri->r_body > 0 ? ri->r_body : 1000, len = 0.6 * R; /* the fastest */
+  pile_centre(s, R, c, u);
   size_t cap = (size_t)s->n * 3 + 1;
   double *px = malloc((size_t)s->n * sizeof *px), *py = malloc((size_t)s->n * sizeof *py);
   double *lx = malloc(cap * sizeof *lx), *ly = malloc(cap * sizeof *ly);
@@ -395,10 +428,10 @@ static void vel_panel(sch_fig *fg, int panel, const snap *s, const runinfo *ri, 
 }
 
 /* The largest speed about the centre of mass in the cross-section of a snapshot. */
-static double max_speed(const snap *s)
+static double max_speed(const snap *s, double R)
 {
   double c[3], u[3], m = 0;
-  com_of(s, c, u);
+  pile_centre(s, R, c, u);
   for (long i = 0; i < s->n; i++)
     if (fabs(s->x[3 * i + 2] - c[2]) < s->s[i])
       m = fmax(m, sqrt(pow(s->v[3 * i] - u[0], 2) + pow(s->v[3 * i + 1] - u[1], 2) +
@@ -435,7 +468,7 @@ int sch_rep_velocity(db *d, const sch_runs *rs, const char *rundir, const char *
       double tg;
       int k = nearest(rundir, done[c]->job, &ri[c], when[r], &tg);
       if (k >= 0 && snap_read(rundir, done[c]->job, k, &s[c][r], NULL) == 0)
-        umax = fmax(umax, max_speed(&s[c][r]));
+        umax = fmax(umax, max_speed(&s[c][r], ri[c].r_body > 0 ? ri[c].r_body : 1000));
     }
   }
   for (size_t c = 0; c < nd; c++) {
@@ -460,7 +493,7 @@ int sch_rep_velocity(db *d, const sch_runs *rs, const char *rundir, const char *
     if (c == 0) add_note(f->notes, sizeof f->notes, &no, line);
   }
   sch_fig_caption(fg, "rows: 1 h before periapse, 15 min and 1.5 h after it, the end (the nearest "
-                      "snapshot); lines: velocity about the centre of mass of all particles, the "
+                      "snapshot); lines: velocity about the pile's centre of mass (the particles within 2.5 R of their median), the "
                       "fastest 0.6 R long; grey: the particles of the cross-section");
   for (size_t c = 0; c < VEL_COLS_MAX; c++)
     for (int r = 0; r < VEL_ROWS; r++) snap_free(&s[c][r]);
