@@ -232,9 +232,8 @@ int sch_rep_spin_path(db *d, const sch_runs *rs, const char *dir, sch_rep_fig *f
   double a1 = fmax(0.05, floor(amin * 20) / 20);
   limits(fg, a1);
   sch_fig_range(fg, 0, a1, 1, 0, 1.0);
-  sch_fig_caption(fg, "the bound particles (the final LR's particles); red dots: the final state; "
-                      "grey: Holsapple's prolate spin limits (permitted between the two curves of "
-                      "each phi)");
+  sch_fig_caption(fg, "the final LR's particles; red dots: the ends; grey: Holsapple's prolate "
+                      "limits (permitted between a phi's two)");
   char base[4200];
   snprintf(base, sizeof base, "%s/%s", dir, f->base);
   int rc = sch_fig_save(fg, base, &f->width, &f->height, err, errlen);
