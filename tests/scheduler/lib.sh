@@ -1,10 +1,11 @@
 # Shared by the scheduler tests: a scratch directory, the spec writer, assertions.
-# RUBBLE, FAKE_WORKER, PNG_CHECK come from tests/scheduler/meson.build.
+# RUBBLE, FAKE_WORKER, PNG_CHECK come from tests/scheduler/meson.build. KEEP_T=1 keeps the
+# scratch directory (/tmp/rubble-test.*) for a look at what a test wrote.
 set -u
 . "$(dirname "${BASH_SOURCE[0]}")/../common/tap.sh" # check, eq, ok, not_ok, note, tap_done
 : "${RUBBLE:?}" "${FAKE_WORKER:?}"
 T=$(mktemp -d "${TMPDIR:-/tmp}/rubble-test.XXXXXX")
-trap 'rm -rf "$T"' EXIT
+[ -n "${KEEP_T:-}" ] || trap 'rm -rf "$T"' EXIT
 cd "$T"
 finish() { tap_done; }
 q1() { sqlite3 "$1" "$2"; }
