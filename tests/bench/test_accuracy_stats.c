@@ -11,12 +11,13 @@ static int near(double a, double b, double tol) { return fabs(a - b) <= tol; }
 
 /* A^2_akN by hand for x = {1, 2}, y = {3, 4} (N = 4, no ties: h_j = 1, B_aj = j - 1/2):
  * the terms of each sample are 1/0.75, 9/2.75, 9/2.75, 1/0.75 (sum 304/33), each sum over
- * its n_i = 2, times (N - 1)/N = 3/4: A^2 = 228/33. All values tied: A^2 = 0. */
+ * its n_i = 2, times (N - 1)/N^2 = 3/16: A^2 = 57/33 (near the no-ties form's eq. 3,
+ * 5/3, as it should be: ~1 is the null's mean for two samples). All values tied: 0. */
 static void check_anderson_darling(void)
 {
   double z[] = {1, 2, 3, 4};
   unsigned char lab[] = {0, 0, 1, 1};
-  CHECK(near(acc_ad2(z, lab, 4), 228.0 / 33, 1e-13), "A2 of {1,2} vs {3,4} = 228/33 (%.6f)",
+  CHECK(near(acc_ad2(z, lab, 4), 57.0 / 33, 1e-13), "A2 of {1,2} vs {3,4} = 57/33 (%.6f)",
         acc_ad2(z, lab, 4));
   double t[] = {5, 5, 5, 5, 5};
   unsigned char tl[] = {0, 1, 0, 1, 1};
@@ -45,7 +46,8 @@ static double normal(void) { return sqrt(-2 * log(1 - uniform())) * cos(2 * M_PI
  * (C(40, 20) ~ 1.4e11: random relabellings) disjoint: none of 999 draws reaches it,
  * p = 1/1000. Under the null (6 vs 6 normals, 2000 trials) the share with p <= 0.05 is at
  * most 0.05 (46 of 924 relabellings: 0.0498), so the count is Binomial(2000, 0.0498):
- * mean 99.6, sd 9.7, inside [70, 130] (3 sd) unless the test is miscalibrated. */
+ * mean 99.6, sd 9.7, inside [70, 130] (3 sd) unless the test is miscalibrated; the
+ * statistic's own null mean is k - 1 = 1. */
 static void check_permutation(void)
 {
   double v[40];
@@ -65,11 +67,17 @@ static void check_permutation(void)
   acc_perm r2 = acc_perm_ad(v, u, 40, 40, 20, 999, 7);
   CHECK(r2.p == r.p && r2.stat == r.stat, "seeded: the same p twice");
   int hits = 0;
+  double mean = 0;
   for (int t = 0; t < 2000; t++) {
     for (int i = 0; i < 12; i++) v[i] = normal(), u[i] = i;
-    hits += acc_perm_ad(v, u, 12, 12, 6, 999, 0).p <= 0.05;
+    acc_perm q = acc_perm_ad(v, u, 12, 12, 6, 999, 0);
+    hits += q.p <= 0.05;
+    mean += q.stat / 2000;
   }
   CHECK(hits >= 70 && hits <= 130, "null calibration: %d of 2000 at p <= 0.05 (band 70-130)", hits);
+  /* E[A2] = k - 1 = 1 under the null (Scholz & Stephens 1987, section 2); its sd ~0.7, so
+   * the mean of 2000 has se 0.016: inside 1 +- 0.064 (4 se) */
+  CHECK(fabs(mean - 1) <= 0.064, "null mean of A2 %.4f (k - 1 = 1, +- 4 se)", mean);
 }
 
 /* Holm at 0.05 over p = {0.01, 0.04, 0.03, 0.005}: 0.005 <= 0.05/4, 0.01 <= 0.05/3, then

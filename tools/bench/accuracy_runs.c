@@ -128,6 +128,20 @@ static void store(const acc_bench *b, const task *t, const acc_run *r)
   cJSON_Delete(c);
 }
 
+/* Two job texts ask for the same run: equal but for output.dir (where the run directory
+ * goes) and the id (which hashes it), so that runs kept in git (tools/bench/accuracy-runs)
+ * count in any checkout. */
+static int same_run(const char *a, const char *b)
+{
+  cJSON *x = cJSON_Parse(a), *y = cJSON_Parse(b);
+  cJSON_DeleteItemFromObject(x, "output"), cJSON_DeleteItemFromObject(x, "id");
+  cJSON_DeleteItemFromObject(y, "output"), cJSON_DeleteItemFromObject(y, "id");
+  int same = x && y && cJSON_Compare(x, y, 1);
+  cJSON_Delete(x);
+  cJSON_Delete(y);
+  return same;
+}
+
 /* A cached result of this job text from this worker version; failures are run again. */
 static int cached(const acc_bench *b, const task *t, acc_run *r)
 {
@@ -136,7 +150,7 @@ static int cached(const acc_bench *b, const task *t, acc_run *r)
   free(s);
   const cJSON *job = cJSON_GetObjectItem(c, "job"), *ver = cJSON_GetObjectItem(c, "version"),
               *res = cJSON_GetObjectItem(c, "result"), *cpu = cJSON_GetObjectItem(c, "cpu");
-  int hit = cJSON_IsString(job) && !strcmp(job->valuestring, t->text) && cJSON_IsString(ver) &&
+  int hit = cJSON_IsString(job) && same_run(job->valuestring, t->text) && cJSON_IsString(ver) &&
             !strcmp(ver->valuestring, b->version) && cJSON_IsTrue(cJSON_GetObjectItem(c, "ok")) &&
             cJSON_IsObject(res) && cJSON_IsNumber(cpu);
   if (hit) {

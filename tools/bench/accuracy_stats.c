@@ -133,7 +133,7 @@ double acc_ad2(const double *z, const unsigned char *lab, int N)
     }
     M[0] += f[0], M[1] += f[1], B += h, i = j;
   }
-  return (N - 1.0) / N * (s[0] / n[0] + s[1] / n[1]);
+  return (N - 1.0) / ((double)N * N) * (s[0] / n[0] + s[1] / n[1]);
 }
 
 /* splitmix64 (Steele, Lea & Flood 2014): a seeded, platform-independent stream */
