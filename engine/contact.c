@@ -26,6 +26,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include "sim_internal.h"
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 enum { CHUNK = 256 };
 
@@ -304,19 +307,37 @@ typedef struct row_acc {
   double fx, fy, fz, tx, ty, tz;
 } row_acc;
 
-static void row_flush(eng_particles *p, row_acc *r)
+/* Adds the row sum to particle i, or, for a boundary particle (bnd, see the threads
+ * section), keeps it in rsum for the gather that runs after the other threads' pairs. */
+static inline __attribute__((always_inline)) void row_flush(eng_sim *sim, const uint8_t *bnd,
+                                                            row_acc *r)
 {
   if (!r->open) return;
-  p->fx[r->i] += r->fx;
-  p->fy[r->i] += r->fy;
-  p->fz[r->i] += r->fz;
-  p->tx[r->i] += r->tx;
-  p->ty[r->i] += r->ty;
-  p->tz[r->i] += r->tz;
+  eng_particles *p = &sim->p;
+  if (bnd && bnd[r->i]) {
+    double *s = sim->rsum + 6 * (size_t)r->i;
+    s[0] = r->fx;
+    s[1] = r->fy;
+    s[2] = r->fz;
+    s[3] = r->tx;
+    s[4] = r->ty;
+    s[5] = r->tz;
+  } else {
+    p->fx[r->i] += r->fx;
+    p->fy[r->i] += r->fy;
+    p->fz[r->i] += r->fz;
+    p->tx[r->i] += r->tx;
+    p->ty[r->i] += r->ty;
+    p->tz[r->i] += r->tz;
+  }
   r->open = 0;
 }
 
-static void scatter(eng_sim *sim, size_t k0, size_t m, const chunk_out *o, double *acc, row_acc *r)
+/* Adds chunk k0..k0+m-1 to the particles in list order; a boundary j's share is left to
+ * the gather (bnd NULL: none). */
+static inline __attribute__((always_inline)) void scatter(eng_sim *sim, const uint8_t *bnd,
+                                                          size_t k0, size_t m, const chunk_out *o,
+                                                          double *acc, row_acc *r)
 {
   double maxov = acc[0], nwarn = acc[1], ncont = acc[2];
   eng_particles *p = &sim->p;
@@ -334,7 +355,7 @@ static void scatter(eng_sim *sim, size_t k0, size_t m, const chunk_out *o, doubl
     size_t q = idx[t];
     uint32_t i = I[q], j = J[q];
     if (!r->open || i != r->i) {
-      row_flush(p, r);
+      row_flush(sim, bnd, r);
       *r = (row_acc){i, 1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     }
     r->fx += o->fx[q];
@@ -343,12 +364,14 @@ static void scatter(eng_sim *sim, size_t k0, size_t m, const chunk_out *o, doubl
     r->tx += o->px[q];
     r->ty += o->py[q];
     r->tz += o->pz[q];
-    p->fx[j] -= o->fx[q];
-    p->fy[j] -= o->fy[q];
-    p->fz[j] -= o->fz[q];
-    p->tx[j] += o->qx[q];
-    p->ty[j] += o->qy[q];
-    p->tz[j] += o->qz[q];
+    if (!(bnd && bnd[j])) {
+      p->fx[j] -= o->fx[q];
+      p->fy[j] -= o->fy[q];
+      p->fz[j] -= o->fz[q];
+      p->tx[j] += o->qx[q];
+      p->ty[j] += o->qy[q];
+      p->tz[j] += o->qz[q];
+    }
     double ov = o->ov[q];
     maxov = ov > maxov ? ov : maxov;
     nwarn += ov > 0.03;
@@ -695,73 +718,128 @@ static inline void external_one(eng_sim *sim, size_t i)
   p->tz[i] = 0.0;
 }
 
-static void external_forces(eng_sim *sim)
-{
-  for (size_t i = 0; i < sim->p.n; i++) external_one(sim, i);
-}
-
-/* ---- threads -------------------------------------------------------------------------
- * The serial sum above adds, to each particle x, the external force, then the share of
- * every pair (a, x) (a < x: all in rows before x's, in list order), then the sum of its
- * own row (flushed before any later pair). The threaded sum keeps every pair's outputs
- * and gathers them per particle in exactly that order: the same bits for any thread
- * count. */
-enum { PO_FX, PO_FY, PO_FZ, PO_PX, PO_PY, PO_PZ, PO_QX, PO_QY, PO_QZ, PO_OV, PO_COUNT };
+/* ---- the sum over threads ------------------------------------------------------------
+ * The serial sum adds, to each particle x, the external force, then the share of every
+ * pair (a, x) (a < x: all in rows before x's, in list order), then the sum of its own
+ * row. Thread t takes the rows of particles part[t] .. part[t+1] - 1 (about equal pair
+ * counts) and runs exactly that serial sum over them: its own particles get their
+ * external force, then its chunks in list order. A particle x whose pairs all lie in
+ * its own thread's rows therefore gets the serial sum's operations in the serial order.
+ * The others, the boundary particles (some pair (a, x) in another thread's rows: a
+ * surface of the particle range along the space-filling curve), are deferred: the pairs
+ * naming one as j keep their outputs in po, its row sum is kept in rsum, and after a
+ * barrier its owner adds them in the serial order (external force, the pairs (a, x) in
+ * list order, its row sum). The same bits for any thread count and one barrier per
+ * evaluation; one thread runs the serial sum directly (no lists). */
+enum { PO_FX, PO_FY, PO_FZ, PO_QX, PO_QY, PO_QZ, PO_COUNT };
 
 void eng_contact_free(eng_sim *sim)
 {
-  free(sim->po);
-  free(sim->rstart);
-  free(sim->jstart);
-  free(sim->jidx);
-  sim->po = NULL;
-  sim->rstart = sim->jstart = sim->jidx = NULL;
-  sim->po_cap = 0;
+  void **a[] = {(void **)&sim->rstart, (void **)&sim->bnd,   (void **)&sim->rsum,
+                (void **)&sim->bstart, (void **)&sim->blist, (void **)&sim->bpair,
+                (void **)&sim->bslot,  (void **)&sim->po};
+  for (size_t k = 0; k < sizeof a / sizeof a[0]; k++) {
+    free(*a[k]);
+    *a[k] = NULL;
+  }
+  sim->tl_ncap = sim->tl_pcap = 0;
   sim->tl_rebuilds = -1;
 }
 
-/* The row starts and the pairs of each j of the current list (a counting sort by j that
- * keeps the list order within each j); -1 when out of memory. */
-static int thread_lists(eng_sim *sim)
+static int grow(void **a, size_t n, size_t size)
 {
-  const eng_pairs *pr = &sim->pairs;
-  size_t n = sim->p.n, np = pr->n;
-  if (sim->tl_rebuilds == sim->n_rebuilds && sim->tl_n == np) return 0;
-  if (!sim->rstart) {
-    sim->rstart = malloc((n + 1) * sizeof *sim->rstart);
-    sim->jstart = malloc((n + 2) * sizeof *sim->jstart);
-    if (!sim->rstart || !sim->jstart) return -1;
-  }
-  if (sim->po_cap < pr->cap) {
-    free(sim->po);
-    free(sim->jidx);
-    sim->po = malloc(PO_COUNT * pr->cap * sizeof *sim->po);
-    sim->jidx = malloc(pr->cap * sizeof *sim->jidx);
-    sim->po_cap = sim->po && sim->jidx ? pr->cap : 0;
-    if (!sim->po_cap) return -1;
-  }
-  uint32_t *rs = sim->rstart, *js = sim->jstart;
-  memset(rs, 0, (n + 1) * sizeof *rs);
-  memset(js, 0, (n + 2) * sizeof *js);
-  for (size_t k = 0; k < np; k++) {
-    rs[pr->i[k] + 1]++;
-    js[pr->j[k] + 2]++;
-  }
-  for (size_t i = 0; i < n; i++) {
-    rs[i + 1] += rs[i];
-    js[i + 2] += js[i + 1];
-  }
-  for (size_t k = 0; k < np; k++) sim->jidx[js[pr->j[k] + 1]++] = (uint32_t)k;
-  /* js[x + 1] is now the end of x's pairs, js[x] their start */
-  sim->tl_rebuilds = sim->n_rebuilds;
-  sim->tl_n = np;
+  void *v = realloc(*a, n * size);
+  if (!v) return -1;
+  *a = v;
   return 0;
 }
 
-/* One chunk's kernels, its outputs kept in sim->po (+0 for the pairs not touching). */
-static void chunk_threaded(eng_sim *sim, const kparams *kp, int simd, size_t k0, chunk_out *o)
+static int sum_reserve(eng_sim *sim, size_t n, size_t pcap)
 {
-  size_t np = sim->pairs.n, m = np - k0 < CHUNK ? np - k0 : CHUNK;
+  if (sim->tl_ncap < n) {
+    sim->tl_ncap = 0;
+    if (grow((void **)&sim->rstart, n + 1, sizeof *sim->rstart) ||
+        grow((void **)&sim->bnd, n, sizeof *sim->bnd) ||
+        grow((void **)&sim->rsum, 6 * n, sizeof *sim->rsum) ||
+        grow((void **)&sim->bstart, n + 2, sizeof *sim->bstart) ||
+        grow((void **)&sim->blist, n, sizeof *sim->blist))
+      return -1;
+    sim->tl_ncap = n;
+  }
+  if (sim->tl_pcap < pcap) {
+    sim->tl_pcap = 0;
+    if (grow((void **)&sim->bpair, pcap, sizeof *sim->bpair) ||
+        grow((void **)&sim->bslot, pcap, sizeof *sim->bslot) ||
+        grow((void **)&sim->po, PO_COUNT * pcap, sizeof *sim->po))
+      return -1;
+    sim->tl_pcap = pcap;
+  }
+  return 0;
+}
+
+/* The threads' row ranges, the boundary particles and their pairs for the current list
+ * (rebuilt when the list or the thread count changed); -1 when out of memory. */
+static int sum_lists(eng_sim *sim)
+{
+  const eng_pairs *pr = &sim->pairs;
+  const size_t n = sim->p.n, np = pr->n;
+  const int T = sim->nthreads;
+  if (sim->tl_rebuilds == sim->n_rebuilds && sim->tl_n == np && sim->tl_nn == n &&
+      sim->tl_threads == T)
+    return 0;
+  if (sum_reserve(sim, n, pr->cap ? pr->cap : 1)) return -1;
+  uint32_t *rs = sim->rstart;
+  memset(rs, 0, (n + 1) * sizeof *rs);
+  for (size_t k = 0; k < np; k++) rs[pr->i[k] + 1]++;
+  for (size_t i = 0; i < n; i++) rs[i + 1] += rs[i];
+  /* part[t]: the first particle whose row starts at or after t np / T */
+  size_t x = 0;
+  for (int t = 0; t < T; t++) {
+    size_t want = np * (size_t)t / (size_t)T;
+    while (x < n && rs[x] < want) x++;
+    sim->part[t] = (uint32_t)x;
+  }
+  sim->part[T] = (uint32_t)n;
+  /* boundary: named as j by a pair of another thread's rows (rows of a < x come first) */
+  uint8_t *bnd = sim->bnd;
+  memset(bnd, 0, n);
+  for (int t = 0; t + 1 < T; t++)
+    for (size_t k = rs[sim->part[t]]; k < rs[sim->part[t + 1]]; k++)
+      bnd[pr->j[k]] |= pr->j[k] >= sim->part[t + 1];
+  size_t nbp = 0, nb = 0;
+  uint32_t *bs = sim->bstart;
+  memset(bs, 0, (n + 2) * sizeof *bs);
+  for (size_t k = 0; k < np; k++)
+    if (bnd[pr->j[k]]) {
+      sim->bpair[nbp++] = (uint32_t)k;
+      bs[pr->j[k] + 2]++;
+    }
+  for (size_t i = 0; i < n; i++) bs[i + 2] += bs[i + 1];
+  for (size_t s = 0; s < nbp; s++) sim->bslot[bs[pr->j[sim->bpair[s]] + 1]++] = (uint32_t)s;
+  /* bs[x] .. bs[x + 1] are now x's slots, in list order */
+  for (size_t i = 0; i < n; i++)
+    if (bnd[i]) sim->blist[nb++] = (uint32_t)i;
+  size_t s = 0, b = 0;
+  for (int t = 0; t <= T; t++) {
+    uint32_t k0 = t < T ? rs[sim->part[t]] : (uint32_t)np;
+    while (s < nbp && sim->bpair[s] < k0) s++;
+    while (b < nb && sim->blist[b] < sim->part[t]) b++;
+    sim->bpfirst[t] = (uint32_t)s;
+    sim->bfirst[t] = (uint32_t)b;
+  }
+  sim->nbp = nbp;
+  sim->tl_rebuilds = sim->n_rebuilds;
+  sim->tl_n = np;
+  sim->tl_nn = n;
+  sim->tl_threads = T;
+  return 0;
+}
+
+/* The kernels of pairs k0 .. k0 + m - 1 into o (the rest of a chunk after the SIMD kernel,
+ * < 8 pairs, in the scalar one). */
+static void chunk_kernel(const eng_sim *sim, const kparams *kp, int simd, size_t k0, size_t m,
+                         chunk_out *o)
+{
   (void)simd;
 #ifdef ENG_AVX512_KERNEL
   size_t q0 = simd ? kernel_avx512(sim, kp, k0, m, o) : 0;
@@ -769,85 +847,91 @@ static void chunk_threaded(eng_sim *sim, const kparams *kp, int simd, size_t k0,
   size_t q0 = 0;
 #endif
   kernel(sim, kp, k0, q0, m, o);
-  /* one record of PO_COUNT doubles per pair: the gather reads a pair from two lines */
-  for (size_t q = 0; q < m; q++) {
-    double *r = sim->po + (k0 + q) * PO_COUNT;
-    r[PO_OV] = o->ov[q];
-    r[PO_FX] = o->fx[q];
-    r[PO_FY] = o->fy[q];
-    r[PO_FZ] = o->fz[q];
-    r[PO_PX] = o->px[q];
-    r[PO_PY] = o->py[q];
-    r[PO_PZ] = o->pz[q];
-    r[PO_QX] = o->qx[q];
-    r[PO_QY] = o->qy[q];
-    r[PO_QZ] = o->qz[q];
-  }
 }
 
-/* Particle x's sum, in the order of the header above; its overlap statistics added. */
-static void gather_one(eng_sim *sim, size_t x, double *maxov, long *nwarn, long *ncont)
+/* Thread t's part of the sum: its particles' external forces, then its rows' chunks in
+ * list order; the boundary pairs' outputs into po. acc: max overlap, warnings, contacts. */
+static void sum_rows(eng_sim *sim, const kparams *kp, int simd, int t, double acc[3])
+{
+  const uint32_t x0 = sim->part[t], x1 = sim->part[t + 1];
+  const size_t kb = sim->rstart[x0], k1 = sim->rstart[x1];
+  for (size_t x = x0; x < x1; x++) external_one(sim, x);
+  for (uint32_t b = sim->bfirst[t]; b < sim->bfirst[t + 1]; b++)
+    memset(sim->rsum + 6 * (size_t)sim->blist[b], 0, 6 * sizeof(double));
+  const uint32_t *bp = sim->bpair;
+  size_t s = sim->bpfirst[t], s1 = sim->bpfirst[t + 1];
+  chunk_out o;
+  row_acc row = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (size_t k0 = kb; k0 < k1; k0 += CHUNK) {
+    size_t m = k1 - k0 < CHUNK ? k1 - k0 : CHUNK;
+    chunk_kernel(sim, kp, simd, k0, m, &o);
+    for (; s < s1 && bp[s] < k0 + m; s++) {
+      size_t q = bp[s] - k0;
+      double *r = sim->po + s * PO_COUNT;
+      r[PO_FX] = o.fx[q];
+      r[PO_FY] = o.fy[q];
+      r[PO_FZ] = o.fz[q];
+      r[PO_QX] = o.qx[q];
+      r[PO_QY] = o.qy[q];
+      r[PO_QZ] = o.qz[q];
+    }
+    scatter(sim, sim->bnd, k0, m, &o, acc, &row);
+  }
+  row_flush(sim, sim->bnd, &row);
+}
+
+/* Thread t's boundary particles, after every thread's rows: the pairs naming each as j in
+ * list order, then its row sum. */
+static void sum_boundary(eng_sim *sim, int t)
 {
   eng_particles *p = &sim->p;
-  const uint32_t *rs = sim->rstart, *js = sim->jstart, *jx = sim->jidx;
-  double f[6] = {p->fx[x], p->fy[x], p->fz[x], p->tx[x], p->ty[x], p->tz[x]};
-  /* no branch on touching: a pair not touching holds +0, and adding +0 changes no bit
-   * here (neither f, which starts from the external force's +0 or non-zero, nor a row
-   * sum starting at +0 can be -0: see scatter) */
-  for (uint32_t t = js[x]; t < js[x + 1]; t++) {
-    const double *po = sim->po + (size_t)jx[t] * PO_COUNT;
-    for (int c = 0; c < 3; c++) f[c] -= po[PO_FX + c];
-    for (int c = 0; c < 3; c++) f[3 + c] += po[PO_QX + c];
+  const uint32_t *bs = sim->bstart, *sl = sim->bslot;
+  for (uint32_t b = sim->bfirst[t]; b < sim->bfirst[t + 1]; b++) {
+    uint32_t x = sim->blist[b];
+    double f[6] = {p->fx[x], p->fy[x], p->fz[x], p->tx[x], p->ty[x], p->tz[x]};
+    for (uint32_t u = bs[x]; u < bs[x + 1]; u++) {
+      const double *po = sim->po + (size_t)sl[u] * PO_COUNT;
+      for (int c = 0; c < 3; c++) f[c] -= po[PO_FX + c];
+      for (int c = 0; c < 3; c++) f[3 + c] += po[PO_QX + c];
+    }
+    const double *r = sim->rsum + 6 * (size_t)x;
+    for (int c = 0; c < 6; c++) f[c] += r[c];
+    p->fx[x] = f[0];
+    p->fy[x] = f[1];
+    p->fz[x] = f[2];
+    p->tx[x] = f[3];
+    p->ty[x] = f[4];
+    p->tz[x] = f[5];
   }
-  double r[6] = {0, 0, 0, 0, 0, 0};
-  for (uint32_t k = rs[x]; k < rs[x + 1]; k++) {
-    const double *po = sim->po + (size_t)k * PO_COUNT;
-    double o = po[PO_OV];
-    for (int c = 0; c < 3; c++) r[c] += po[PO_FX + c];
-    for (int c = 0; c < 3; c++) r[3 + c] += po[PO_PX + c];
-    *maxov = o > *maxov ? o : *maxov;
-    *nwarn += o > 0.03;
-    *ncont += o >= 0;
-  }
-  for (int c = 0; c < 6; c++) f[c] += r[c];
-  p->fx[x] = f[0];
-  p->fy[x] = f[1];
-  p->fz[x] = f[2];
-  p->tx[x] = f[3];
-  p->ty[x] = f[4];
-  p->tz[x] = f[5];
 }
 
-/* The whole threaded sum in one parallel region: external forces and kernels (no order
- * between them), then, after the barrier, the gather. */
-static void forces_threaded(eng_sim *sim, const kparams *kp, int simd, double acc[3])
+/* Every thread's rows, a barrier, every thread's boundary particles; a team smaller than
+ * the partition (a thread limit) takes several parts each, the same bits. */
+static void sum_threads(eng_sim *sim, const kparams *kp, int simd, double acc[3])
 {
-  const long nchunk = (long)((sim->pairs.n + CHUNK - 1) / CHUNK), n = (long)sim->p.n;
-  const int nthr = sim->nthreads;
-  double maxov = 0;
-  long nwarn = 0, ncont = 0;
-  (void)nthr;
+  const int T = sim->nthreads;
+  double part_acc[ENG_MAX_THREADS][3];
+  for (int t = 0; t < T; t++) part_acc[t][0] = part_acc[t][1] = part_acc[t][2] = 0;
 #ifdef _OPENMP
-#pragma omp parallel num_threads(nthr)
+#pragma omp parallel num_threads(T) if (T > 1)
 #endif
   {
-    chunk_out o;
 #ifdef _OPENMP
-#pragma omp for schedule(static) nowait
+    int me = omp_get_thread_num(), nt = omp_get_num_threads();
+#else
+    int me = 0, nt = 1;
 #endif
-    for (long i = 0; i < n; i++) external_one(sim, (size_t)i);
+    for (int t = me; t < T; t += nt) sum_rows(sim, kp, simd, t, part_acc[t]);
 #ifdef _OPENMP
-#pragma omp for schedule(static)
+#pragma omp barrier
 #endif
-    for (long c = 0; c < nchunk; c++) chunk_threaded(sim, kp, simd, (size_t)c * CHUNK, &o);
-#ifdef _OPENMP
-#pragma omp for schedule(static) reduction(max : maxov) reduction(+ : nwarn, ncont)
-#endif
-    for (long x = 0; x < n; x++) gather_one(sim, (size_t)x, &maxov, &nwarn, &ncont);
+    for (int t = me; t < T; t += nt) sum_boundary(sim, t);
   }
-  acc[0] = maxov;
-  acc[1] = (double)nwarn;
-  acc[2] = (double)ncont;
+  for (int t = 0; t < T; t++) {
+    acc[0] = part_acc[t][0] > acc[0] ? part_acc[t][0] : acc[0];
+    acc[1] += part_acc[t][1];
+    acc[2] += part_acc[t][2];
+  }
 }
 
 void eng_contact_forces(eng_sim *sim)
@@ -864,29 +948,22 @@ void eng_contact_forces(eng_sim *sim)
                 sim->cs_coef,
                 mt->k_s > 0 ? 1.0 / mt->k_s : 0.0,
                 mt->k_n > 0 ? 1.0 / mt->k_n : 0.0};
-  chunk_out o;
   double acc[3] = {0, 0, 0};
-  row_acc row = {0, 0, 0, 0, 0, 0, 0, 0};
-  size_t np = sim->pairs.n;
   int simd = sim->simd && sim->p.n < ((size_t)1 << 27); /* int32 index view */
-  (void)simd;
-  if (sim->nthreads > 1 && thread_lists(sim) == 0) {
-    forces_threaded(sim, &kp, simd, acc);
-    np = 0; /* done: the serial loop below does nothing */
-  } else {
-    external_forces(sim);
+  if (sim->nthreads > 1 && sum_lists(sim) == 0) {
+    sum_threads(sim, &kp, simd, acc);
+  } else { /* one thread (or no memory for the thread lists): the serial sum itself */
+    chunk_out o;
+    row_acc row = {0, 0, 0, 0, 0, 0, 0, 0};
+    size_t np = sim->pairs.n;
+    for (size_t i = 0; i < sim->p.n; i++) external_one(sim, i);
+    for (size_t k0 = 0; k0 < np; k0 += CHUNK) {
+      size_t m = np - k0 < CHUNK ? np - k0 : CHUNK;
+      chunk_kernel(sim, &kp, simd, k0, m, &o);
+      scatter(sim, NULL, k0, m, &o, acc, &row);
+    }
+    row_flush(sim, NULL, &row);
   }
-  for (size_t k0 = 0; k0 < np; k0 += CHUNK) {
-    size_t m = np - k0 < CHUNK ? np - k0 : CHUNK;
-#ifdef ENG_AVX512_KERNEL
-    size_t q0 = simd ? kernel_avx512(sim, &kp, k0, m, &o) : 0;
-#else
-    size_t q0 = 0;
-#endif
-    kernel(sim, &kp, k0, q0, m, &o); /* the rest of the chunk (< 8 with SIMD) */
-    scatter(sim, k0, m, &o, acc, &row);
-  }
-  row_flush(&sim->p, &row);
   sim->last_max_ov = acc[0];
   if (acc[0] > sim->max_ov) sim->max_ov = acc[0];
   sim->n_warn += (long)acc[1];

@@ -33,24 +33,47 @@ void eng_history_copy(const eng_pairs *old, size_t ko, eng_pairs *nw, size_t kn,
     nw->h[c][kn] = c == ENG_H_TT ? old->h[c][ko] : sg * old->h[c][ko];
 }
 
-void eng_history_carry(const eng_pairs *old, eng_pairs *nw, const uint32_t *iperm)
+/* The first pair of the sorted list not before (a, b). */
+static size_t lower_bound(const eng_pairs *pr, uint32_t a, uint32_t b)
 {
-  if (!iperm) { /* same order: both lists sorted by (i, j), merge */
-    size_t kn = 0;
-    for (size_t ko = 0; ko < old->n; ko++) {
-      if (!live(old, ko)) continue;
-      uint32_t a = old->i[ko], b = old->j[ko];
-      while (kn < nw->n && (nw->i[kn] < a || (nw->i[kn] == a && nw->j[kn] < b))) kn++;
-      if (kn < nw->n && nw->i[kn] == a && nw->j[kn] == b) eng_history_copy(old, ko, nw, kn, 0);
-    }
-    return;
+  size_t lo = 0, hi = pr->n;
+  while (lo < hi) {
+    size_t mid = lo + (hi - lo) / 2;
+    if (pr->i[mid] < a || (pr->i[mid] == a && pr->j[mid] < b))
+      lo = mid + 1;
+    else
+      hi = mid;
   }
-  /* re-sorted: look every live pair up in the new list (a few per particle, log n) */
-  for (size_t ko = 0; ko < old->n; ko++) {
-    if (!live(old, ko)) continue;
-    uint32_t a = iperm[old->i[ko]], b = iperm[old->j[ko]];
-    int swap = a > b;
-    long kn = swap ? eng_pairs_find(nw, b, a) : eng_pairs_find(nw, a, b);
-    if (kn >= 0) eng_history_copy(old, ko, nw, (size_t)kn, swap);
+  return lo;
+}
+
+/* Each old pair's history goes to its own new pair, so the old list splits over the
+ * threads (contiguous ranges) with no order between them. */
+void eng_history_carry(const eng_pairs *old, eng_pairs *nw, const uint32_t *iperm, int nthreads)
+{
+  const int T = nthreads > 1 ? nthreads : 1;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) num_threads(T) if (T > 1)
+#endif
+  for (int t = 0; t < T; t++) {
+    size_t k0 = old->n * (size_t)t / (size_t)T, k1 = old->n * (size_t)(t + 1) / (size_t)T;
+    if (!iperm) { /* same order: both lists sorted by (i, j), merge */
+      size_t kn = k0 < k1 ? lower_bound(nw, old->i[k0], old->j[k0]) : 0;
+      for (size_t ko = k0; ko < k1; ko++) {
+        if (!live(old, ko)) continue;
+        uint32_t a = old->i[ko], b = old->j[ko];
+        while (kn < nw->n && (nw->i[kn] < a || (nw->i[kn] == a && nw->j[kn] < b))) kn++;
+        if (kn < nw->n && nw->i[kn] == a && nw->j[kn] == b) eng_history_copy(old, ko, nw, kn, 0);
+      }
+      continue;
+    }
+    /* re-sorted: look every live pair up in the new list (a few per particle, log n) */
+    for (size_t ko = k0; ko < k1; ko++) {
+      if (!live(old, ko)) continue;
+      uint32_t a = iperm[old->i[ko]], b = iperm[old->j[ko]];
+      int swap = a > b;
+      long kn = swap ? eng_pairs_find(nw, b, a) : eng_pairs_find(nw, a, b);
+      if (kn >= 0) eng_history_copy(old, ko, nw, (size_t)kn, swap);
+    }
   }
 }

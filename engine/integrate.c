@@ -26,9 +26,10 @@ eng_status eng_sim_rebuild(eng_sim *sim, int resort)
   eng_pairs tmp = sim->pairs_old;
   sim->pairs_old = sim->pairs;
   sim->pairs = tmp;
-  eng_status st = eng_neighbors_build(&sim->grid, &sim->pairs, &sim->p, sim->skin, sim->smax);
+  eng_status st = eng_neighbors_build(&sim->grid, &sim->pairs, &sim->p, sim->skin, sim->smax,
+                                       sim->nthreads);
   if (st) return st;
-  eng_history_carry(&sim->pairs_old, &sim->pairs, resort ? sim->iperm : NULL);
+  eng_history_carry(&sim->pairs_old, &sim->pairs, resort ? sim->iperm : NULL, sim->nthreads);
   memcpy(sim->x0, sim->p.x, sim->p.n * sizeof(double));
   memcpy(sim->y0, sim->p.y, sim->p.n * sizeof(double));
   memcpy(sim->z0, sim->p.z, sim->p.n * sizeof(double));
@@ -49,64 +50,10 @@ eng_status eng_slow_eval(eng_sim *sim, char *err, size_t errlen)
   return eng_slow_accel(sim->slow, &sim->p, sim->t, sim->asx, sim->asy, sim->asz, err, errlen);
 }
 
-/* v += (h/2)(a_fast + kslow a_slow), spins with torque / (0.4 m s^2); kslow = K when a
- * K-block opens or closes, else 0 (the slow term is then left out, not multiplied). With
- * kslow = 1 the sum is exactly a_fast + a_slow: plain leapfrog bit for bit. */
-static void kick(eng_sim *sim, double kslow)
-{
-  eng_particles *p = &sim->p;
-  const double hh = 0.5 * sim->cfg.h;
-  const double *restrict im = sim->im, *restrict iI = sim->iI, *restrict mob = sim->mob;
-  size_t n = p->n;
-  const int nthr = sim->nthreads;
-  (void)nthr;
-  if (kslow != 0) {
-    ENG_PFOR
-    for (size_t i = 0; i < n; i++) {
-      p->vx[i] += mob[i] * (hh * (p->fx[i] * im[i] + kslow * sim->asx[i]));
-      p->vy[i] += mob[i] * (hh * (p->fy[i] * im[i] + kslow * sim->asy[i]));
-      p->vz[i] += mob[i] * (hh * (p->fz[i] * im[i] + kslow * sim->asz[i]));
-    }
-  } else {
-    ENG_PFOR
-    for (size_t i = 0; i < n; i++) {
-      p->vx[i] += mob[i] * (hh * (p->fx[i] * im[i]));
-      p->vy[i] += mob[i] * (hh * (p->fy[i] * im[i]));
-      p->vz[i] += mob[i] * (hh * (p->fz[i] * im[i]));
-    }
-  }
-  ENG_PFOR
-  for (size_t i = 0; i < n; i++) {
-    p->wx[i] += hh * (p->tx[i] * iI[i]);
-    p->wy[i] += hh * (p->ty[i] * iI[i]);
-    p->wz[i] += hh * (p->tz[i] * iI[i]);
-  }
-}
-
-/* x += h v; returns the largest squared displacement since the last list build. */
-static double drift(eng_sim *sim)
-{
-  eng_particles *p = &sim->p;
-  const double h = sim->cfg.h;
-  double *restrict x = p->x, *restrict y = p->y, *restrict z = p->z;
-  const double *restrict vx = p->vx, *restrict vy = p->vy, *restrict vz = p->vz;
-  const double *restrict x0 = sim->x0, *restrict y0 = sim->y0, *restrict z0 = sim->z0;
-  double dmax = 0;
-  const int nthr = sim->nthreads;
-  (void)nthr;
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(nthr) if (nthr > 1) reduction(max : dmax)
-#endif
-  for (size_t i = 0; i < p->n; i++) {
-    x[i] += h * vx[i];
-    y[i] += h * vy[i];
-    z[i] += h * vz[i];
-    double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
-    double d2 = dx * dx + dy * dy + dz * dz;
-    dmax = d2 > dmax ? d2 : dmax;
-  }
-  return dmax;
-}
+/* The kick: v += (h/2)(a_fast + kslow a_slow), spins with torque / (0.4 m s^2); kslow = K
+ * when a K-block opens or closes, else 0 (the slow term is then left out, not
+ * multiplied). With kslow = 1 the sum is exactly a_fast + a_slow: plain leapfrog bit for
+ * bit. The drift: x += h v. Both in open_step and close_step below. */
 
 /* The contact kernel's particle records: position, radius, 1/m and the predicted
  * velocities for the dashpots and spring increments: the closing kick of this step
@@ -119,7 +66,13 @@ static double drift(eng_sim *sim)
  * every inner step (k = 1, before physics 4) the prediction was off by (h/2) a_slow inside
  * a block and by -(K - 1)(h/2) a_slow at its edge. first: no previous force (the initial
  * evaluation). */
-static void predict(eng_sim *sim, int first)
+#ifdef _OPENMP
+#define ENG_FOR_NOWAIT _Pragma("omp for schedule(static) nowait")
+#else
+#define ENG_FOR_NOWAIT
+#endif
+
+static inline void predict_loop(eng_sim *sim, int first, long step)
 {
   eng_particles *p = &sim->p;
   const double hh = first ? 0.0 : 0.5 * sim->cfg.h;
@@ -127,12 +80,11 @@ static void predict(eng_sim *sim, int first)
   /* the slow term the closing kick of this step adds (K a_slow at a K-block's edge, none
    * inside), so the prediction is the velocity the step ends with (physics version 4) */
   const long K = sim->cfg.grav_every;
-  const double hs = sim->slow_on && sim->step % K == 0 ? hh * (double)K : 0.0;
+  const double hs = sim->slow_on && step % K == 0 ? hh * (double)K : 0.0;
   const double *restrict asx = sim->asx, *restrict asy = sim->asy, *restrict asz = sim->asz;
-  const int nthr = sim->nthreads;
-  (void)nthr;
-  ENG_PFOR
-  for (size_t i = 0; i < p->n; i++) {
+  const size_t n = p->n;
+  ENG_FOR_NOWAIT
+  for (size_t i = 0; i < n; i++) {
     double *restrict r = sim->kr + i * ENG_KR;
     r[ENG_KR_X] = p->x[i];
     r[ENG_KR_Y] = p->y[i];
@@ -148,6 +100,16 @@ static void predict(eng_sim *sim, int first)
   }
 }
 
+static void predict(eng_sim *sim, int first)
+{
+  const int nthr = sim->nthreads;
+  (void)nthr;
+#ifdef _OPENMP
+#pragma omp parallel num_threads(nthr) if (nthr > 1)
+#endif
+  predict_loop(sim, first, sim->step);
+}
+
 void eng_sim_fast_forces(eng_sim *sim, int first)
 {
   double t0 = eng_now();
@@ -156,19 +118,113 @@ void eng_sim_fast_forces(eng_sim *sim, int first)
   sim->t_ct += eng_now() - t0;
 }
 
-/* The guard (docs/design.md section 7): only a final check per step in the hot path; the scan
- * that names the particle runs once, on failure. */
-static eng_status guard(eng_sim *sim, char *err, size_t errlen)
+/* One kick of every particle (the loop of the header above); inside a parallel region,
+ * its own share of the static schedule. */
+static inline void kick_loop(eng_sim *sim, double kslow)
+{
+  eng_particles *p = &sim->p;
+  const double hh = 0.5 * sim->cfg.h;
+  const double *restrict im = sim->im, *restrict iI = sim->iI, *restrict mob = sim->mob;
+  const double *restrict asx = sim->asx, *restrict asy = sim->asy, *restrict asz = sim->asz;
+  const size_t n = p->n;
+  if (kslow != 0) {
+    ENG_FOR_NOWAIT
+    for (size_t i = 0; i < n; i++) {
+      p->vx[i] += mob[i] * (hh * (p->fx[i] * im[i] + kslow * asx[i]));
+      p->vy[i] += mob[i] * (hh * (p->fy[i] * im[i] + kslow * asy[i]));
+      p->vz[i] += mob[i] * (hh * (p->fz[i] * im[i] + kslow * asz[i]));
+      p->wx[i] += hh * (p->tx[i] * iI[i]);
+      p->wy[i] += hh * (p->ty[i] * iI[i]);
+      p->wz[i] += hh * (p->tz[i] * iI[i]);
+    }
+  } else {
+    ENG_FOR_NOWAIT
+    for (size_t i = 0; i < n; i++) {
+      p->vx[i] += mob[i] * (hh * (p->fx[i] * im[i]));
+      p->vy[i] += mob[i] * (hh * (p->fy[i] * im[i]));
+      p->vz[i] += mob[i] * (hh * (p->fz[i] * im[i]));
+      p->wx[i] += hh * (p->tx[i] * iI[i]);
+      p->wy[i] += hh * (p->ty[i] * iI[i]);
+      p->wz[i] += hh * (p->tz[i] * iI[i]);
+    }
+  }
+}
+
+/* The opening half of a step in one parallel region without an inner barrier (fewer
+ * than the kick, drift and prediction as separate loops): kick, drift and the kernel's
+ * records for step count `next` (the one the step ends with). The loops share one static
+ * schedule, so each thread's particles are the same in all three (OpenMP's rule for
+ * static schedules of equal bounds): per particle the same operations in the same order
+ * as the separate loops, the same bits. Returns the largest squared displacement since
+ * the last list build. */
+static double open_step(eng_sim *sim, double kslow, long next)
+{
+  eng_particles *p = &sim->p;
+  const double h = sim->cfg.h;
+  double *restrict x = p->x, *restrict y = p->y, *restrict z = p->z;
+  const double *restrict vx = p->vx, *restrict vy = p->vy, *restrict vz = p->vz;
+  const double *restrict x0 = sim->x0, *restrict y0 = sim->y0, *restrict z0 = sim->z0;
+  const size_t n = p->n;
+  double dmax = 0;
+  const int nthr = sim->nthreads;
+  (void)nthr;
+#ifdef _OPENMP
+#pragma omp parallel num_threads(nthr) if (nthr > 1)
+#endif
+  {
+    kick_loop(sim, kslow);
+#ifdef _OPENMP
+#pragma omp for schedule(static) nowait reduction(max : dmax)
+#endif
+    for (size_t i = 0; i < n; i++) {
+      x[i] += h * vx[i];
+      y[i] += h * vy[i];
+      z[i] += h * vz[i];
+      double dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
+      double d2 = dx * dx + dy * dy + dz * dz;
+      dmax = d2 > dmax ? d2 : dmax;
+    }
+    predict_loop(sim, 0, next);
+  }
+  return dmax;
+}
+
+/* The closing kick and the guard's per-particle checks, one parallel region: *bad = 1 if
+ * some v^2 + w^2 (+ 0 x) is not finite, *vmax2 the largest v^2 (a flag and a maximum: the
+ * same for any thread count). */
+static void close_step(eng_sim *sim, double kslow, int *bad, double *vmax2)
 {
   const eng_particles *p = &sim->p;
-  double sum = 0, vmax2 = 0;
-  for (size_t i = 0; i < p->n; i++) {
-    double v2 = p->vx[i] * p->vx[i] + p->vy[i] * p->vy[i] + p->vz[i] * p->vz[i];
-    double w2 = p->wx[i] * p->wx[i] + p->wy[i] * p->wy[i] + p->wz[i] * p->wz[i];
-    sum += v2 + w2 + p->x[i] * 0.0;
-    vmax2 = v2 > vmax2 ? v2 : vmax2;
+  const size_t n = p->n;
+  int nf = 0;
+  double vm = 0;
+  const int nthr = sim->nthreads;
+  (void)nthr;
+#ifdef _OPENMP
+#pragma omp parallel num_threads(nthr) if (nthr > 1)
+#endif
+  {
+    kick_loop(sim, kslow);
+#ifdef _OPENMP
+#pragma omp for schedule(static) nowait reduction(max : vm) reduction(| : nf)
+#endif
+    for (size_t i = 0; i < n; i++) {
+      double v2 = p->vx[i] * p->vx[i] + p->vy[i] * p->vy[i] + p->vz[i] * p->vz[i];
+      double w2 = p->wx[i] * p->wx[i] + p->wy[i] * p->wy[i] + p->wz[i] * p->wz[i];
+      nf |= !isfinite(v2 + w2 + p->x[i] * 0.0);
+      vm = v2 > vm ? v2 : vm;
+    }
   }
-  if (!isfinite(sum)) {
+  *bad = nf;
+  *vmax2 = vm;
+}
+
+/* The guard (docs/design.md section 7): only a final check per step in the hot path (bad and
+ * vmax2 from close_step); the scan that names the particle runs once, on failure. */
+static eng_status guard(eng_sim *sim, int bad, double vmax2, char *err, size_t errlen)
+{
+  const eng_particles *p = &sim->p;
+  if (bad) {
     for (size_t i = 0; i < p->n; i++) {
       double v[9] = {p->x[i],  p->y[i],  p->z[i],  p->vx[i], p->vy[i],
                      p->vz[i], p->wx[i], p->wy[i], p->wz[i]};
@@ -224,21 +280,26 @@ static eng_status guard(eng_sim *sim, char *err, size_t errlen)
   return ENG_OK;
 }
 
-/* One step, r-RESPA with K = grav_every (see eng_sim.h). */
+/* One step, r-RESPA with K = grav_every (see eng_sim.h): the opening kick, drift and
+ * prediction in one pass, the list upkeep, the contact forces, the slow forces where a
+ * block closes, the closing kick with the guard's checks in one pass. */
 static eng_status step(eng_sim *sim, char *err, size_t errlen)
 {
   const long K = sim->cfg.grav_every;
   const double kslow = sim->slow_on ? (double)K : 0.0;
   double t0 = eng_now();
-  kick(sim, sim->step % K == 0 ? kslow : 0.0);
-  double disp2 = drift(sim);
+  double disp2 = open_step(sim, sim->step % K == 0 ? kslow : 0.0, sim->step + 1);
   sim->step++;
   sim->t = sim->t_base + (double)(sim->step - sim->step_base) * sim->cfg.h;
   sim->t_in += eng_now() - t0;
   int sync = sim->step % sim->sync == 0;
   double half = 0.5 * sim->skin;
   eng_status st = ENG_OK;
-  if (sync || sim->need_rebuild || disp2 > half * half) st = eng_sim_rebuild(sim, sync);
+  if (sync || sim->need_rebuild || disp2 > half * half) {
+    st = eng_sim_rebuild(sim, sync);
+    /* a re-sort moved the particles: their records again, in the new order */
+    if (st == ENG_OK && sync) predict(sim, 0);
+  }
   if (st) {
     if (err)
       snprintf(err, errlen, "step %ld: out of memory rebuilding the neighbour list", sim->step);
@@ -249,15 +310,19 @@ static eng_status step(eng_sim *sim, char *err, size_t errlen)
     sim->step_base = sim->step;
     if (sim->slow_on) eng_slow_invalidate(sim->slow);
   }
-  eng_sim_fast_forces(sim, 0);
+  t0 = eng_now();
+  eng_contact_forces(sim);
+  sim->t_ct += eng_now() - t0;
   t0 = eng_now();
   int closes = sim->step % K == 0;
   if (sim->slow_on && closes) {
     st = eng_slow_eval(sim, err, errlen);
     if (st) return st;
   }
-  kick(sim, closes ? kslow : 0.0);
-  st = guard(sim, err, errlen);
+  int bad;
+  double vmax2;
+  close_step(sim, closes ? kslow : 0.0, &bad, &vmax2);
+  st = guard(sim, bad, vmax2, err, errlen);
   sim->t_in += eng_now() - t0;
   return st;
 }

@@ -46,16 +46,20 @@ void eng_grid_free(eng_grid *g)
   free(g->ckey);
   free(g->slot);
   free(g->rowc);
-  free(g->ti);
-  free(g->tj);
+  for (int t = 0; t < ENG_MAX_THREADS; t++) {
+    free(g->buf[t].i);
+    free(g->buf[t].j);
+  }
   memset(g, 0, sizeof *g);
 }
 
 size_t eng_grid_bytes(const eng_grid *g)
 {
-  return g->ncap *
-             (3 * sizeof(int64_t) + 4 * sizeof(uint32_t) + 3 * sizeof(int64_t) + sizeof(uint32_t)) +
-         g->hcap * sizeof(int32_t) + 2 * g->tcap * sizeof(uint32_t);
+  size_t b = g->ncap * (3 * sizeof(int64_t) + 4 * sizeof(uint32_t) + 3 * sizeof(int64_t) +
+                        sizeof(uint32_t)) +
+             g->hcap * sizeof(int32_t);
+  for (int t = 0; t < ENG_MAX_THREADS; t++) b += 2 * g->buf[t].cap * sizeof(uint32_t);
+  return b;
 }
 
 static eng_status grid_reserve(eng_grid *g, size_t n)
@@ -115,21 +119,21 @@ static int64_t cell_of(double x, double inv)
   return (int64_t)q;
 }
 
-static eng_status push_pair(eng_grid *g, size_t *np, uint32_t i, uint32_t j)
+static eng_status push_pair(struct eng_pbuf *b, uint32_t i, uint32_t j)
 {
-  if (*np == g->tcap) {
-    size_t nc = g->tcap ? 2 * g->tcap : 1024;
-    uint32_t *a = realloc(g->ti, nc * sizeof *a);
+  if (b->n == b->cap) {
+    size_t nc = b->cap ? 2 * b->cap : 1024;
+    uint32_t *a = realloc(b->i, nc * sizeof *a);
     if (!a) return ENG_ERR_NOMEM;
-    g->ti = a;
-    uint32_t *b = realloc(g->tj, nc * sizeof *b);
-    if (!b) return ENG_ERR_NOMEM;
-    g->tj = b;
-    g->tcap = nc;
+    b->i = a;
+    uint32_t *c = realloc(b->j, nc * sizeof *c);
+    if (!c) return ENG_ERR_NOMEM;
+    b->j = c;
+    b->cap = nc;
   }
-  g->ti[*np] = i;
-  g->tj[*np] = j;
-  (*np)++;
+  b->i[b->n] = i;
+  b->j[b->n] = j;
+  b->n++;
   return ENG_OK;
 }
 
@@ -179,7 +183,8 @@ static size_t bin_particles(eng_grid *g, const eng_particles *p, double cell)
 
 /* Candidate pairs of cell c: inside the cell, and with the 13 neighbours of the forward
  * half shell (each neighbouring pair of cells is visited once); emitted as (min, max). */
-static eng_status cell_pairs(eng_grid *g, const eng_particles *p, size_t c, double skin, size_t *np)
+static eng_status cell_pairs(const eng_grid *g, const eng_particles *p, size_t c, double skin,
+                             struct eng_pbuf *buf)
 {
   static const int8_t off[14][3] = {{0, 0, 0},   {1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0},
                                     {-1, -1, 1}, {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1},
@@ -202,7 +207,7 @@ static eng_status cell_pairs(eng_grid *g, const eng_particles *p, size_t c, doub
         double rx = p->x[j] - xi, ry = p->y[j] - yi, rz = p->z[j] - zi;
         double cut = si + p->s[j];
         if (rx * rx + ry * ry + rz * rz < cut * cut) {
-          eng_status st = push_pair(g, np, i < j ? i : j, i < j ? j : i);
+          eng_status st = push_pair(buf, i < j ? i : j, i < j ? j : i);
           if (st) return st;
         }
       }
@@ -211,20 +216,25 @@ static eng_status cell_pairs(eng_grid *g, const eng_particles *p, size_t c, doub
   return ENG_OK;
 }
 
-/* Counting sort by i, insertion sort of each (short) row by j. */
-static eng_status sort_pairs(eng_grid *g, eng_pairs *pr, size_t n, size_t np)
+/* Counting sort by i (the threads' buffers in turn), insertion sort of each (short) row by
+ * j: pairs are unique, so the result does not depend on how they were split. */
+static eng_status sort_pairs(eng_grid *g, eng_pairs *pr, size_t n, int nbuf)
 {
+  size_t np = 0;
+  for (int t = 0; t < nbuf; t++) np += g->buf[t].n;
   eng_status st = eng_pairs_reserve(pr, np ? np : 1); /* never NULL arrays */
   if (st) return st;
   uint32_t *rc = g->rowc;
   memset(rc, 0, (n + 1) * sizeof *rc);
-  for (size_t k = 0; k < np; k++) rc[g->ti[k] + 1]++;
+  for (int t = 0; t < nbuf; t++)
+    for (size_t k = 0; k < g->buf[t].n; k++) rc[g->buf[t].i[k] + 1]++;
   for (size_t i = 0; i < n; i++) rc[i + 1] += rc[i];
-  for (size_t k = 0; k < np; k++) {
-    uint32_t i = g->ti[k], at = rc[i]++;
-    pr->i[at] = i;
-    pr->j[at] = g->tj[k];
-  }
+  for (int t = 0; t < nbuf; t++)
+    for (size_t k = 0; k < g->buf[t].n; k++) {
+      uint32_t i = g->buf[t].i[k], at = rc[i]++;
+      pr->i[at] = i;
+      pr->j[at] = g->buf[t].j[k];
+    }
   /* rc[i] is now the end of row i */
   size_t start = 0;
   for (size_t i = 0; i < n; i++) {
@@ -246,16 +256,27 @@ static eng_status sort_pairs(eng_grid *g, eng_pairs *pr, size_t n, size_t np)
 }
 
 eng_status eng_neighbors_build(eng_grid *g, eng_pairs *pr, const eng_particles *p, double skin,
-                               double smax)
+                               double smax, int nthreads)
 {
   eng_status st = grid_reserve(g, p->n);
   if (st) return st;
   /* any pair within s_i + s_j + skin <= 2 smax + skin lies in adjacent cells */
   size_t ncell = bin_particles(g, p, 2 * smax + skin);
-  size_t np = 0;
-  for (size_t c = 0; c < ncell; c++) {
-    st = cell_pairs(g, p, c, skin, &np);
-    if (st) return st;
+  const int T = nthreads > 1 ? nthreads : 1;
+  eng_status sts[ENG_MAX_THREADS];
+  /* thread t takes the cells t ncell / T .. (t + 1) ncell / T - 1 into its buffer */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) num_threads(T) if (T > 1)
+#endif
+  for (int t = 0; t < T; t++) {
+    struct eng_pbuf *b = &g->buf[t];
+    b->n = 0;
+    sts[t] = ENG_OK;
+    size_t c1 = ncell * (size_t)(t + 1) / (size_t)T;
+    for (size_t c = ncell * (size_t)t / (size_t)T; c < c1 && !sts[t]; c++)
+      sts[t] = cell_pairs(g, p, c, skin, b);
   }
-  return sort_pairs(g, pr, p->n, np);
+  for (int t = 0; t < T; t++)
+    if (sts[t]) return sts[t];
+  return sort_pairs(g, pr, p->n, T);
 }

@@ -55,8 +55,10 @@ typedef struct eng_grid {
   size_t hcap;              /* hash slots, power of 2, >= 2 n */
   int32_t *slot;            /* cell index or -1 */
   uint32_t *rowc;           /* n + 1: pairs per row, then row starts */
-  uint32_t *ti, *tj;        /* unsorted pairs */
-  size_t tcap;
+  struct eng_pbuf {         /* unsorted pairs, one buffer per thread of the build */
+    uint32_t *i, *j;
+    size_t n, cap;
+  } buf[ENG_MAX_THREADS];
 } eng_grid;
 
 struct eng_sim {
@@ -79,13 +81,19 @@ struct eng_sim {
   size_t recs_cap;
   int simd; /* 1: AVX-512 contact kernel (same bits as the scalar one) */
   int nthreads; /* threads of the step loop (cfg.threads, >= 1) */
-  /* threaded contact sum (contact.c): per-pair outputs of the whole list and, per
-   * particle, its row and the pairs naming it as j, in list order; built for the list of
-   * rebuild count tl_rebuilds */
-  double *po;                /* po_cap records of 10 doubles: f, torques on i and j, ov */
-  uint32_t *rstart, *jstart; /* n + 1 each */
-  uint32_t *jidx;            /* po_cap: pair indices by j, increasing */
-  size_t po_cap, tl_n;
+  /* the contact sum over threads (contact.c), for the list of rebuild count tl_rebuilds,
+   * tl_n pairs, tl_nn particles and tl_threads threads */
+  uint32_t part[ENG_MAX_THREADS + 1];    /* thread t sums the rows of particles part[t].. */
+  uint32_t bfirst[ENG_MAX_THREADS + 1];  /* its first boundary particle in blist */
+  uint32_t bpfirst[ENG_MAX_THREADS + 1]; /* its first boundary pair in bpair */
+  uint32_t *rstart;                      /* n + 1: row starts */
+  uint8_t *bnd;                          /* n: 1 where another thread's row names it as j */
+  double *rsum;                          /* 6 n: row sums of the boundary particles */
+  uint32_t *bstart, *blist;              /* n + 2: slots of each particle; the boundary ones */
+  uint32_t *bpair, *bslot;               /* pairs naming a boundary j; their slots by j */
+  double *po;                            /* 6 per boundary pair: force, torque on j */
+  size_t nbp, tl_ncap, tl_pcap, tl_n, tl_nn;
+  int tl_threads;
   long tl_rebuilds;
   double skin, smax;
   long sync;        /* sync interval, steps */
@@ -107,15 +115,16 @@ double eng_min_reduced_mass(const eng_particles *p);
 void eng_grid_free(eng_grid *g);
 void eng_pairs_free(eng_pairs *pr);
 eng_status eng_pairs_reserve(eng_pairs *pr, size_t cap);
-/* Builds pr (sorted (i, j), history zeroed) from the positions of p. Pairs of two fixed
- * particles are left out. */
+/* Builds pr (sorted (i, j), history zeroed) from the positions of p, the cells split over
+ * nthreads (the sorted list is the same for any count). Pairs of two fixed particles are
+ * left out. */
 eng_status eng_neighbors_build(eng_grid *g, eng_pairs *pr, const eng_particles *p, double skin,
-                               double smax);
+                               double smax, int nthreads);
 size_t eng_grid_bytes(const eng_grid *g);
 
 /* history.c: moves the history of the live contacts of `old` into `nw`; iperm maps old
- * particle index -> new (NULL: unchanged order). */
-void eng_history_carry(const eng_pairs *old, eng_pairs *nw, const uint32_t *iperm);
+ * particle index -> new (NULL: unchanged order); over nthreads. */
+void eng_history_carry(const eng_pairs *old, eng_pairs *nw, const uint32_t *iperm, int nthreads);
 /* Copies pair ko of old into pair kn of nw, flipping the frame when swap. */
 void eng_history_copy(const eng_pairs *old, size_t ko, eng_pairs *nw, size_t kn, int swap);
 /* Looks up pair (a, b), a < b, in the sorted list; -1 if absent. */

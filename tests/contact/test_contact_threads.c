@@ -1,10 +1,13 @@
-/* Threads: the same scene on 1, 2 and 3 threads gives the same bits. The threaded step
- * (contact kernel over chunks, the per-particle gather in the serial sum's order, kicks,
- * drift, prediction) has no reduction whose order depends on the thread count, so any
- * difference is a defect: positions, velocities and spins compared bitwise every 100
- * steps over 2,000 (list rebuilds and re-sorts included), the contact history at the end.
- * Control: a copy whose one particle starts 1 ulp off must differ, showing the comparison
- * sees a round-off-sized change within the run. */
+/* Threads: the same scene on 1, 2, 3 and 4 threads gives the same bits. The threaded step
+ * (each thread's rows summed in list order, the boundary particles deferred to a gather in
+ * the serial sum's order, the fused kick-drift-prediction and kick-guard loops, the
+ * neighbour build and the history carry split over the threads) has no reduction whose
+ * order depends on the thread count, so any difference is a defect: positions,
+ * velocities and spins compared bitwise every 100 steps over 2,000 (list rebuilds and
+ * re-sorts included), the contact history at the end. A second scene adds self-gravity
+ * under r-RESPA (grav_every 3: the slow kicks and the predictor's slow term at a block's
+ * edge) on 1 and 2 threads. Control: a copy whose one particle starts 1 ulp off must
+ * differ, showing the comparison sees a round-off-sized change within the run. */
 #include "scene.h"
 
 static int same_history(const eng_sim *a, const eng_sim *b)
@@ -14,14 +17,20 @@ static int same_history(const eng_sim *a, const eng_sim *b)
   return na == nb && memcmp(ra, rb, na * sizeof *ra) == 0;
 }
 
-int main(void)
+/* Scene (a) on 1..4 threads and a control, or scene (b) with gravity on 1 and 2. */
+static void run_scene(int gravity)
 {
-  check_traps();
   eng_particles p;
   eng_config cfg;
   scene_pile(&p, &cfg, 12, 8, 0.02);
-  eng_sim *s[4];
-  for (int t = 1; t <= 3; t++) {
+  if (gravity) {
+    cfg.gravity = ENG_GRAVITY_TREE;
+    cfg.grav_every = 3;
+    cfg.G = 1e3 * ENG_G; /* a pull that matters beside g over 2,000 steps */
+  }
+  const int tmax = gravity ? 2 : 4;
+  eng_sim *s[5];
+  for (int t = 1; t <= tmax; t++) {
     cfg.threads = t;
     s[t] = tc_new(&cfg, &p);
   }
@@ -31,21 +40,31 @@ int main(void)
   check(eng_particles_copy(&p, &q, err, sizeof err) == ENG_OK, "copy for the control");
   q.x[q.n - 1] = nextafter(q.x[q.n - 1], INFINITY);
   s[0] = tc_new(&cfg, &q);
-  int same2 = 1, same3 = 1, ctl = 1;
+  int same[5] = {1, 1, 1, 1, 1}, ctl = 1;
   size_t maxc = 0;
   for (int k = 0; k < 20; k++) {
-    for (int t = 0; t <= 3; t++) tc_run(s[t], 100);
+    for (int t = 0; t <= tmax; t++) tc_run(s[t], 100);
     if (eng_sim_contact_count(s[1]) > maxc) maxc = eng_sim_contact_count(s[1]);
-    same2 &= scene_same(eng_sim_particles(s[1]), eng_sim_particles(s[2]));
-    same3 &= scene_same(eng_sim_particles(s[1]), eng_sim_particles(s[3]));
+    for (int t = 2; t <= tmax; t++)
+      same[t] &= scene_same(eng_sim_particles(s[1]), eng_sim_particles(s[t]));
     ctl &= scene_same(eng_sim_particles(s[1]), eng_sim_particles(s[0]));
   }
-  check(maxc > 768, "the scene has contacts (up to %zu), over 3 chunks of 256 pairs", maxc);
-  check(same2 && same_history(s[1], s[2]), "2 threads: bit-identical to 1 over 2000 steps");
-  check(same3 && same_history(s[1], s[3]), "3 threads: bit-identical to 1 over 2000 steps");
-  check(!ctl, "control: a start 1 ulp off differs (the comparison is sensitive)");
-  for (int t = 0; t <= 3; t++) eng_sim_free(s[t]);
+  const char *tag = gravity ? "with gravity (K 3)" : "contacts";
+  check(maxc > 768, "%s: the scene has contacts (up to %zu), over 3 chunks of 256 pairs", tag,
+        maxc);
+  for (int t = 2; t <= tmax; t++)
+    check(same[t] && same_history(s[1], s[t]),
+          "%s, %d threads: bit-identical to 1 over 2000 steps", tag, t);
+  check(!ctl, "%s: control: a start 1 ulp off differs (the comparison is sensitive)", tag);
+  for (int t = 0; t <= tmax; t++) eng_sim_free(s[t]);
   eng_particles_free(&q);
   eng_particles_free(&p);
+}
+
+int main(void)
+{
+  check_traps();
+  run_scene(0);
+  run_scene(1);
   return check_done();
 }
