@@ -44,11 +44,29 @@ typedef struct kparams {
   double iks, ikn; /* 1/k_S, 1/k_N (0 for a zero stiffness: its spring holds no force) */
 } kparams;
 
-/* sin(phi) and 1 - cos(phi) without libm calls (vectorisable): phi/2 reduced to
- * [-pi, pi], an eighth of it by Taylor series (|q| <= 0.393: the first omitted terms are
- * below 1e-18 relative), then three angle doublings. */
+/* sin(phi) and 1 - cos(phi) without libm calls (vectorisable). The spring carry turns by
+ * phi = (h/2)(w_p + w_n).nbar per step, ~1e-5 rad in a resting pile and ~1e-3 in a
+ * violent one: for |phi| <= 1/16 (SMALL_PHI) the Taylor series of both directly, to
+ * phi^9 and phi^10 (the first omitted terms 2e-20 and 4e-21 relative); larger angles
+ * (which the kernel still takes) reduce phi/2 to [-pi, pi], take an eighth of it by
+ * Taylor series (|q| <= 0.393: the first omitted terms below 1e-18 relative), then three
+ * angle doublings. The choice is per pair, so the SIMD kernel gives the same bits. */
+#define SMALL_PHI 0.0625
+static inline void sincos_small(double phi, double *sn, double *omc)
+{
+  double x = phi * phi;
+  double s = 1 + x * (-1.0 / 6 + x * (1.0 / 120 + x * (-1.0 / 5040 + x * (1.0 / 362880))));
+  double c = 1 + x * (-1.0 / 12 + x * (1.0 / 360 + x * (-1.0 / 20160 + x * (1.0 / 1814400))));
+  *sn = phi * s;
+  *omc = (0.5 * x) * c;
+}
+
 static inline void sincos_omc(double phi, double *sn, double *omc)
 {
+  if (fabs(phi) <= SMALL_PHI) {
+    sincos_small(phi, sn, omc);
+    return;
+  }
   double a = 0.5 * phi;
   a -= 6.283185307179586 * rint(a * 0.15915494309189535);
   double q = 0.125 * a, q2 = q * q;
@@ -402,7 +420,24 @@ VT vd v_c(double c) { return _mm512_set1_pd(c); }
 /* c ? a : b */
 #define VSEL(c, a, b) _mm512_mask_blend_pd(c, b, a)
 
-VT void v_sincos_omc(vd phi, vd *sn, vd *omc)
+/* sincos_small of the scalar kernel, the same operations */
+VT void v_sincos_small(vd phi, vd *sn, vd *omc)
+{
+  vd x = VMUL(phi, phi);
+  vd s = VADD(v_c(-1.0 / 5040), VMUL(x, v_c(1.0 / 362880)));
+  s = VADD(v_c(1.0 / 120), VMUL(x, s));
+  s = VADD(v_c(-1.0 / 6), VMUL(x, s));
+  s = VADD(v_c(1), VMUL(x, s));
+  vd c = VADD(v_c(-1.0 / 20160), VMUL(x, v_c(1.0 / 1814400)));
+  c = VADD(v_c(1.0 / 360), VMUL(x, c));
+  c = VADD(v_c(-1.0 / 12), VMUL(x, c));
+  c = VADD(v_c(1), VMUL(x, c));
+  *sn = VMUL(phi, s);
+  *omc = VMUL(VMUL(v_c(0.5), x), c);
+}
+
+/* The lanes of the large-angle branch of sincos_omc */
+VT void v_sincos_large(vd phi, vd *sn, vd *omc)
 {
   vd a = VMUL(v_c(0.5), phi);
   a = VSUB(a, VMUL(v_c(6.283185307179586),
@@ -556,7 +591,14 @@ kernel_avx512(const eng_sim *restrict sim, const kparams *kp, size_t k0, size_t 
     vd phi = VMUL(hh, VADD(VADD(VMUL(VADD(wix, wjx), bx), VMUL(VADD(wiy, wjy), by)),
                            VMUL(VADD(wiz, wjz), bz)));
     vd sn, omc;
-    v_sincos_omc(phi, &sn, &omc);
+    __mmask8 small = _mm512_cmp_pd_mask(_mm512_abs_pd(phi), v_c(SMALL_PHI), _CMP_LE_OQ);
+    v_sincos_small(phi, &sn, &omc);
+    if (small != 0xFF) { /* some lane turns by more (or is NaN): the reduced series there */
+      vd sl, ol;
+      v_sincos_large(phi, &sl, &ol);
+      sn = VSEL(small, sn, sl);
+      omc = VSEL(small, omc, ol);
+    }
     vd cx = VCR(by, sz, bz, sy), cy = VCR(bz, sx, bx, sz), cz = VCR(bx, sy, by, sx);
     vd ex = VCR(by, cz, bz, cy), ey = VCR(bz, cx, bx, cz), ez = VCR(bx, cy, by, cx);
     sx = VADD(sx, VADD(VMUL(sn, cx), VMUL(omc, ex)));

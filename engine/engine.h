@@ -16,8 +16,10 @@
  * limit, the springs are kept tangent, the limits use the compressive normal force;
  * 4: under r-RESPA the predictor adds the slow kick only where the closing kick does
  * (K a_slow at a block's edge); the departure skip carries the clumps under the planet
- * and each other, and waits until no two can meet (engine/skip_depart.c) */
-#define ENG_PHYSICS_VERSION "4"
+ * and each other, and waits until no two can meet (engine/skip_depart.c);
+ * 5: the spring carry's sin and 1 - cos of turns up to 1/16 rad by their direct series
+ * (engine/contact.c sincos_omc; a last-ulp change) */
+#define ENG_PHYSICS_VERSION "5"
 
 #define ENG_G 6.67430e-11 /* gravitational constant, m^3 kg^-1 s^-2 (CODATA 2018) */
 
