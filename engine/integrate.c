@@ -26,8 +26,8 @@ eng_status eng_sim_rebuild(eng_sim *sim, int resort)
   eng_pairs tmp = sim->pairs_old;
   sim->pairs_old = sim->pairs;
   sim->pairs = tmp;
-  eng_status st = eng_neighbors_build(&sim->grid, &sim->pairs, &sim->p, sim->skin, sim->smax,
-                                       sim->nthreads);
+  eng_status st =
+      eng_neighbors_build(&sim->grid, &sim->pairs, &sim->p, sim->skin, sim->smax, sim->nthreads);
   if (st) return st;
   eng_history_carry(&sim->pairs_old, &sim->pairs, resort ? sim->iperm : NULL, sim->nthreads);
   memcpy(sim->x0, sim->p.x, sim->p.n * sizeof(double));
@@ -55,10 +55,18 @@ eng_status eng_slow_eval(eng_sim *sim, char *err, size_t errlen)
  * multiplied). With kslow = 1 the sum is exactly a_fast + a_slow: plain leapfrog bit for
  * bit. The drift: x += h v. Both in open_step and close_step below. */
 
+/* Inside a parallel region: this thread's share of the loop that follows, no barrier after
+ * it (static schedule: loops of equal bounds give each thread the same indices). */
+#ifdef _OPENMP
+#define ENG_FOR_NOWAIT _Pragma("omp for schedule(static) nowait")
+#else
+#define ENG_FOR_NOWAIT
+#endif
+
 /* The contact kernel's particle records: position, radius, 1/m and the predicted
  * velocities for the dashpots and spring increments: the closing kick of this step
  * applied to the half-kicked v with the forces held from the last evaluation, v + (h/2)
- * (a_fast + k a_slow), k = K at a K-block's edge and 0 inside it, as kick() does
+ * (a_fast + k a_slow), k = K at a K-block's edge and 0 inside it, as the kick does
  * (docs/design.md section 7; tests/gravity/test_respa.c (c)). Without the slow term the
  * contact-point velocity of two resting neighbours was off by (h/2) times the difference
  * of their gravity, a steady bias that charged the tangential, rolling and twisting
@@ -66,11 +74,6 @@ eng_status eng_slow_eval(eng_sim *sim, char *err, size_t errlen)
  * every inner step (k = 1, before physics 4) the prediction was off by (h/2) a_slow inside
  * a block and by -(K - 1)(h/2) a_slow at its edge. first: no previous force (the initial
  * evaluation). */
-#ifdef _OPENMP
-#define ENG_FOR_NOWAIT _Pragma("omp for schedule(static) nowait")
-#else
-#define ENG_FOR_NOWAIT
-#endif
 
 static inline void predict_loop(eng_sim *sim, int first, long step)
 {

@@ -90,8 +90,8 @@ eng_status eng_config_check(const eng_config *cfg, const eng_particles *p, char 
 static void free_arrays(eng_sim *sim)
 {
   eng_particles_free(&sim->p);
-  double **d[] = {&sim->im, &sim->iI,  &sim->mob, &sim->kr,  &sim->fa,  &sim->x0,
-                  &sim->y0, &sim->z0,  &sim->asx, &sim->asy, &sim->asz, &sim->tmp};
+  double **d[] = {&sim->im, &sim->iI, &sim->mob, &sim->kr,  &sim->fa,  &sim->x0,
+                  &sim->y0, &sim->z0, &sim->asx, &sim->asy, &sim->asz, &sim->tmp};
   for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
     free(*d[k]);
     *d[k] = NULL;

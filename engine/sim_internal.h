@@ -83,7 +83,7 @@ struct eng_sim {
   eng_pairs pairs, pairs_old;
   eng_contact_rec *recs; /* export buffer, cap = pairs.cap */
   size_t recs_cap;
-  int simd; /* 1: AVX-512 contact kernel (same bits as the scalar one) */
+  int simd;     /* 1: AVX-512 contact kernel (same bits as the scalar one) */
   int nthreads; /* threads of the step loop (cfg.threads, >= 1) */
   /* the contact sum over threads (contact.c), for the list of rebuild count tl_rebuilds,
    * tl_n pairs, tl_nn particles and tl_threads threads */
