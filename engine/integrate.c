@@ -74,7 +74,6 @@ eng_status eng_slow_eval(eng_sim *sim, char *err, size_t errlen)
  * every inner step (k = 1, before physics 4) the prediction was off by (h/2) a_slow inside
  * a block and by -(K - 1)(h/2) a_slow at its edge. first: no previous force (the initial
  * evaluation). */
-
 static inline void predict_loop(eng_sim *sim, int first, long step)
 {
   eng_particles *p = &sim->p;

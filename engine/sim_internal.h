@@ -140,15 +140,6 @@ void eng_sfc_order(const eng_particles *p, void *scratch, uint32_t *perm, uint32
 /* Applies perm to every per-particle array of the sim (tmp: n doubles scratch). */
 void eng_sfc_apply(eng_sim *sim);
 
-/* Put before a for loop whose iterations write only their own index: runs it over the
- * sim's threads (OpenMP, static schedule), an int nthr in scope giving their number; a
- * plain loop without OpenMP. */
-#ifdef _OPENMP
-#define ENG_PFOR _Pragma("omp parallel for schedule(static) num_threads(nthr) if (nthr > 1)")
-#else
-#define ENG_PFOR
-#endif
-
 /* contact.c: forces and torques of all contacts plus g and central pull into p->f, p->t
  * (overwritten); updates the history; sets n_contacts, last_max_ov, n_warn. */
 void eng_contact_forces(eng_sim *sim);
