@@ -331,6 +331,7 @@ static inline __attribute__((always_inline)) void row_flush(eng_sim *sim, const 
                                                             row_acc *r)
 {
   if (!r->open) return;
+  eng_particles *p = &sim->p;
   if (bnd && bnd[r->i]) {
     double *s = sim->rsum + 6 * (size_t)r->i;
     s[0] = r->fx;
@@ -340,13 +341,12 @@ static inline __attribute__((always_inline)) void row_flush(eng_sim *sim, const 
     s[4] = r->ty;
     s[5] = r->tz;
   } else {
-    double *f = sim->fa + ENG_FA * (size_t)r->i;
-    f[0] += r->fx;
-    f[1] += r->fy;
-    f[2] += r->fz;
-    f[3] += r->tx;
-    f[4] += r->ty;
-    f[5] += r->tz;
+    p->fx[r->i] += r->fx;
+    p->fy[r->i] += r->fy;
+    p->fz[r->i] += r->fz;
+    p->tx[r->i] += r->tx;
+    p->ty[r->i] += r->ty;
+    p->tz[r->i] += r->tz;
   }
   r->open = 0;
 }
@@ -358,7 +358,7 @@ static inline __attribute__((always_inline)) void scatter(eng_sim *sim, const ui
                                                           double *acc, row_acc *r)
 {
   double maxov = acc[0], nwarn = acc[1], ncont = acc[2];
-  double *restrict fa = sim->fa;
+  eng_particles *p = &sim->p;
   const uint32_t *I = sim->pairs.i + k0, *J = sim->pairs.j + k0;
   /* a pair not touching holds +0 everywhere: skipping it changes no bit (a sum that
    * starts at +0 or non-zero never becomes -0, so adding +0 is the identity); the
@@ -383,13 +383,12 @@ static inline __attribute__((always_inline)) void scatter(eng_sim *sim, const ui
     r->ty += o->py[q];
     r->tz += o->pz[q];
     if (!(bnd && bnd[j])) {
-      double *f = fa + ENG_FA * (size_t)j;
-      f[0] -= o->fx[q];
-      f[1] -= o->fy[q];
-      f[2] -= o->fz[q];
-      f[3] += o->qx[q];
-      f[4] += o->qy[q];
-      f[5] += o->qz[q];
+      p->fx[j] -= o->fx[q];
+      p->fy[j] -= o->fy[q];
+      p->fz[j] -= o->fz[q];
+      p->tx[j] += o->qx[q];
+      p->ty[j] += o->qy[q];
+      p->tz[j] += o->qz[q];
     }
     double ov = o->ov[q];
     maxov = ov > maxov ? ov : maxov;
@@ -752,28 +751,13 @@ static inline void external_one(eng_sim *sim, size_t i)
   const double c = sim->cfg.central_pull;
   double r2 = p->x[i] * p->x[i] + p->y[i] * p->y[i] + p->z[i] * p->z[i];
   double pull = c / (sqrt(r2) + (r2 == 0)); /* 0 at the origin without dividing by 0 */
-  double m = p->m[i], *f = sim->fa + ENG_FA * i;
-  f[0] = m * (gx - pull * p->x[i]) + 0.0;
-  f[1] = m * (gy - pull * p->y[i]) + 0.0;
-  f[2] = m * (gz - pull * p->z[i]) + 0.0;
-  f[3] = 0.0;
-  f[4] = 0.0;
-  f[5] = 0.0;
-}
-
-/* The sums of particles x0 .. x1 - 1 from their records to p's force and torque arrays. */
-static void forces_out(eng_sim *sim, size_t x0, size_t x1)
-{
-  eng_particles *p = &sim->p;
-  for (size_t x = x0; x < x1; x++) {
-    const double *f = sim->fa + ENG_FA * x;
-    p->fx[x] = f[0];
-    p->fy[x] = f[1];
-    p->fz[x] = f[2];
-    p->tx[x] = f[3];
-    p->ty[x] = f[4];
-    p->tz[x] = f[5];
-  }
+  double m = p->m[i];
+  p->fx[i] = m * (gx - pull * p->x[i]) + 0.0;
+  p->fy[i] = m * (gy - pull * p->y[i]) + 0.0;
+  p->fz[i] = m * (gz - pull * p->z[i]) + 0.0;
+  p->tx[i] = 0.0;
+  p->ty[i] = 0.0;
+  p->tz[i] = 0.0;
 }
 
 /* ---- the sum over threads ------------------------------------------------------------
@@ -942,11 +926,11 @@ static void sum_rows(eng_sim *sim, const kparams *kp, int simd, int t, double ac
  * list order, then its row sum. */
 static void sum_boundary(eng_sim *sim, int t)
 {
+  eng_particles *p = &sim->p;
   const uint32_t *bs = sim->bstart, *sl = sim->bslot;
   for (uint32_t b = sim->bfirst[t]; b < sim->bfirst[t + 1]; b++) {
     uint32_t x = sim->blist[b];
-    double *fr = sim->fa + ENG_FA * (size_t)x;
-    double f[6] = {fr[0], fr[1], fr[2], fr[3], fr[4], fr[5]};
+    double f[6] = {p->fx[x], p->fy[x], p->fz[x], p->tx[x], p->ty[x], p->tz[x]};
     for (uint32_t u = bs[x]; u < bs[x + 1]; u++) {
       const double *po = sim->po + (size_t)sl[u] * PO_COUNT;
       for (int c = 0; c < 3; c++) f[c] -= po[PO_FX + c];
@@ -954,7 +938,12 @@ static void sum_boundary(eng_sim *sim, int t)
     }
     const double *r = sim->rsum + 6 * (size_t)x;
     for (int c = 0; c < 6; c++) f[c] += r[c];
-    for (int c = 0; c < 6; c++) fr[c] = f[c];
+    p->fx[x] = f[0];
+    p->fy[x] = f[1];
+    p->fz[x] = f[2];
+    p->tx[x] = f[3];
+    p->ty[x] = f[4];
+    p->tz[x] = f[5];
   }
 }
 
@@ -978,10 +967,7 @@ static void sum_threads(eng_sim *sim, const kparams *kp, int simd, double acc[3]
 #ifdef _OPENMP
 #pragma omp barrier
 #endif
-    for (int t = me; t < T; t += nt) {
-      sum_boundary(sim, t); /* the last of thread t's particles: all final now */
-      forces_out(sim, sim->part[t], sim->part[t + 1]);
-    }
+    for (int t = me; t < T; t += nt) sum_boundary(sim, t);
   }
   for (int t = 0; t < T; t++) {
     acc[0] = part_acc[t][0] > acc[0] ? part_acc[t][0] : acc[0];
@@ -1019,7 +1005,6 @@ void eng_contact_forces(eng_sim *sim)
       scatter(sim, NULL, k0, m, &o, acc, &row);
     }
     row_flush(sim, NULL, &row);
-    forces_out(sim, 0, sim->p.n);
   }
   sim->last_max_ov = acc[0];
   if (acc[0] > sim->max_ov) sim->max_ov = acc[0];

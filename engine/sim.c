@@ -90,8 +90,8 @@ eng_status eng_config_check(const eng_config *cfg, const eng_particles *p, char 
 static void free_arrays(eng_sim *sim)
 {
   eng_particles_free(&sim->p);
-  double **d[] = {&sim->im, &sim->iI, &sim->mob, &sim->kr,  &sim->fa,  &sim->x0,
-                  &sim->y0, &sim->z0, &sim->asx, &sim->asy, &sim->asz, &sim->tmp};
+  double **d[] = {&sim->im, &sim->iI,  &sim->mob, &sim->kr,  &sim->x0, &sim->y0,
+                  &sim->z0, &sim->asx, &sim->asy, &sim->asz, &sim->tmp};
   for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
     free(*d[k]);
     *d[k] = NULL;
@@ -145,8 +145,6 @@ static eng_status setup(eng_sim *sim, const eng_particles *p)
   bad |= sim->kr == NULL;
   /* the SIMD kernel loads whole records, padding included: keep it defined */
   if (sim->kr) memset(sim->kr, 0, n * ENG_KR * sizeof(double));
-  sim->fa = aligned_alloc(64, (n ? n : 1) * ENG_FA * sizeof(double));
-  bad |= sim->fa == NULL;
   for (size_t k = 0; k < sizeof d / sizeof d[0]; k++) {
     *d[k] = calloc(n, sizeof(double));
     bad |= *d[k] == NULL;
@@ -293,7 +291,7 @@ void eng_sim_timers(const eng_sim *sim, double *neighbours, double *contacts, do
 size_t eng_sim_memory_bytes(const eng_sim *sim)
 {
   size_t n = sim->p.cap;
-  size_t per_particle = 17 * sizeof(double) + 1 + sizeof(uint64_t) + 34 * sizeof(double) +
+  size_t per_particle = 17 * sizeof(double) + 1 + sizeof(uint64_t) + 26 * sizeof(double) +
                         2 * sizeof(uint32_t) + eng_sfc_scratch_bytes(1);
   size_t per_pair = 2 * sizeof(uint32_t) + ENG_H_COUNT * sizeof(double);
   return n * per_particle + (sim->pairs.cap + sim->pairs_old.cap) * per_pair +

@@ -22,7 +22,6 @@ enum {
   ENG_KR_WZ,
   ENG_KR = 16
 };
-enum { ENG_FA = 8 };
 enum {
   ENG_H_SX,
   ENG_H_SY,
@@ -69,9 +68,6 @@ struct eng_sim {
   double *kr;              /* per particle ENG_KR doubles for the contact kernel:
                                   x, y, z, s, predicted v (damping terms), 1/m, predicted w;
                                   one record per particle keeps a pair's reads on 2 lines */
-  double *fa;              /* per particle ENG_FA doubles: the contact sum's force and
-                              torque (one line per particle for its scattered updates),
-                              copied to p's arrays at the end */
   double *x0, *y0, *z0;    /* positions at the last list build */
   double *asx, *asy, *asz; /* slow accelerations of the last slow evaluation */
   double *tmp;             /* n scratch doubles (permutations) */
