@@ -89,7 +89,7 @@ else
 fi
 # a series.h5 left broken (as by a write cut short) is rebuilt on resume from its journal
 mkdir sr && cd sr
-echo '{"id":"sr","encounter":{"q":2.0,"v_inf":10},"body":{"packing":"hcp","particle_radius":250},"run":{"end_after_periapse":0.3,"series_every":5,"checkpoint_every":0.05}}' > j.json
+echo '{"id":"sr","encounter":{"q":2.0,"v_inf":10},"body":{"packing":"hcp","particle_radius":250},"run":{"end_after_periapse":12,"end":"fixed","series_every":5,"checkpoint_every":0.05}}' > j.json
 mkdir ref && (cd ref && "$W" run ../j.json > /dev/null 2>&1)
 "$W" run j.json > /dev/null 2> err1.txt &
 pid=$!

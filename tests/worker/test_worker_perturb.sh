@@ -44,8 +44,13 @@ check "start: the first snapshot after t = 0 differs already" \
   bash -c "[ '$(state "$T/runs/none/snap_0001.h5")' != '$(state "$T/runs/start/snap_0001.h5")' ]"
 check "tide and start end in different states" bash -c \
   "[ '$("$J" get "$T/tide.out" result final_state_hash)' != '$("$J" get "$T/start.out" result final_state_hash)' ]"
-# resumed == uninterrupted across the moment: attempts of max_wall 0.02 s, each resumed
-pjob tide ',"perturb_m":1e-12,"perturb_at":"tide"' | sed 's/"snapshot_every":100}/"snapshot_every":100,"checkpoint_every":0.01,"max_wall":0.02}/; s/"id":"tide"/"id":"tidew"/' > "$T/tidew.json"
+# resumed == uninterrupted across the moment: attempts of max_wall 0.02 s, each resumed.
+# The worker samples its stop requests every 50 ms, so the pair runs a finer pile (N ~ 640,
+# ~0.3 s) that cannot finish in one attempt; the 200 m pile above takes ~0.05 s.
+pjob tide ',"perturb_m":1e-12,"perturb_at":"tide"' | sed 's/"particle_radius":200/"particle_radius":100/; s/"id":"tide"/"id":"tidef"/' > "$T/tidef.json"
+"$W" run "$T/tidef.json" > "$T/tidef.out" 2> "$T/tidef.err"
+step=$("$J" get "$T/tidef.out" result settings.perturbation.step)
+sed 's/"snapshot_every":100}/"snapshot_every":100,"checkpoint_every":0.01,"max_wall":0.02}/; s/"id":"tidef"/"id":"tidew"/' "$T/tidef.json" > "$T/tidew.json"
 : > "$T/tidew.err"
 for i in $(seq 1 400); do
   echo "attempt $i" >> "$T/tidew.err"
@@ -55,6 +60,6 @@ note "$(grep -E '^attempt|resuming|added' "$T/tidew.err" | sed 's/rubble-worker:
 check "max_wall attempts finish ($i attempts)" [ "$("$J" count "$T/tidew.out" result)" = 1 ]
 check "more than one attempt (the test stops and resumes)" [ "$i" -gt 1 ]
 eq "perturbation applied exactly once over the attempts" "$(grep -c 'perturb_m = 1e-12 m added' "$T/tidew.err")" 1
-check "resumed result bit-identical to the uninterrupted tide run" same_result "$T/tide.out" "$T/tidew.out"
+check "resumed result bit-identical to the uninterrupted tide run" same_result "$T/tidef.out" "$T/tidew.out"
 eq "the resumed result records the same moment" "$("$J" get "$T/tidew.out" result settings.perturbation.step)" "$step"
 done_tests
