@@ -49,7 +49,8 @@ static int snap_numbers(const char *rundir, const char *job, int *k, int max)
   for (struct dirent *e; (e = readdir(dp));) {
     int i;
     char tail[8];
-    if (sscanf(e->d_name, "snap_%d.%7s", &i, tail) == 2 && !strcmp(tail, "h5") && n < max) k[n++] = i;
+    if (sscanf(e->d_name, "snap_%d.%7s", &i, tail) == 2 && !strcmp(tail, "h5") && n < max)
+      k[n++] = i;
   }
   closedir(dp);
   for (int a = 1; a < n; a++) /* insertion sort: a few hundred at most */
@@ -104,9 +105,10 @@ static int snap_read(const char *rundir, const char *job, int k, snap *s, char *
   if (f < 0) return -1;
   hid_t g = H5Gopen2(f, "Header", H5P_DEFAULT);
   double n = 0;
-  int r = g >= 0 && read_attr(g, "Time", &s->t) == 0 && read_attr(g, "PlanetPosition", s->planet) == 0
-              ? 0
-              : -1;
+  int r =
+      g >= 0 && read_attr(g, "Time", &s->t) == 0 && read_attr(g, "PlanetPosition", s->planet) == 0
+          ? 0
+          : -1;
   hid_t na = g >= 0 ? H5Aopen(g, "N", H5P_DEFAULT) : -1;
   if (na < 0 || H5Aread(na, H5T_NATIVE_DOUBLE, &n) < 0) r = -1;
   if (na >= 0) H5Aclose(na);
@@ -133,7 +135,8 @@ static void com_of(const snap *s, double c[3], double u[3])
   for (int a = 0; a < 3; a++) c[a] = u[a] = 0;
   for (long i = 0; i < s->n; i++) {
     M += s->m[i];
-    for (int a = 0; a < 3; a++) c[a] += s->m[i] * s->x[3 * i + a], u[a] += s->m[i] * s->v[3 * i + a];
+    for (int a = 0; a < 3; a++)
+      c[a] += s->m[i] * s->x[3 * i + a], u[a] += s->m[i] * s->v[3 * i + a];
   }
   for (int a = 0; a < 3; a++) c[a] /= M, u[a] /= M;
 }
@@ -163,7 +166,8 @@ static void pile_centre(const snap *s, double R, double c[3], double u[3])
     for (int a = 0; a < 3; a++) d2 += pow(s->x[3 * i + a] - med[a], 2);
     if (d2 > 6.25 * R * R) continue;
     M += s->m[i];
-    for (int a = 0; a < 3; a++) cc[a] += s->m[i] * s->x[3 * i + a], uu[a] += s->m[i] * s->v[3 * i + a];
+    for (int a = 0; a < 3; a++)
+      cc[a] += s->m[i] * s->x[3 * i + a], uu[a] += s->m[i] * s->v[3 * i + a];
   }
   if (!(M > 0)) {
     com_of(s, c, u);
@@ -248,6 +252,24 @@ static void add_note(char *buf, size_t len, size_t *o, const char *text)
   if (*o >= len) *o = len - 1;
 }
 
+/* Writes the figure (freed here), and says how many of the n runs it lacks. */
+static int save_fig(sch_fig *fg, const char *dir, sch_rep_fig *f, size_t nd, size_t n, size_t *mo,
+                    char *err, size_t errlen)
+{
+  char base[4200];
+  snprintf(base, sizeof base, "%s/%s", dir, f->base);
+  int rc = sch_fig_save(fg, base, &f->width, &f->height, err, errlen);
+  sch_fig_free(fg);
+  if (rc) return -1;
+  f->drawn = 1;
+  if (nd < n) {
+    char line[128];
+    snprintf(line, sizeof line, "%zu of %zu runs not done", n - nd, n);
+    add_note(f->missing, sizeof f->missing, mo, line);
+  }
+  return 0;
+}
+
 static const sch_run *done_runs(const sch_runs *rs, const sch_run **out, size_t max, size_t *n)
 {
   *n = 0;
@@ -309,8 +331,8 @@ static void snap_panel(sch_fig *fg, int panel, const snap *s, const unsigned cha
   free(px);
   free(py);
   char t[320];
-  double dist = sqrt(pow(s->planet[0] - c[0], 2) + pow(s->planet[1] - c[1], 2) +
-                     pow(s->planet[2] - c[2], 2));
+  double dist =
+      sqrt(pow(s->planet[0] - c[0], 2) + pow(s->planet[1] - c[1], 2) + pow(s->planet[2] - c[2], 2));
   snprintf(t, sizeof t, "%s%st - t_peri = %+.2f h, d = %.2f R_p", label, label[0] ? ": " : "",
            (s->t - ri->t_peri) / 3600.0, ri->r_planet > 0 ? dist / ri->r_planet : NAN);
   sch_fig_panel(fg, panel, t, "x (km)", "y (km)", SCH_FIG_EQUAL);
@@ -344,7 +366,8 @@ int sch_rep_snapshots(db *d, const sch_runs *rs, const char *rundir, const char 
       continue;
     }
     snap s0;
-    unsigned char *surf = snap_read(rundir, done[r]->job, ri->k[0], &s0, NULL) ? NULL : surface_of(&s0);
+    unsigned char *surf =
+        snap_read(rundir, done[r]->job, ri->k[0], &s0, NULL) ? NULL : surface_of(&s0);
     if (surf) snap_free(&s0);
     int last = -1;
     for (int c = 0; c < SNAP_COLS; c++) {
@@ -370,18 +393,7 @@ int sch_rep_snapshots(db *d, const sch_runs *rs, const char *rundir, const char 
   sch_fig_caption(fg, "columns: the start, periapse, 1 h and 4 h after it, the end (the nearest "
                       "snapshot to each); yellow: the progenitor's surface spheres; red: towards "
                       "the planet");
-  char base[4200];
-  snprintf(base, sizeof base, "%s/%s", dir, f->base);
-  int rc = sch_fig_save(fg, base, &f->width, &f->height, err, errlen);
-  sch_fig_free(fg);
-  if (rc) return -1;
-  f->drawn = 1;
-  if (nd < rs->n) {
-    char line[128];
-    snprintf(line, sizeof line, "%zu of %zu runs not done", rs->n - nd, rs->n);
-    add_note(f->missing, sizeof f->missing, &mo, line);
-  }
-  return 0;
+  return save_fig(fg, dir, f, nd, rs->n, &mo, err, errlen);
 }
 
 /* ---- Fig. velocityevolution ---- */
@@ -439,8 +451,8 @@ static double max_speed(const snap *s, double R)
   return m;
 }
 
-int sch_rep_velocity(db *d, const sch_runs *rs, const char *rundir, const char *dir,
-                     sch_rep_fig *f, char *err, size_t errlen)
+int sch_rep_velocity(db *d, const sch_runs *rs, const char *rundir, const char *dir, sch_rep_fig *f,
+                     char *err, size_t errlen)
 {
   (void)d;
   const sch_run *done[VEL_COLS_MAX];
@@ -449,7 +461,8 @@ int sch_rep_velocity(db *d, const sch_runs *rs, const char *rundir, const char *
   snprintf(f->base, sizeof f->base, "velocity_%s", rs->campaign);
   snprintf(f->title, sizeof f->title,
            "velocities in the cross-section through the centre of mass: %s (ZM20 Fig. "
-           "velocityevolution)", rs->campaign);
+           "velocityevolution)",
+           rs->campaign);
   int cols = nd ? (int)nd : 1;
   sch_fig *fg = sch_fig_new(cols, VEL_ROWS, f->title);
   static const double when[VEL_ROWS] = {-3600, 900, 5400, INFINITY};
@@ -493,21 +506,11 @@ int sch_rep_velocity(db *d, const sch_runs *rs, const char *rundir, const char *
     if (c == 0) add_note(f->notes, sizeof f->notes, &no, line);
   }
   sch_fig_caption(fg, "rows: 1 h before periapse, 15 min and 1.5 h after it, the end (the nearest "
-                      "snapshot); lines: velocity about the pile's centre of mass (the particles within 2.5 R of their median), the "
+                      "snapshot); lines: velocity about the pile's centre of mass (the particles "
+                      "within 2.5 R of their median), the "
                       "fastest 0.6 R long; grey: the particles of the cross-section");
   for (size_t c = 0; c < VEL_COLS_MAX; c++)
     for (int r = 0; r < VEL_ROWS; r++) snap_free(&s[c][r]);
   free(ri);
-  char base[4200];
-  snprintf(base, sizeof base, "%s/%s", dir, f->base);
-  int rc = sch_fig_save(fg, base, &f->width, &f->height, err, errlen);
-  sch_fig_free(fg);
-  if (rc) return -1;
-  f->drawn = 1;
-  if (nd < rs->n) {
-    char line[128];
-    snprintf(line, sizeof line, "%zu of %zu runs not done", rs->n - nd, rs->n);
-    add_note(f->missing, sizeof f->missing, &mo, line);
-  }
-  return 0;
+  return save_fig(fg, dir, f, nd, rs->n, &mo, err, errlen);
 }
