@@ -581,6 +581,7 @@ static int enumerate(const cJSON *base, axis *ax, size_t na, int interleaved, sc
       for (size_t m = 0; m < pt->n; m++) set_field(job, pt->as[m].f, pt->as[m].v);
     }
     if (job_error(job, k, n, err, errlen)) {
+      c->n_points = k; /* the points before it hold their params: freed with the campaign */
       cJSON_Delete(job);
       free(dims);
       free(idx);
