@@ -4,7 +4,8 @@
 #include <string.h>
 #include "sim_internal.h"
 
-long eng_pairs_find(const eng_pairs *pr, uint32_t a, uint32_t b)
+/* The first pair of the sorted list not before (a, b). */
+static size_t lower_bound(const eng_pairs *pr, uint32_t a, uint32_t b)
 {
   size_t lo = 0, hi = pr->n;
   while (lo < hi) {
@@ -14,6 +15,12 @@ long eng_pairs_find(const eng_pairs *pr, uint32_t a, uint32_t b)
     else
       hi = mid;
   }
+  return lo;
+}
+
+long eng_pairs_find(const eng_pairs *pr, uint32_t a, uint32_t b)
+{
+  size_t lo = lower_bound(pr, a, b);
   if (lo < pr->n && pr->i[lo] == a && pr->j[lo] == b) return (long)lo;
   return -1;
 }
@@ -31,20 +38,6 @@ void eng_history_copy(const eng_pairs *old, size_t ko, eng_pairs *nw, size_t kn,
   double sg = swap ? -1.0 : 1.0;
   for (int c = 0; c < ENG_H_COUNT; c++)
     nw->h[c][kn] = c == ENG_H_TT ? old->h[c][ko] : sg * old->h[c][ko];
-}
-
-/* The first pair of the sorted list not before (a, b). */
-static size_t lower_bound(const eng_pairs *pr, uint32_t a, uint32_t b)
-{
-  size_t lo = 0, hi = pr->n;
-  while (lo < hi) {
-    size_t mid = lo + (hi - lo) / 2;
-    if (pr->i[mid] < a || (pr->i[mid] == a && pr->j[mid] < b))
-      lo = mid + 1;
-    else
-      hi = mid;
-  }
-  return lo;
 }
 
 /* Each old pair's history goes to its own new pair, so the old list splits over the
