@@ -7,6 +7,7 @@
 
 #include "canon.h"
 #include "engine.h"
+#include "job.h"
 #include "sch.h"
 
 /* The one canonical printer (worker/canon.c); a job description is a few kB, so running
@@ -18,19 +19,19 @@ char *sch_canon_json(const cJSON *v)
   return s;
 }
 
-/* body.carve at its packing's own rule (inside for hcp, centre for rcp: worker/job.c) and
- * body.spin_about = "axis" are the job without them: the fields came after jobs that ran
- * by those rules, whose ids stay. */
+/* body.carve at its packing's own rule and body.spin_about at its default (worker/job.h)
+ * are the job without them: the fields came after jobs that ran by those rules, whose ids
+ * stay. */
 static void drop_default_body(cJSON *j)
 {
   cJSON *b = cJSON_GetObjectItemCaseSensitive(j, "body");
   const cJSON *c = cJSON_GetObjectItemCaseSensitive(b, "carve");
   const cJSON *p = cJSON_GetObjectItemCaseSensitive(b, "packing");
   const cJSON *s = cJSON_GetObjectItemCaseSensitive(b, "spin_about");
-  int hcp = cJSON_IsString(p) && !strcmp(p->valuestring, "hcp");
-  if (cJSON_IsString(c) && !strcmp(c->valuestring, hcp ? "inside" : "centre"))
+  const char *carve = wrk_default_carve(cJSON_IsString(p) ? p->valuestring : NULL);
+  if (cJSON_IsString(c) && !strcmp(c->valuestring, carve))
     cJSON_DeleteItemFromObjectCaseSensitive(b, "carve");
-  if (cJSON_IsString(s) && !strcmp(s->valuestring, "axis"))
+  if (cJSON_IsString(s) && !strcmp(s->valuestring, WRK_DEF_SPIN_ABOUT))
     cJSON_DeleteItemFromObjectCaseSensitive(b, "spin_about");
 }
 

@@ -167,9 +167,10 @@ static void parse_body(const cJSON *j, wrk_job *job, wrk_errlist *e)
   body->seed = (uint64_t)inum(b, "seed", 1, 0, 0x1p64);
   body->perturb_m = num(b, "perturb_m", 0);
   body->perturb_tide = strcmp(str(b, "perturb_at", "start"), "tide") == 0;
-  body->spin_principal = strcmp(str(b, "spin_about", "axis"), "principal") == 0;
+  body->spin_principal = strcmp(str(b, "spin_about", WRK_DEF_SPIN_ABOUT), "principal") == 0;
   /* the default is the packing's own rule (eng_pile_default); RCP has no other */
-  const char *carve = str(b, "carve", body->packing == WRK_PACK_HCP ? "inside" : "centre");
+  const char *carve =
+      str(b, "carve", wrk_default_carve(body->packing == WRK_PACK_HCP ? "hcp" : "rcp"));
   body->carve_centre = strcmp(carve, "centre") == 0;
   if (!body->carve_centre && body->packing != WRK_PACK_HCP)
     wrk_errlist_add(e, "body.carve",
@@ -208,6 +209,11 @@ static void parse_material(const cJSON *j, wrk_job *job)
   mat->mu_r = num(m, "mu_r", 1.05);
   mat->mu_t = num(m, "mu_t", 1.3);
   mat->beta = num(m, "beta", mat->beta);
+}
+
+const char *wrk_default_carve(const char *packing)
+{
+  return packing && !strcmp(packing, "hcp") ? "inside" : "centre";
 }
 
 const char *wrk_accuracy_name(wrk_accuracy a)

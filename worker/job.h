@@ -108,6 +108,11 @@ cJSON *wrk_job_resolved_json(const wrk_job *job);
 
 /* "default", "converged" or "paper". */
 const char *wrk_accuracy_name(wrk_accuracy a);
+/* The body's defaults that a job id leaves out (scheduler/canon.c), as the worker applies
+ * them: body.carve is the packing's own rule ("inside" for "hcp", "centre" otherwise), and
+ * body.spin_about is WRK_DEF_SPIN_ABOUT. */
+#define WRK_DEF_SPIN_ABOUT "axis"
+const char *wrk_default_carve(const char *packing);
 
 /* The embedded schemas/job.schema.json (parsed once, never freed). */
 const cJSON *wrk_job_schema(void);
